@@ -1,0 +1,168 @@
+"""The ``ocp`` command.
+
+    ocp validate FILE
+    ocp solve FILE [--method ipopt|nelder-mead|sqpmethod] [--out DIR] [--no-plot]
+
+Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
+naming the key and the reason).
+"""
+import argparse
+import sys
+from pathlib import Path
+
+from .ocp import METHODS
+
+
+class InputError(Exception):
+    """Bad input: exit code 2."""
+
+
+class SolveFailed(Exception):
+    """The solver did not succeed: exit code 1."""
+
+
+def _load(path):
+    from .config import ConfigError, load_config
+    try:
+        return load_config(path)
+    except ConfigError as err:
+        raise InputError(str(err)) from None
+
+
+def _build(cfg, path, method):
+    from .devices import build_problem
+    try:
+        return build_problem(cfg, source=path, method=method)
+    except (ValueError, KeyError) as err:
+        raise InputError(f"{path}: {err}") from None
+
+
+def cmd_validate(args):
+    cfg = _load(args.file)
+    ocp = _build(cfg, args.file, cfg.solver.method)
+    print(f"{args.file}: ok ({cfg.device}, {ocp.horizon:g} s, {ocp.intervals} intervals, "
+          f"{ocp.n_decisions} drive decisions, method {cfg.solver.method})")
+
+
+def solve_file(path, method=None, progress=True):
+    """Load, solve and simulate the idle reference: (cfg, ocp, result, idle)."""
+    cfg = _load(path)
+    method = method or cfg.solver.method
+    ocp = _build(cfg, path, method)
+    options = {}
+    if method == "nelder-mead":
+        nm = cfg.solver.nelder_mead
+        options = {"max_evaluations": nm.max_evaluations, "penalty": nm.penalty}
+    else:
+        options = {"threads": cfg.solver.threads, "jit": cfg.solver.jit}
+        if method == "ipopt":
+            options["options"] = {"ipopt.tol": cfg.solver.ipopt.tol,
+                                  "ipopt.max_iter": cfg.solver.ipopt.max_iter,
+                                  "ipopt.linear_solver": cfg.solver.ipopt.linear_solver}
+    bar = None
+    if method == "nelder-mead" and progress:
+        from tqdm import tqdm
+        bar = tqdm(total=options["max_evaluations"], desc="Nelder-Mead", unit="eval",
+                   disable=not sys.stderr.isatty(), leave=False)
+        options["progress"] = bar
+    try:
+        result = ocp.solve(method=method, **options)
+    except RuntimeError as err:
+        raise SolveFailed(f"{path}: solver {method} failed: {str(err).splitlines()[-1]}") from None
+    finally:
+        if bar is not None:
+            bar.close()
+    idle = ocp.simulate()
+    return cfg, ocp, result, idle
+
+
+def cmd_solve(args):
+    from .devices import device_of
+    from .results import AtomicOutput, provenance, write_csv, write_json
+
+    cfg, ocp, result, idle = solve_file(args.file, args.method)
+    device = device_of(cfg)
+    st = result.stats
+    summary = {
+        **device.summary(ocp, result, idle),
+        "method": st.get("method"), "solver": st.get("solver"), "status": st.get("status"),
+        "success": result.success, "iterations": st.get("iterations"),
+        "evaluations": st.get("evaluations"), "build_time_s": st.get("build_time_s"),
+        "solve_time_s": st.get("solve_time_s"), "max_bound_violation": st.get("max_violation"),
+        "drive": {name: par.describe() for name, par in ocp.drives.items()},
+        "decisions": len(result.theta), "intervals": ocp.intervals, "horizon_s": ocp.horizon,
+        "steps_per_interval": ocp.steps, "solver_stats": st, "provenance": provenance(args.file),
+        "problem": cfg.model_dump(mode="json"),
+    }
+    print(format_summary(summary))
+    if not result.success:
+        raise SolveFailed(f"{args.file}: solver {summary['method']} failed with status "
+                          f"{summary['status']}; nothing written")
+    out = Path(args.out) if args.out else Path("results") / Path(args.file).stem
+    with AtomicOutput(out) as tmp:
+        write_json(tmp / "summary.json", summary)
+        write_csv(tmp / "trajectories.csv", device.trajectory_table(ocp, result, idle))
+        if not args.no_plot:
+            device.plot(ocp, result, idle, tmp / "result.png")
+    print(f"wrote {out}/")
+
+
+def format_summary(s):
+    lines = [
+        f"objective ({s['objective_name']}): {s['objective']:.6g}",
+        f"load amplitude over the second half: idle {s['idle_amplitude_m']:.4g} m -> "
+        f"{s['residual_amplitude_m']:.3g} m",
+        f"drive peaks: rope speed {s['peak_rope_speed_m_s']:.3g} m/s, rope acceleration "
+        f"{s['peak_rope_acceleration_m_s2']:.3g} m/s^2, tension {s['peak_rope_tension_N'] / 1e3:.4g} kN",
+        f"solver: {s['method']} status {s['status']}, "
+        + (f"{s['evaluations']} evaluations" if s.get("evaluations") is not None
+           else f"{s['iterations']} iterations")
+        + f", build {s['build_time_s']:.2f} s, solve {s['solve_time_s']:.2f} s",
+    ]
+    return "\n".join(lines)
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse whose usage errors are one line and exit code 2."""
+
+    def error(self, message):
+        self.exit(2, f"error: {self.prog}: {message} (see --help)\n")
+
+
+def parser():
+    ap = OneLineParser(prog="ocp", description="Optimal control of offshore cranes.")
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
+    v = sub.add_parser("validate", help="check a problem file without solving")
+    v.add_argument("file")
+    v.set_defaults(func=cmd_validate)
+    s = sub.add_parser("solve", help="solve a problem file and write summary, trajectories, plot")
+    s.add_argument("file")
+    s.add_argument("--method", choices=METHODS, default=None,
+                   help="default: the file's solver.method")
+    s.add_argument("--out", default=None, help="output folder (default results/<file stem>)")
+    s.add_argument("--no-plot", action="store_true", help="skip result.png")
+    s.set_defaults(func=cmd_solve)
+    return ap
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    try:
+        args.func(args)
+    except InputError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    except SolveFailed as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("error: interrupted; nothing written", file=sys.stderr)
+        return 130
+    except Exception as err:  # a bug, not bad input: still one line, never a traceback
+        print(f"error: internal error ({type(err).__name__}: {err}); nothing written", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,45 @@
+# A-frame heave compensation with drive limits (the reference scenario).
+# Section 10.2 of the source chapter; the document's Fig. 10.11 gives no numbers, so the
+# geometry is ours. Frame: x aft, z up, z = 0 at the water line; ship-fixed points
+# coincide with inertial ones at rest. SI units, radians unless a key ends in _deg.
+device: aframe
+name: A-frame heave compensation, 60 s, drive limits
+horizon_s: 60.0
+interval_s: 0.1            # 600 shooting intervals
+steps_per_interval: 2      # RK4 steps per interval
+target_depth: -300.0       # h of (10.37), m
+
+vessel:
+  motion:                  # (10.43): x_c = 1 sin(2 pi t / 6), z_c = 2 sin(2 pi t / 12)
+    surge: [{amplitude: 1.0, period_s: 6.0}]
+    heave: [{amplitude: 2.0, period_s: 12.0}]
+
+aframe:
+  pulley: [5.0, 0.0, 13.0]        # S
+  drum_centre: [-12.0, 0.0, 4.0]  # H
+  drum_radius: 1.0
+  rope:
+    EA: 5.0265e8                  # 0.08 m rope, E = 1e11 Pa; c_R = EA / l
+    damping: 1.557e4              # d_R, N s/m
+  load:
+    mass: 1.0e5                   # 100 t
+    start: [5.0, 0.0, -300.0]     # at rest, static equilibrium
+
+limits:
+  drum_starts_at_rest: true
+  rope_speed: 2.0                 # m/s
+  rope_acceleration: 1.0          # m/s^2
+  min_rope_tension: 0.0           # N: the rope must not go slack
+
+objective:
+  kind: omega1                    # (10.37.1); omega2 is (10.37.2)
+
+drive:
+  kind: piecewise_constant        # drum acceleration per interval (multiple shooting)
+
+solver:
+  method: ipopt
+  nelder_mead:
+    drive: harmonic
+    harmonic: {harmonics: 2}
+    max_evaluations: 20000
