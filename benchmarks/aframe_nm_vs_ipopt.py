@@ -124,7 +124,7 @@ def run_once(rel, method, drive=None, size=None, cap=None):
         g = ocp.info["parameters"].gravity * ocp.info["parameters"].load_mass
         per_limit["rope_tension"] = max(0.0, lim.min_rope_tension - s["min_rope_tension_N"]) / g
     if lim.drum_starts_at_rest:
-        per_limit["initial_rope_speed_m_s"] = abs(float(res.x["drum_speed"][0])) * r
+        per_limit["drum_at_rest_initial_rope_speed_m_s"] = abs(float(res.x["drum_speed"][0])) * r
     return {
         "objective": float(res.objective),
         "summary": s,
@@ -176,6 +176,7 @@ def aggregate(label, rel, method, drive, size, cap, runs):
         "build_time_s_all": [r["build_time_s"] for r in runs],
         "solve_time_s_all": [r["solve_time_s"] for r in runs],
         "setup_time_s_all": [r["setup_time_s"] for r in runs],
+        "load_1min_after_each_repeat": [r["load_1min_after"] for r in runs],
         "drive_description": first["drive"],
         "stats_first_repeat": first["stats"],
     }
@@ -188,6 +189,16 @@ def g(v, digits=4):
     if isinstance(v, float) and not math.isfinite(v):
         return str(v)
     return f"{v:.{digits}g}"
+
+
+def plural(n, word):
+    return f"{n} {word}{'s' if n != 1 else ''}"
+
+
+def drive_text(drive, size):
+    if drive == "spline":
+        return f"spline, {size} nodes"
+    return f"harmonic, {size} harmonic{'s' if size != 1 else ''}"
 
 
 def status_text(row):
@@ -208,8 +219,7 @@ def table(rows):
         if r["method"] == "ipopt":
             drive, work = "piecewise constant, 600 intervals", f"{r['iterations']} iterations"
         else:
-            unit = "nodes" if r["drive"] == "spline" else "harmonics"
-            drive = f"{r['drive']}, {r['size']} {unit}"
+            drive = drive_text(r["drive"], r["size"])
             work = f"{r['evaluations']} evaluations ({r['evaluation_cap']})"
         ident = (f"yes ({r['repeats']}x)" if r["objective_identical_across_repeats"]
                  else f"NO (rel. spread {r['objective_relative_spread']:.1e})")
@@ -232,7 +242,7 @@ def targets(rows_by_problem):
         met = ip["success"] and ip["solve_time_s_median"] < IPOPT_SOLVE_TARGET_S and ip["max_violation"] <= HONOURED_TOL
         out.append(("(1) IPOPT, limits, 60 s / 600 intervals: median solve time < "
                     f"{IPOPT_SOLVE_TARGET_S:g} s", met, [
-                        f"median solve {ip['solve_time_s_median']:.3f} s over {ip['repeats']} repeats "
+                        f"median solve {ip['solve_time_s_median']:.3f} s over {plural(ip['repeats'], 'repeat')} "
                         f"(all: {', '.join(f'{t:.3f}' for t in ip['solve_time_s_all'])} s); "
                         f"build separately: median {ip['build_time_s_median']:.3f} s "
                         f"(+ {ip['setup_time_s_median']:.3f} s model setup in build_problem); "
@@ -247,11 +257,10 @@ def targets(rows_by_problem):
         met = ip_u["success"] and ratio >= OBJECTIVE_RATIO_TARGET
         ip_t = ip_u["build_time_s_median"] + ip_u["solve_time_s_median"]
         nm_t = best["build_time_s_median"] + best["solve_time_s_median"]
-        unit = "nodes" if best["drive"] == "spline" else "harmonics"
         out.append((f"(2) no limits: IPOPT objective at least {OBJECTIVE_RATIO_TARGET:g}x lower than "
                     "the best Nelder-Mead objective", met, [
                         f"IPOPT objective {ip_u['objective']:.4g} vs best NM {best['objective']:.4g} "
-                        f"({best['drive']}, {best['size']} {unit}, {status_text(best)}): "
+                        f"({drive_text(best['drive'], best['size'])}, {status_text(best)}): "
                         f"ratio {ratio:.3g}",
                         f"time (build + solve, medians): IPOPT {ip_t:.3f} s "
                         f"({ip_u['build_time_s_median']:.3f} + {ip_u['solve_time_s_median']:.3f}) vs that NM run "
@@ -263,10 +272,9 @@ def targets(rows_by_problem):
         lines = [f"IPOPT: max bound violation {g(ip['max_violation'], 2)} "
                  f"({'honoured' if ip['max_violation'] <= HONOURED_TOL else 'NOT honoured'})"]
         for r in nm_l:
-            unit = "nodes" if r["drive"] == "spline" else "harmonics"
             worst = max(r["per_limit_violation"].items(), key=lambda kv: kv[1], default=(None, 0.0))
             which = (f"; largest: {worst[0]} {g(worst[1], 2)}" if worst[1] > HONOURED_TOL else "")
-            lines.append(f"NM {r['drive']} {r['size']} {unit}: max bound violation {g(r['max_violation'], 2)} "
+            lines.append(f"NM {drive_text(r['drive'], r['size'])}: max bound violation {g(r['max_violation'], 2)} "
                          f"({'honoured' if r['max_violation'] <= HONOURED_TOL else 'NOT honoured'}{which}), "
                          f"objective {r['objective']:.4g}")
         honoured = sum(r["max_violation"] <= HONOURED_TOL for r in nm_l)
@@ -296,8 +304,16 @@ def cpu_name():
     return platform.processor() or "unknown"
 
 
-def environment(command):
+def load_average():
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except (OSError, AttributeError):
+        return None
+
+
+def environment(command, load_start, load_end):
     return {
+        "load_average_1_5_15_min_at_start": load_start, "load_average_1_5_15_min_at_end": load_end,
         "date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "platform": platform.platform(), "machine": platform.machine(), "cpu": cpu_name(),
         "cpu_count": os.cpu_count(), "python": platform.python_version(),
@@ -314,18 +330,24 @@ def markdown(env, rows_by_problem, checks, settings, total_s):
         f"- machine: {env['platform']}, {env['cpu']}, {env['cpu_count']} CPUs",
         f"- versions: offshore_ocp {env['offshore_ocp']}, casadi {env['casadi']}, numpy {env['numpy']}, "
         f"scipy {env['scipy']}, Python {env['python']}",
-        f"- command: `{env['command']}` (from {ROOT.name}/)",
+        f"- command: `{env['command']}` (run from the repository root)",
         f"- total runtime: {total_s:.1f} s",
+        f"- load average (1, 5, 15 min) at start {env['load_average_1_5_15_min_at_start']}, at end "
+        f"{env['load_average_1_5_15_min_at_end']}"
+        + (" -- the machine was busy: timings are inflated"
+           if max((env['load_average_1_5_15_min_at_start'] or [0])[:1] + (env['load_average_1_5_15_min_at_end'] or [0])[:1]) > 0.5
+           else ""),
         "",
         f"IPOPT: multiple shooting, 600 intervals, piecewise-constant drum acceleration, 2 threads, "
-        f"tol 1e-8; {settings['ipopt_repeats']} repeats. Nelder-Mead: single shooting, limits and the "
+        f"tol 1e-8; {plural(settings['ipopt_repeats'], 'repeat')}. Nelder-Mead: single shooting, limits and the "
         f"drum-at-rest start as quadratic penalties (weight {settings['penalty']:g} x idle objective); "
-        f"evaluation cap {settings['cap_rule']}; {settings['nm_repeats']} repeats. Times are medians of the "
+        f"evaluation cap {settings['cap_rule']}; {plural(settings['nm_repeats'], 'repeat')}. Times are medians of the "
         "library's in-process build and solve times (time.perf_counter); every repeat rebuilds the "
         "problem. Max bound violation: largest scaled violation on the integration grid "
         "(0 = limits honoured; NM also counts the drive's initial-state residual). "
-        "Objective: Omega1 as the solver saw it; the Omega1 column is the trapezoidal value on "
-        "the integration grid.",
+        "Objective: the solver's own value (RK4 quadrature, the file's steps_per_interval steps per "
+        "interval); the Omega1 column is the trapezoidal rule on the integration grid. The two "
+        "differ visibly only where both are at the level of the discretisation error.",
         "",
     ]
     for key, rows in rows_by_problem.items():
@@ -358,6 +380,9 @@ def main(argv=None):
     argv_used = sys.argv[1:] if argv is None else list(argv)
     command = " ".join(["python", "benchmarks/aframe_nm_vs_ipopt.py", *map(shlex.quote, argv_used)])
 
+    load_start = load_average()
+    if load_start and load_start[0] > 0.5:
+        print(f"warning: load average {load_start[0]} at start; timings will be inflated", file=sys.stderr)
     t_start = time.perf_counter()
     jobs = plan(args.quick)
     total_runs = sum(j[-1] for j in jobs)
@@ -370,6 +395,7 @@ def main(argv=None):
         for i in range(repeats):
             bar.set_postfix_str(f"{key} {label} {i + 1}/{repeats}")
             runs.append(run_once(rel, method, drive, size, cap))
+            runs[-1]["load_1min_after"] = (load_average() or [None])[0]
             bar.update(1)
         row = aggregate(label, rel, method, drive, size, cap, runs)
         rows_by_problem[key].append(row)
@@ -383,7 +409,7 @@ def main(argv=None):
     total_s = time.perf_counter() - t_start
 
     checks = targets(rows_by_problem)
-    env = environment(command)
+    env = environment(command, load_start, load_average())
     penalty = config_for(PROBLEMS["limited"]).solver.nelder_mead.penalty
     settings = {
         "ipopt_repeats": 1 if args.quick else IPOPT_REPEATS,

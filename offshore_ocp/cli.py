@@ -2,6 +2,7 @@
 
     ocp validate FILE
     ocp solve FILE [--method ipopt|nelder-mead|sqpmethod] [--out DIR] [--no-plot]
+    ocp verify FILE [--from DIR] [--method ...] [--out DIR] [--no-plot]
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
 naming the key and the reason).
@@ -107,6 +108,57 @@ def cmd_solve(args):
     print(f"wrote {out}/")
 
 
+def cmd_verify(args):
+    from .devices import device_of
+    from .devices.aframe_verify import plot_verify, read_trajectories, verify
+    from .results import AtomicOutput, provenance, write_json
+
+    cfg = _load(args.file)
+    if cfg.device != "aframe":
+        raise InputError(f"{args.file}: device: ocp verify has no full model for {cfg.device!r}")
+    if cfg.full_model is None:
+        raise InputError(f"{args.file}: full_model: required by ocp verify (the RFEM frame's data)")
+    if args.source:
+        path = Path(args.source) / "trajectories.csv"
+        if not path.is_file():
+            raise InputError(f"{args.source}: --from: no trajectories.csv there (run ocp solve first)")
+        try:
+            traj = read_trajectories(path)
+        except (ValueError, IndexError):
+            raise InputError(f"{path}: not a trajectories.csv written by ocp solve") from None
+        missing = {"t_s", "drum_angle_rad", "drum_speed_rad_s", "load_z_m", "rope_tension_N",
+                   "idle_load_z_m"} - set(traj)
+        if missing:
+            raise InputError(f"{path}: missing columns {sorted(missing)}")
+        horizon, source = float(traj["t_s"][-1]), str(path)
+    else:
+        _, ocp, result, idle = solve_file(args.file, args.method)
+        if not result.success:
+            raise SolveFailed(f"{args.file}: solver failed with status {result.stats.get('status')}; "
+                              "nothing written")
+        traj = device_of(cfg).trajectory_table(ocp, result, idle)
+        horizon, source = ocp.horizon, "solved now"
+    report, full, idle_full = verify(cfg, traj, horizon)
+    report["drive_from"] = source
+    report["provenance"] = provenance(args.file)
+    s, f = report["simplified"], report["full"]
+    print(f"load amplitude, second half: idle {report['idle']['full_amplitude_m']:.4g} m (full model); "
+          f"optimised {s['residual_amplitude_m']:.3g} m simplified -> {f['residual_amplitude_m']:.3g} m full")
+    print(f"idle drum, full vs simplified load depth: RMS {report['idle']['load_z_rms_difference_m']:.3g} m, "
+          f"peak {report['idle']['load_z_peak_difference_m']:.3g} m")
+    print(f"full model: peak servomotor force {max(f['peak_servo_force_N'].values()) / 1e3:.4g} kN, "
+          f"peak hinge reaction {max(f['peak_deck_reaction_N'].values()) / 1e3:.4g} kN, "
+          f"pulley deflection {f['peak_frame_tip_deflection_m'] * 1e3:.3g} mm, "
+          f"run {f['wall_time_s']:.1f} s")
+    out = Path(args.out) if args.out else (Path(args.source) if args.source
+                                           else Path("results") / Path(args.file).stem)
+    with AtomicOutput(out) as tmp:
+        write_json(tmp / "verify.json", report)
+        if not args.no_plot:
+            plot_verify(cfg, traj, full, idle_full, tmp / "verify.png", cfg.name)
+    print(f"wrote {out}/verify.json")
+
+
 def format_summary(s):
     lines = [
         f"objective ({s['objective_name']}): {s['objective']:.6g}",
@@ -142,6 +194,14 @@ def parser():
     s.add_argument("--out", default=None, help="output folder (default results/<file stem>)")
     s.add_argument("--no-plot", action="store_true", help="skip result.png")
     s.set_defaults(func=cmd_solve)
+    v = sub.add_parser("verify", help="replay the optimised drive on the full (RFEM) model")
+    v.add_argument("file")
+    v.add_argument("--from", dest="source", default=None,
+                   help="a folder written by ocp solve (default: solve now)")
+    v.add_argument("--method", choices=METHODS, default=None, help="when solving now")
+    v.add_argument("--out", default=None, help="output folder (default: --from DIR or results/<stem>)")
+    v.add_argument("--no-plot", action="store_true", help="skip verify.png")
+    v.set_defaults(func=cmd_verify)
     return ap
 
 

@@ -103,6 +103,49 @@ class AFrameConfig(Strict):
         return self
 
 
+class SectionConfig(Strict):
+    """Rectangular box section of the frame beams."""
+
+    width: float = Field(0.8, gt=0, description="m")
+    height: float = Field(0.8, gt=0, description="m")
+    wall: float = Field(0.02, gt=0, description="wall thickness, m")
+
+    @model_validator(mode="after")
+    def _wall_fits(self):
+        if 2 * self.wall >= min(self.width, self.height):
+            raise ValueError("wall: thicker than half the section")
+        return self
+
+
+class MaterialConfig(Strict):
+    E: float = Field(2.1e11, gt=0, description="Young's modulus, Pa")
+    G: float = Field(8.1e10, gt=0, description="shear modulus, Pa")
+    density: float = Field(7850.0, gt=0, description="kg/m^3")
+    damping_ratio: float = Field(0.02, ge=0, lt=1, description="structural damping at the first frame mode")
+
+
+class FullAFrameConfig(Strict):
+    """The RFEM A-frame (10.15)-(10.36) on which optimised drives are verified.
+
+    The frame is one beam A_L -> leg top L -> leg top R -> A_R; the pulley sits at the
+    middle of the top beam (it must be aframe.pulley)."""
+
+    hinge_left: Vec3 = Field((0.0, -4.0, 3.0), description="A_L on the deck, m")
+    hinge_right: Vec3 = Field((0.0, 4.0, 3.0), description="A_R, m")
+    leg_top_left: Vec3 = Field((5.0, -4.0, 13.0), description="m")
+    leg_top_right: Vec3 = Field((5.0, 4.0, 13.0), description="m")
+    servo_deck_left: Vec3 = Field((-6.0, -4.0, 3.0), description="servomotor S_L deck end, m")
+    servo_deck_right: Vec3 = Field((-6.0, 4.0, 3.0), description="m")
+    servo_leg_left: Vec3 = Field((2.5, -4.0, 8.0), description="servomotor S_L leg end, m")
+    servo_leg_right: Vec3 = Field((2.5, 4.0, 8.0), description="m")
+    section: SectionConfig = SectionConfig()
+    material: MaterialConfig = MaterialConfig()
+    elements_per_beam: int = Field(10, ge=1, le=200, description="spring-damping elements per straight beam")
+    time_step_s: float = Field(0.005, gt=0, le=0.1, description="Newmark step, s")
+    drift_control: Literal["projection", "baumgarte", "none"] = "projection"
+    baumgarte_rate: float = Field(20.0, gt=0, description="1/s, for drift_control: baumgarte")
+
+
 class LimitsConfig(Strict):
     """Drive limits; null switches a limit off."""
 
@@ -174,6 +217,7 @@ class ProblemConfig(Strict):
     objective: ObjectiveConfig = ObjectiveConfig()
     drive: DriveConfig = DriveConfig()
     solver: SolverConfig = SolverConfig()
+    full_model: Optional[FullAFrameConfig] = None
 
     @field_validator("name")
     @classmethod
@@ -185,6 +229,16 @@ class ProblemConfig(Strict):
     @property
     def intervals(self):
         return int(round(self.horizon_s / self.interval_s))
+
+    @model_validator(mode="after")
+    def _pulley_on_top_beam(self):
+        fm = self.full_model
+        if fm is not None:
+            middle = [(a + b) / 2 for a, b in zip(fm.leg_top_left, fm.leg_top_right)]
+            if max(abs(m - p) for m, p in zip(middle, self.aframe.pulley)) > 1e-6:
+                raise ValueError(f"full_model: the top beam's middle {middle} must be aframe.pulley "
+                                 f"{list(self.aframe.pulley)}")
+        return self
 
     @model_validator(mode="after")
     def _grid(self):

@@ -130,7 +130,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
                                                             np.repeat(ocp.param_values.reshape(-1, 1), N, axis=1)))
     t, x, u, y = trajectories(ocp, XS, US_, Xopt[:, -1], UE_[:, -1])
     stats = {
-        "method": solver if solver != "ipopt" else "ipopt", "solver": solver,
+        "method": solver, "solver": solver,
         "transcription": "multiple_shooting", "success": bool(st.get("success", False)),
         "status": str(st.get("return_status", "unknown")), "iterations": int(st.get("iter_count", -1)),
         "build_time_s": build_time, "solve_time_s": solve_time,

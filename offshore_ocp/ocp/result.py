@@ -19,7 +19,6 @@ class Result:
     y: dict
     theta: np.ndarray
     stats: dict = field(default_factory=dict)
-    objective_terms: dict = field(default_factory=dict)
 
     @property
     def success(self):
