@@ -144,6 +144,17 @@ class FullAFrame:
         stiffness = self.rope_EA / (self.unstretched_length - r * drum_angle)
         return stiffness * stretch + self.rope_damping * rate, eu, ed, S, s_deck
 
+    def rope_gradient(self):
+        """d(stretch)/dq at the static state (deck at rest): the rope's line of action in q,
+        used only to speed up the step's fixed-point iteration."""
+        s = self.pulley0 + self.P_pulley @ self.q_static[: self.n_frame]
+        eu = (s - self.drum_centre) / np.linalg.norm(s - self.drum_centre)
+        ed = (s - self.load_start) / np.linalg.norm(s - self.load_start)
+        b = np.zeros(self.n)
+        b[: self.n_frame] = self.P_pulley.T @ (eu + ed)
+        b[self.n_frame:] = -ed
+        return b
+
     # ---- statics --------------------------------------------------------------------
     def _static_state(self):
         """Frame deflected by its weight and the rope (tension m g, straight down and to H)."""
@@ -179,7 +190,11 @@ class FullAFrame:
         times = np.linspace(0.0, horizon, n_steps + 1)
         deck = deck_kinematics(motion, times)
         angles, speeds = drum(times)
-        stepper = ConstrainedNewmark(self.M, self.C, self.K, self.Dt.T, h, drift_control, baumgarte_rate)
+        b = self.rope_gradient()
+        stiffness = self.rope_EA / self.unstretched_length
+        stepper = ConstrainedNewmark(self.M, self.C, self.K, self.Dt.T, h, drift_control, baumgarte_rate,
+                                     force_stiffness=stiffness * np.outer(b, b),
+                                     force_damping=self.rope_damping * np.outer(b, b))
         nF = self.n_frame
 
         body = self.frame_body_forces(deck["R"], deck["a"], deck["omega"], deck["alpha"])

@@ -10,7 +10,10 @@ with the average-acceleration Newmark rule (trapezoidal; unconditionally stable,
 order, no numerical damping): q_{n+1} = q* + h^2/4 a_{n+1}, v_{n+1} = v* + h/2 a_{n+1},
 q* = q_n + h v_n + h^2/4 a_n, v* = v_n + h/2 a_n, and S = M + h/2 C + h^2/4 K.
 M, C, K, D are constant, so the matrix is factorised once. The nonlinear force f (rope,
-load) is met by fixed-point iteration on a_{n+1}.
+load) is met by fixed-point iteration on a_{n+1}; optional constant approximations
+K_f ~ -df/dq and C_f ~ -df/dv (say a rope's stiffness along its line) turn it into a
+quasi-Newton iteration: they enter S and are added back on the right-hand side, so they
+change the convergence rate, never the converged step.
 
 Drift control of the constraints (linear, D^T q = 0):
 - ``"none"``: D^T a = 0, the bare acceleration form; position and velocity errors may drift.
@@ -27,7 +30,8 @@ DRIFT_CONTROLS = ("projection", "baumgarte", "none")
 class ConstrainedNewmark:
     """Factorised constrained Newmark stepper for constant M, C, K, D."""
 
-    def __init__(self, M, C, K, D, h, drift_control="projection", baumgarte_rate=20.0):
+    def __init__(self, M, C, K, D, h, drift_control="projection", baumgarte_rate=20.0,
+                 force_stiffness=None, force_damping=None):
         if drift_control not in DRIFT_CONTROLS:
             raise ValueError(f"drift_control {drift_control!r}: expected one of {DRIFT_CONTROLS}")
         self.M, self.C, self.K, self.D = (np.asarray(A, dtype=float) for A in (M, C, K, D))
@@ -37,6 +41,13 @@ class ConstrainedNewmark:
         n, m = self.D.shape
         h = self.h
         S = self.M + h / 2 * self.C + h**2 / 4 * self.K
+        J = np.zeros_like(S)
+        if force_stiffness is not None:
+            J += h**2 / 4 * np.asarray(force_stiffness, dtype=float)
+        if force_damping is not None:
+            J += h / 2 * np.asarray(force_damping, dtype=float)
+        self._force_jacobian = J if np.any(J) else None
+        S = S + J
         if drift_control == "none":
             self.c = 1.0
         elif drift_control == "baumgarte":
@@ -75,7 +86,10 @@ class ConstrainedNewmark:
         for it in range(1, max_iter + 1):
             q_new = q_pred + h**2 / 4 * a_new
             v_new = v_pred + h / 2 * a_new
-            sol = sla.lu_solve(self._lu, np.concatenate([force(t_next, q_new, v_new) + base, w]))
+            rhs = force(t_next, q_new, v_new) + base
+            if self._force_jacobian is not None:
+                rhs = rhs + self._force_jacobian @ a_new
+            sol = sla.lu_solve(self._lu, np.concatenate([rhs, w]))
             change = np.abs(sol[: self.n] - a_new).max()
             a_new = sol[: self.n]
             if change <= tol * scale:
