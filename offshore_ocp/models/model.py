@@ -9,6 +9,10 @@ transcription or solver will use it.
 ("drum_speed", "drum_angle")}`` says d(drum_speed)/dt = drum_acceleration and
 d(drum_angle)/dt = drum_speed. A drive written for the chain's last state (a spline
 of the drum angle, say) then also fixes the chain's initial values.
+
+``complete_initial`` (optional) is a pair (CasADi Function x0 -> x0, names of the states it
+sets) that makes a start state consistent once the drives' initial values are known (a
+load that starts moving with the rope's end point, say).
 """
 import casadi as ca
 import numpy as np
@@ -56,7 +60,8 @@ class Model:
     """Explicit ODE with named states, controls, parameters and outputs."""
 
     def __init__(self, name, t, x, u, p, xdot, state_names, control_names,
-                 param_names=(), param_values=(), outputs=None, chains=None, x0=None):
+                 param_names=(), param_values=(), outputs=None, chains=None, x0=None,
+                 complete_initial=None):
         self.name = name
         self.t = t
         self.x = Symbols(x, state_names)
@@ -79,6 +84,13 @@ class Model:
         y_stack = ca.vertcat(*outputs.values()) if outputs else ca.SX(0, 1)
         self.outputs = ca.Function("outputs", args, [y_stack], ["t", "x", "u", "p"], ["y"])
         self.x0 = np.zeros(len(self.x)) if x0 is None else np.asarray(x0, dtype=float)
+        self.complete_initial = complete_initial
+        if complete_initial is not None:
+            fn, names = complete_initial
+            for n in names:
+                self.x.index(n)
+            self.x0 = np.asarray(fn(self.x0), dtype=float).ravel()
+        self.info = {}
 
     @property
     def nx(self):

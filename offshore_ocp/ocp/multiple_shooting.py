@@ -69,10 +69,13 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
         ubg.append(np.broadcast_to(hi, (n,)) if np.ndim(hi) == 0 else np.asarray(hi))
 
     add(X[:, 1:] - XF, 0.0, 0.0)                                        # continuity
-    x0_expr, x0_residual = ocp.initial_state_expr(theta)
-    driven = [i for i in range(nx) if ca.depends_on(x0_expr[i], theta)]
+    x0_expr, x0_residual = ocp.initial_state_expr(theta, X[:, 0])
+    free = [i for i in range(nx) if ca.is_equal(x0_expr[i], X[i, 0])]
+    driven = [i for i in range(nx) if i not in free
+              and (ca.depends_on(x0_expr[i], theta) or ca.depends_on(x0_expr[i], X))]
+    fixed0 = np.asarray(ca.Function("x0c", [theta, X], [x0_expr])(0, 0)).ravel()
     if driven:
-        add(X[driven, 0] - x0_expr[driven], 0.0, 0.0)                 # chain values from the drive
+        add(X[driven, 0] - x0_expr[driven], 0.0, 0.0)   # drive-given and completed start values
     if x0_residual.numel():
         add(x0_residual, 0.0, 0.0)
     if path:
@@ -90,8 +93,10 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     Xlo = np.repeat(xlo.reshape(-1, 1), N + 1, axis=1)
     Xhi = np.repeat(xhi.reshape(-1, 1), N + 1, axis=1)
     for i in range(nx):
-        if i not in driven and model.x.names[i] not in ocp.free_initial:
-            Xlo[i, 0] = Xhi[i, 0] = ocp.x0[i]
+        if i in driven or i in free:
+            Xlo[i, 0], Xhi[i, 0] = -np.inf, np.inf
+        else:
+            Xlo[i, 0] = Xhi[i, 0] = fixed0[i]
     tlo, thi = [], []
     for name, par, sl in ocp.decision_layout():
         lo, hi = par.bounds()

@@ -159,10 +159,19 @@ class Ocp:
                                 for i, (_, par, _) in enumerate(layout)])
         return law, int(sizes[-1])
 
-    def initial_state_expr(self, theta):
-        """x(0) as an expression: fixed values, drive-given chain values, and the
-        equality residuals (chain value vs a fixed initial value) the drive must meet."""
+    def initial_state_expr(self, theta, free_values=None):
+        """x(0) as an expression, and the equality residuals the drive must meet.
+
+        Entries are the fixed values, the drive-given chain values (drum angle and speed at
+        t = 0 of a spline or harmonic drive), ``free_values[i]`` for free states (the NLP's
+        own x_0 in multiple shooting; the fixed value otherwise), and last the model's
+        ``complete_initial`` (a load moving with the rope's end point, say). A chain value
+        that meets a fixed (not free) initial value gives a residual to be driven to zero."""
         x0 = [ca.MX(v) for v in self.x0]
+        if free_values is not None:
+            for name in self.free_initial:
+                i = self.x.index(name)
+                x0[i] = free_values[i]
         residuals = []
         for name, par, sl in self.decision_layout():
             values = par.chain_initial(theta[sl])
@@ -174,7 +183,13 @@ class Ocp:
                     x0[i] = value
                 else:  # a constant of the drive (an anchored angle, a clamped start)
                     x0[i] = ca.MX(float(ca.Function("c", [theta], [value])(0)))
-        return ca.vertcat(*x0), (ca.vertcat(*residuals) if residuals else ca.MX(0, 1))
+        x0 = ca.vertcat(*x0)
+        if self.model.complete_initial is not None:
+            fn, names = self.model.complete_initial
+            completed = fn(x0)
+            idx = [self.x.index(n) for n in names]
+            x0 = ca.vertcat(*[completed[i] if i in idx else x0[i] for i in range(self.model.nx)])
+        return x0, (ca.vertcat(*residuals) if residuals else ca.MX(0, 1))
 
     def functions(self, as_path=False):
         """(integrand, path, peak, terminal) Functions of (t, x, u, p) and the path Bounds."""
