@@ -45,29 +45,41 @@ def cmd_validate(args):
           f"{ocp.n_decisions} drive decisions, method {cfg.solver.method})")
 
 
-def solve_file(path, method=None, progress=True):
-    """Load, solve and simulate the idle reference: (cfg, ocp, result, idle)."""
-    cfg = _load(path)
-    method = method or cfg.solver.method
-    ocp = _build(cfg, path, method)
-    options = {}
+def solver_options(cfg, method, progress):
+    """Keyword options of ``ocp.solve`` / a device's ``solve`` for this file and method."""
     if method == "nelder-mead":
         nm = cfg.solver.nelder_mead
-        options = {"max_evaluations": nm.max_evaluations, "penalty": nm.penalty}
-    else:
-        options = {"threads": cfg.solver.threads, "jit": cfg.solver.jit}
-        if method == "ipopt":
-            options["options"] = {"ipopt.tol": cfg.solver.ipopt.tol,
-                                  "ipopt.max_iter": cfg.solver.ipopt.max_iter,
-                                  "ipopt.linear_solver": cfg.solver.ipopt.linear_solver}
+        return {"max_evaluations": nm.max_evaluations, "penalty": nm.penalty, "progress": progress}
+    if method == "ik":
+        return {}
+    options = {"threads": cfg.solver.threads, "jit": cfg.solver.jit}
+    if method == "ipopt":
+        options["options"] = {"ipopt.tol": cfg.solver.ipopt.tol,
+                              "ipopt.max_iter": cfg.solver.ipopt.max_iter,
+                              "ipopt.linear_solver": cfg.solver.ipopt.linear_solver}
+    return options
+
+
+def solve_file(path, method=None, progress=True):
+    """Load, solve and simulate the idle reference: (cfg, ocp, result, idle)."""
+    from .devices import device_of
+    cfg = _load(path)
+    method = method or cfg.solver.method
+    device = device_of(cfg)
+    if method == "ik" and not hasattr(device, "solve"):
+        raise InputError(f"{path}: --method ik: only the jib crane has a quasi-static IK method")
+    ocp = _build(cfg, path, method)
     bar = None
     if method == "nelder-mead" and progress:
         from tqdm import tqdm
-        bar = tqdm(total=options["max_evaluations"], desc="Nelder-Mead", unit="eval",
+        bar = tqdm(total=cfg.solver.nelder_mead.max_evaluations, desc="Nelder-Mead", unit="eval",
                    disable=not sys.stderr.isatty(), leave=False)
-        options["progress"] = bar
+    options = solver_options(cfg, method, bar)
     try:
-        result = ocp.solve(method=method, **options)
+        if hasattr(device, "solve"):
+            result = device.solve(cfg, ocp, method, options)
+        else:
+            result = ocp.solve(method=method, **options)
     except RuntimeError as err:
         raise SolveFailed(f"{path}: solver {method} failed: {str(err).splitlines()[-1]}") from None
     finally:
@@ -95,7 +107,8 @@ def cmd_solve(args):
         "steps_per_interval": ocp.steps, "solver_stats": st, "provenance": provenance(args.file),
         "problem": cfg.model_dump(mode="json"),
     }
-    print(format_summary(summary))
+    print(device.format_summary(summary))
+    print(format_solver_line(summary))
     if not result.success:
         raise SolveFailed(f"{args.file}: solver {summary['method']} failed with status "
                           f"{summary['status']}; nothing written")
@@ -159,19 +172,11 @@ def cmd_verify(args):
     print(f"wrote {out}/verify.json")
 
 
-def format_summary(s):
-    lines = [
-        f"objective ({s['objective_name']}): {s['objective']:.6g}",
-        f"load amplitude over the second half: idle {s['idle_amplitude_m']:.4g} m -> "
-        f"{s['residual_amplitude_m']:.3g} m",
-        f"drive peaks: rope speed {s['peak_rope_speed_m_s']:.3g} m/s, rope acceleration "
-        f"{s['peak_rope_acceleration_m_s2']:.3g} m/s^2, tension {s['peak_rope_tension_N'] / 1e3:.4g} kN",
-        f"solver: {s['method']} status {s['status']}, "
-        + (f"{s['evaluations']} evaluations" if s.get("evaluations") is not None
-           else f"{s['iterations']} iterations")
-        + f", build {s['build_time_s']:.2f} s, solve {s['solve_time_s']:.2f} s",
-    ]
-    return "\n".join(lines)
+def format_solver_line(s):
+    work = (f"{s['evaluations']} evaluations" if s.get("evaluations") is not None
+            else f"{s['iterations']} iterations")
+    return (f"solver: {s['method']} status {s['status']}, {work}, "
+            f"build {s['build_time_s']:.2f} s, solve {s['solve_time_s']:.2f} s")
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -189,7 +194,7 @@ def parser():
     v.set_defaults(func=cmd_validate)
     s = sub.add_parser("solve", help="solve a problem file and write summary, trajectories, plot")
     s.add_argument("file")
-    s.add_argument("--method", choices=METHODS, default=None,
+    s.add_argument("--method", choices=METHODS + ("ik",), default=None,
                    help="default: the file's solver.method")
     s.add_argument("--out", default=None, help="output folder (default results/<file stem>)")
     s.add_argument("--no-plot", action="store_true", help="skip result.png")

@@ -1,255 +1,23 @@
 """YAML problem files: schema, units and loading.
 
-Every number a user can set is a field here with its unit in its name or description,
-its default and its valid range. SI units and radians inside; a key in degrees ends in
-``_deg`` and is converted on load. A bad file raises :class:`ConfigError` with one line
-naming the key path and the reason.
+Every number a user can set is a field of the schema (``offshore_ocp/schema/``, one file
+per device) with its unit in its name or description, its default and its valid range.
+SI units and radians inside; a key in degrees ends in ``_deg`` and is converted on load.
+A bad file raises :class:`ConfigError` with one line naming the key path and the reason.
 """
-import math
 from pathlib import Path
-from typing import List, Literal, Optional, Tuple
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import ValidationError
+
+from .schema.aframe import AFrameProblem
+from .schema.jib_crane import JibCraneProblem
+
+SCHEMAS = {"aframe": AFrameProblem, "jib_crane": JibCraneProblem}
 
 
 class ConfigError(ValueError):
     """A problem file that cannot be used; the message is one line: 'key.path: reason'."""
-
-
-class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-Vec3 = Tuple[float, float, float]
-
-
-class Harmonic(Strict):
-    """One term a sin(omega t + phase) of a pseudo-harmonic series (10.43)."""
-
-    amplitude: Optional[float] = Field(None, description="m for translations, rad for angles")
-    amplitude_deg: Optional[float] = Field(None, description="deg, angles only")
-    period_s: Optional[float] = Field(None, gt=0)
-    omega_rad_s: Optional[float] = Field(None, gt=0)
-    phase: Optional[float] = Field(None, description="rad")
-    phase_deg: Optional[float] = None
-
-    @model_validator(mode="after")
-    def _one_of_each(self):
-        if (self.amplitude is None) == (self.amplitude_deg is None):
-            raise ValueError("give exactly one of amplitude, amplitude_deg")
-        if (self.period_s is None) == (self.omega_rad_s is None):
-            raise ValueError("give exactly one of period_s, omega_rad_s")
-        if self.phase is not None and self.phase_deg is not None:
-            raise ValueError("give at most one of phase, phase_deg")
-        return self
-
-    @property
-    def omega(self):
-        return self.omega_rad_s if self.omega_rad_s is not None else 2 * math.pi / self.period_s
-
-    def amplitude_si(self):
-        return self.amplitude if self.amplitude is not None else math.radians(self.amplitude_deg)
-
-    def phase_si(self):
-        if self.phase_deg is not None:
-            return math.radians(self.phase_deg)
-        return self.phase or 0.0
-
-
-class VesselMotionConfig(Strict):
-    """Pseudo-harmonic deck motion, eq. (10.40)/(10.43): a list of terms per DOF."""
-
-    surge: List[Harmonic] = []
-    sway: List[Harmonic] = []
-    heave: List[Harmonic] = []
-    roll: List[Harmonic] = []
-    pitch: List[Harmonic] = []
-    yaw: List[Harmonic] = []
-
-    @model_validator(mode="after")
-    def _degrees_only_for_angles(self):
-        for dof in ("surge", "sway", "heave"):
-            if any(h.amplitude_deg is not None for h in getattr(self, dof)):
-                raise ValueError(f"{dof}: amplitude_deg is for angles; translations take amplitude in m")
-        return self
-
-
-class VesselConfig(Strict):
-    motion: VesselMotionConfig = VesselMotionConfig()
-
-
-class RopeConfig(Strict):
-    EA: float = Field(5.0265e8, gt=0, description="axial stiffness E*A, N")
-    damping: float = Field(1.557e4, ge=0, description="rope damping d_R, N s/m")
-
-
-class LoadConfig(Strict):
-    mass: float = Field(1.0e5, gt=0, description="kg")
-    start: Vec3 = Field((5.0, 0.0, -300.0), description="load position at t = 0 (static equilibrium), m")
-
-
-class AFrameConfig(Strict):
-    pulley: Vec3 = Field((5.0, 0.0, 13.0), description="pulley centre S, ship frame at rest, m")
-    drum_centre: Vec3 = Field((-12.0, 0.0, 4.0), description="drum centre H, m")
-    drum_radius: float = Field(1.0, gt=0, description="m")
-    rope: RopeConfig = RopeConfig()
-    load: LoadConfig = LoadConfig()
-
-    @model_validator(mode="after")
-    def _load_below_pulley(self):
-        if self.load.start[2] >= self.pulley[2]:
-            raise ValueError("load.start must hang below the pulley")
-        return self
-
-
-class SectionConfig(Strict):
-    """Rectangular box section of the frame beams."""
-
-    width: float = Field(0.8, gt=0, description="m")
-    height: float = Field(0.8, gt=0, description="m")
-    wall: float = Field(0.02, gt=0, description="wall thickness, m")
-
-    @model_validator(mode="after")
-    def _wall_fits(self):
-        if 2 * self.wall >= min(self.width, self.height):
-            raise ValueError("wall: thicker than half the section")
-        return self
-
-
-class MaterialConfig(Strict):
-    E: float = Field(2.1e11, gt=0, description="Young's modulus, Pa")
-    G: float = Field(8.1e10, gt=0, description="shear modulus, Pa")
-    density: float = Field(7850.0, gt=0, description="kg/m^3")
-    damping_ratio: float = Field(0.02, ge=0, lt=1, description="structural damping at the first frame mode")
-
-
-class FullAFrameConfig(Strict):
-    """The RFEM A-frame (10.15)-(10.36) on which optimised drives are verified.
-
-    The frame is one beam A_L -> leg top L -> leg top R -> A_R; the pulley sits at the
-    middle of the top beam (it must be aframe.pulley)."""
-
-    hinge_left: Vec3 = Field((0.0, -4.0, 3.0), description="A_L on the deck, m")
-    hinge_right: Vec3 = Field((0.0, 4.0, 3.0), description="A_R, m")
-    leg_top_left: Vec3 = Field((5.0, -4.0, 13.0), description="m")
-    leg_top_right: Vec3 = Field((5.0, 4.0, 13.0), description="m")
-    servo_deck_left: Vec3 = Field((-6.0, -4.0, 3.0), description="servomotor S_L deck end, m")
-    servo_deck_right: Vec3 = Field((-6.0, 4.0, 3.0), description="m")
-    servo_leg_left: Vec3 = Field((2.5, -4.0, 8.0), description="servomotor S_L leg end, m")
-    servo_leg_right: Vec3 = Field((2.5, 4.0, 8.0), description="m")
-    section: SectionConfig = SectionConfig()
-    material: MaterialConfig = MaterialConfig()
-    elements_per_beam: int = Field(10, ge=1, le=200, description="spring-damping elements per straight beam")
-    time_step_s: float = Field(0.005, gt=0, le=0.1, description="Newmark step, s")
-    drift_control: Literal["projection", "baumgarte", "none"] = "projection"
-    baumgarte_rate: float = Field(20.0, gt=0, description="1/s, for drift_control: baumgarte")
-
-
-class LimitsConfig(Strict):
-    """Drive limits; null switches a limit off."""
-
-    drum_starts_at_rest: bool = Field(True, description="drum speed 0 at t = 0; false leaves it free")
-    rope_speed: Optional[float] = Field(2.0, gt=0, description="|r_H phi_H'| bound, m/s")
-    rope_acceleration: Optional[float] = Field(1.0, gt=0, description="|r_H phi_H''| bound, m/s^2")
-    min_rope_tension: Optional[float] = Field(0.0, ge=0, description="lower bound on c Delta + d Delta', N")
-
-
-class ObjectiveConfig(Strict):
-    kind: Literal["omega1", "omega2"] = "omega1"
-    omega1_weight_in_omega2: float = Field(
-        1.0, ge=0, description="weight (1/(m s)) of Omega1 added to Omega2; Omega2 alone is degenerate")
-    drive_acceleration_weight: float = Field(0.0, ge=0, description="weight of int (r_H phi'')^2 dt, s^3")
-
-
-class SplineConfig(Strict):
-    nodes: int = Field(61, ge=3, description="nodal values M_0..M_p incl. both ends (10.11)")
-    start: Literal["natural", "clamped"] = "natural"
-    end: Literal["natural", "clamped"] = "natural"
-
-
-class HarmonicConfig(Strict):
-    harmonics: int = Field(2, ge=1, le=20)
-    amplitude_guess: float = Field(0.5, description="starting amplitude of each sine, rad")
-
-
-class DriveConfig(Strict):
-    """How the drum angle is represented: piecewise-constant acceleration (multiple
-    shooting default), a cubic spline of the angle (10.38.1), or pseudo-harmonic (10.38.2)."""
-
-    kind: Literal["piecewise_constant", "spline", "harmonic"] = "piecewise_constant"
-    spline: SplineConfig = SplineConfig()
-    harmonic: HarmonicConfig = HarmonicConfig()
-
-
-class IpoptConfig(Strict):
-    tol: float = Field(1e-8, gt=0)
-    max_iter: int = Field(1000, ge=1)
-    linear_solver: Literal["mumps"] = "mumps"
-
-
-class NelderMeadConfig(Strict):
-    drive: Literal["spline", "harmonic"] = Field("harmonic", description="drive used when the drive.kind is piecewise_constant")
-    spline: SplineConfig = SplineConfig(nodes=13)
-    harmonic: HarmonicConfig = HarmonicConfig()
-    max_evaluations: int = Field(20000, ge=10)
-    penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective")
-
-
-class SolverConfig(Strict):
-    method: Literal["ipopt", "sqpmethod", "nelder-mead"] = "ipopt"
-    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals")
-    jit: bool = Field(False, description="compile the interval function with the C compiler")
-    ipopt: IpoptConfig = IpoptConfig()
-    nelder_mead: NelderMeadConfig = NelderMeadConfig()
-
-
-class ProblemConfig(Strict):
-    device: Literal["aframe"]
-    name: str = ""
-    horizon_s: float = Field(60.0, gt=0, description="t_k, s")
-    interval_s: float = Field(0.1, gt=0, description="length of one shooting interval, s")
-    steps_per_interval: int = Field(2, ge=1, le=100, description="RK4 steps per interval")
-    target_depth: float = Field(-300.0, description="h of (10.37), m (z up, 0 at the water line)")
-    vessel: VesselConfig = VesselConfig()
-    aframe: AFrameConfig = AFrameConfig()
-    limits: LimitsConfig = LimitsConfig()
-    objective: ObjectiveConfig = ObjectiveConfig()
-    drive: DriveConfig = DriveConfig()
-    solver: SolverConfig = SolverConfig()
-    full_model: Optional[FullAFrameConfig] = None
-
-    @field_validator("name")
-    @classmethod
-    def _one_line(cls, v):
-        if "\n" in v:
-            raise ValueError("name must be one line")
-        return v
-
-    @property
-    def intervals(self):
-        return int(round(self.horizon_s / self.interval_s))
-
-    @model_validator(mode="after")
-    def _pulley_on_top_beam(self):
-        fm = self.full_model
-        if fm is not None:
-            middle = [(a + b) / 2 for a, b in zip(fm.leg_top_left, fm.leg_top_right)]
-            if max(abs(m - p) for m, p in zip(middle, self.aframe.pulley)) > 1e-6:
-                raise ValueError(f"full_model: the top beam's middle {middle} must be aframe.pulley "
-                                 f"{list(self.aframe.pulley)}")
-        return self
-
-    @model_validator(mode="after")
-    def _grid(self):
-        if self.horizon_s < self.interval_s:
-            raise ValueError(f"horizon_s: {self.horizon_s} s is shorter than one interval "
-                             f"(interval_s = {self.interval_s} s)")
-        n = self.horizon_s / self.interval_s
-        if abs(n - round(n)) > 1e-6 * n:
-            raise ValueError(f"horizon_s: {self.horizon_s} s is not a whole number of "
-                             f"intervals of {self.interval_s} s")
-        return self
 
 
 def _format(err: ValidationError) -> str:
@@ -261,17 +29,23 @@ def _format(err: ValidationError) -> str:
     return f"{loc}: {msg}" if loc else msg
 
 
-def parse_config(data, source="<dict>") -> ProblemConfig:
+def parse_config(data, source="<dict>"):
+    """The validated problem (an AFrameProblem, JibCraneProblem, ...) for a dict."""
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: the file must hold a mapping of keys, not {type(data).__name__}")
+    device = data.get("device")
+    if device is None:
+        raise ConfigError(f"{source}: device: required, one of {', '.join(SCHEMAS)}")
+    if not isinstance(device, str) or device not in SCHEMAS:
+        raise ConfigError(f"{source}: device: {device!r} is not one of {', '.join(SCHEMAS)}")
     try:
-        cfg = ProblemConfig.model_validate(data)
+        cfg = SCHEMAS[device].model_validate(data)
     except ValidationError as err:
         raise ConfigError(f"{source}: {_format(err)}") from None
     return cfg
 
 
-def load_config(path) -> ProblemConfig:
+def load_config(path):
     """Read and validate a YAML problem file."""
     path = Path(path)
     if not path.is_file():

@@ -147,3 +147,13 @@ def test_harmonic_drive_multiple_shooting_matches_nelder_mead():
     assert ms.objective <= ss.objective * (1 + 1e-9)
     assert ms.objective == pytest.approx(ss.objective, rel=0.15)
     assert ms.objective < 1e-5 * ocp.simulate().objective
+
+
+def test_replay_reproduces_a_solution_with_a_free_initial_state():
+    # the unlimited file leaves the drum's initial speed to the optimiser
+    ocp = load_problem(PROBLEMS / "aframe_heave_unlimited.yaml")
+    res = ocp.solve("ipopt")
+    assert abs(res.x["drum_speed"][0]) > 0.5                  # it does use that freedom
+    again = ocp.replay(res)
+    np.testing.assert_allclose(again.y["load_z"], res.y["load_z"], atol=1e-6)
+    assert again.objective == pytest.approx(res.objective, rel=1e-3, abs=1e-9)

@@ -1,11 +1,13 @@
 """Scenario builders: a validated problem file -> an :class:`~offshore_ocp.Ocp` and its report.
 
 Each device module gives ``build(cfg, method) -> Ocp``, ``summary(ocp, result, idle)``,
-``trajectory_table(ocp, result, idle)`` and ``plot(ocp, result, idle, path)``.
+``trajectory_table(ocp, result, idle)``, ``plot(ocp, result, idle, path)`` and
+``format_summary(summary)``; optionally ``solve(cfg, ocp, method, options)`` when a
+method needs more than ``ocp.solve`` (the jib crane's IK warm start, say).
 """
-from . import aframe
+from . import aframe, jib_crane
 
-DEVICES = {"aframe": aframe}
+DEVICES = {"aframe": aframe, "jib_crane": jib_crane}
 
 
 def device_of(cfg):

@@ -158,3 +158,13 @@ def plot(ocp, result, idle, path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def format_summary(s):
+    return "\n".join([
+        f"objective ({s['objective_name']}): {s['objective']:.6g}",
+        f"load amplitude over the second half: idle {s['idle_amplitude_m']:.4g} m -> "
+        f"{s['residual_amplitude_m']:.3g} m",
+        f"drive peaks: rope speed {s['peak_rope_speed_m_s']:.3g} m/s, rope acceleration "
+        f"{s['peak_rope_acceleration_m_s2']:.3g} m/s^2, tension {s['peak_rope_tension_N'] / 1e3:.4g} kN",
+    ])

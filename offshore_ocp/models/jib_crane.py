@@ -20,7 +20,10 @@ Newton's law for the load particle (Table 10.1):
 (Table 10.1 writes the damping term with L_DL where its rate is meant, and z_D - y_L for
 z_D - z_L in L_DL; both corrected here). The rope only pulls (S >= 0). F is a linear
 horizontal drag on the load, our reading of the document's hydrodynamic F and T.
-The three drives are kinematic: their accelerations are the controls.
+The three drives are kinematic: their accelerations are the controls. The load starts
+at its rest position r_L0 (drives at zero) moving with the rope's end D, the rope neither
+stretching nor slackening: v_L = v_D + r_B alpha' e, e the unit vector from L to D (with
+the drives idle that is the velocity of D).
 """
 from dataclasses import dataclass
 
@@ -134,10 +137,11 @@ def jib_crane_model(params: JibCraneParameters, motion) -> Model:
         "drum_acceleration": u[0], "theta_acceleration": u[1], "gamma_acceleration": u[2],
         "rope_speed": r_B * alpha_rate,
     }
-    # consistent start: the load at rest position r_L0, moving with point D
+    # consistent start: the load at r_L0 moving with the rope's end D, the rope neither
+    # stretching nor slackening: v_L = v_D + r_B alpha' e (with the drives idle, v_L = v_D)
     x0s = ca.SX.sym("x0", len(STATE_NAMES))
-    vD0 = ca.substitute(v_D, ca.vertcat(t, x), ca.vertcat(0.0, x0s))
-    complete = ca.Function("complete_initial", [x0s], [ca.vertcat(x0s[0:3], vD0, x0s[6:])])
+    vL0 = ca.substitute(v_D + r_B * alpha_rate * e, ca.vertcat(t, x), ca.vertcat(0.0, x0s))
+    complete = ca.Function("complete_initial", [x0s], [ca.vertcat(x0s[0:3], vL0, x0s[6:])])
     x0 = np.concatenate([r_L0, np.zeros(9)])
     model = Model("jib_crane", t, x, u, p, xdot, STATE_NAMES, CONTROL_NAMES, PARAM_NAMES,
                   [params.load_mass, params.rope_EA, b0, params.drag], outputs, chains=CHAINS,

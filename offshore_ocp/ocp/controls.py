@@ -136,7 +136,7 @@ class HarmonicDrive:
     kind = "harmonic"
 
     def __init__(self, harmonics, intervals, order=0, omegas=None, amplitude_guess=0.1,
-                 anchor=None, amplitude_scale=1.0):
+                 anchor=None, amplitude_scale=1.0, bounds=None):
         self.harmonic = PseudoHarmonic(harmonics)
         self.order = int(order)
         self.intervals = int(intervals)
@@ -150,6 +150,15 @@ class HarmonicDrive:
                             for i in range(harmonics)]
         self.amplitude_guess = float(amplitude_guess)
         self.amplitude_scale = float(amplitude_scale)
+        # optional (lo, hi) over the decisions, as in (10.66); replaces the default bounds
+        self._bounds = None
+        if bounds is not None:
+            lo, hi = (np.asarray(b, dtype=float).reshape(-1) for b in bounds)
+            if lo.size != self.n_decisions or hi.size != self.n_decisions:
+                raise ValueError(f"harmonic drive bounds need {self.n_decisions} values each")
+            if np.any(lo > hi):
+                raise ValueError("harmonic drive bounds: a lower bound above its upper bound")
+            self._bounds = (lo, hi)
 
     @property
     def n_decisions(self):
@@ -187,6 +196,8 @@ class HarmonicDrive:
         return np.array(([self.amplitude_scale] if self.anchor is None else []) + s)
 
     def bounds(self):
+        if self._bounds is not None:
+            return self._bounds[0].copy(), self._bounds[1].copy()
         lo, hi = [], []
         for w in self.omega_guess:
             lo += [-np.inf, 0.05 * w, -np.inf]

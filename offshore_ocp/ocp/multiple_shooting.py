@@ -107,7 +107,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
         thi.append(hi)
     theta0 = ocp_guess(ocp) if initial_guess is None else np.asarray(initial_guess, dtype=float)
     sim = build_simulator(ocp)
-    _, _, E0, x_end0, XS0, _, _, _ = sim(theta0, ocp.param_values)
+    _, _, E0, x_end0, XS0, _, _, _ = sim(theta0, ocp.param_values, ocp.x0)
     steps = ocp.steps
     X0 = np.hstack([np.asarray(XS0)[:, ::steps], np.asarray(x_end0).reshape(-1, 1)])
     s0 = peak_values(ocp, E0)

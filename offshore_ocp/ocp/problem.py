@@ -214,8 +214,15 @@ class Ocp:
         from .solve import solve
         return solve(self, method, **options)
 
-    def simulate(self, theta=None, steps=None):
-        """Simulate the drive theta (default: the idle drive, all decisions 0)."""
+    def simulate(self, theta=None, steps=None, initial=None):
+        """Simulate the drive theta (default: the idle drive, all decisions 0); ``initial``
+        gives the start values of free initial states (default: ``self.x0``)."""
         from .single_shooting import simulate
         theta = np.zeros(self.n_decisions) if theta is None else np.asarray(theta, dtype=float)
-        return simulate(self, theta, steps=steps)
+        return simulate(self, theta, steps=steps, initial=initial)
+
+    def replay(self, result, steps=None):
+        """Re-simulate a result's drive from its own start state (free initial states
+        included), e.g. at a finer step."""
+        start = np.array([result.x[name][0] for name in self.x.names])
+        return self.simulate(result.theta, steps=steps, initial=start)

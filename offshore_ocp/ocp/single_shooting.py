@@ -15,14 +15,16 @@ from .result import Result, trajectories
 
 
 def build_simulator(ocp, steps=None):
-    """Function (theta, p) -> (J_integral+terminal, g, e, x_end, xs, us, x0_residual, u_end).
+    """Function (theta, p, x0) -> (J_integral+terminal, g, e, x_end, xs, us, x0_residual, u_end).
 
-    g holds every bound of the problem (state and control bounds too) at every step."""
+    g holds every bound of the problem (state and control bounds too) at every step; the
+    input x0 supplies the start values of the free initial states (others are ignored)."""
     F = ocp.interval_function(steps, as_path=True)
     N = ocp.intervals
     theta = ca.MX.sym("theta", ocp.n_decisions)
     p = ca.MX.sym("p", len(ocp.p))
-    x0, residual = ocp.initial_state_expr(theta)
+    x_free = ca.MX.sym("x0", ocp.model.nx)
+    x0, residual = ocp.initial_state_expr(theta, x_free)
     W = ocp.interval_params(theta)
     t0 = ca.DM(ocp.grid[:-1]).T
     acc = F.mapaccum("horizon", N)
@@ -30,8 +32,8 @@ def build_simulator(ocp, steps=None):
     _, _, _, terminal, _ = ocp.functions()
     x_end = XF[:, -1]
     J = ca.sum2(Q) + terminal(ocp.horizon, x_end, UE[:, -1], p)
-    return ca.Function("simulate", [theta, p], [J, G, E, x_end, XS, US, residual, UE[:, -1]],
-                       ["theta", "p"], ["J", "g", "e", "x_end", "xs", "us", "x0_residual", "u_end"])
+    return ca.Function("simulate", [theta, p, x_free], [J, G, E, x_end, XS, US, residual, UE[:, -1]],
+                       ["theta", "p", "x0"], ["J", "g", "e", "x_end", "xs", "us", "x0_residual", "u_end"])
 
 
 def peak_values(ocp, E):
@@ -45,8 +47,8 @@ def objective_value(ocp, J, E):
     return float(J) + float(sum(w * v for (_, _, w), v in zip(ocp.peaks, peaks)))
 
 
-def constraint_violation(ocp, G, residual):
-    """Largest scaled violation of the path bounds and of the drive's initial-state equalities."""
+def constraint_violation(ocp, G):
+    """Largest violation of any bound along the trajectory, scaled by the bound."""
     _, _, path = ocp.variable_bounds(as_path=True)
     worst = 0.0
     G = np.asarray(G)
@@ -54,18 +56,20 @@ def constraint_violation(ocp, G, residual):
         row = G[i]
         v = np.maximum(np.maximum(b.lower - row, row - b.upper), 0.0).max() / b.scale
         worst = max(worst, float(v))
-    residual = np.asarray(residual).reshape(-1)
-    if residual.size:
-        worst = max(worst, float(np.abs(residual).max()))
     return worst
 
 
-def simulate(ocp, theta, steps=None, stats=None):
-    """Simulate a drive and return a :class:`Result` on the integration grid."""
+def simulate(ocp, theta, steps=None, stats=None, initial=None):
+    """Simulate a drive and return a :class:`Result` on the integration grid.
+
+    ``initial`` gives the start values of free initial states (default ``ocp.x0``)."""
     sim = build_simulator(ocp, steps)
-    J, G, E, x_end, XS, US, residual, u_end = sim(theta, ocp.param_values)
+    x0 = ocp.x0 if initial is None else np.asarray(initial, dtype=float)
+    J, G, E, x_end, XS, US, residual, u_end = sim(theta, ocp.param_values, x0)
     t, x, u, y = trajectories(ocp, np.asarray(XS), np.asarray(US), np.asarray(x_end), np.asarray(u_end))
-    info = {"max_violation": constraint_violation(ocp, G, residual)}
+    residual = np.asarray(residual).reshape(-1)
+    info = {"max_violation": constraint_violation(ocp, G),
+            "max_initial_residual": float(np.abs(residual).max()) if residual.size else 0.0}
     info.update(stats or {})
     return Result(objective_value(ocp, J, E), t, x, u, y, np.asarray(theta, dtype=float), info)
 
@@ -86,11 +90,12 @@ def solve_nelder_mead(ocp, max_evaluations=4000, xatol=None, fatol=None, penalty
     _, _, path = ocp.variable_bounds(as_path=True)
     p = ocp.param_values
     theta0 = ocp_guess(ocp) if initial_guess is None else np.asarray(initial_guess, dtype=float)
-    J_idle = max(objective_value(ocp, *[sim(np.zeros(ocp.n_decisions), p)[i] for i in (0, 2)]), 1e-12)
+    x0 = ocp.x0
+    J_idle = max(objective_value(ocp, *[sim(np.zeros(ocp.n_decisions), p, x0)[i] for i in (0, 2)]), 1e-12)
     build_time = time.perf_counter() - t_build
 
     def penalised(theta):
-        J, G, E, _, _, _, residual, _ = sim(theta, p)
+        J, G, E, _, _, _, residual, _ = sim(theta, p, x0)
         value = objective_value(ocp, J, E)
         G = np.asarray(G)
         viol = 0.0

@@ -1,0 +1,1 @@
+"""The problem-file schema, one module per device plus the shared pieces."""

@@ -1,0 +1,121 @@
+"""Schema pieces shared by every device: units, vessel motion, drives, solver options."""
+import math
+from typing import List, Literal, Optional, Tuple
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+Vec3 = Tuple[float, float, float]
+
+
+class Harmonic(Strict):
+    """One term a sin(omega t + phase) of a pseudo-harmonic series (10.43)."""
+
+    amplitude: Optional[float] = Field(None, description="m for translations, rad for angles")
+    amplitude_deg: Optional[float] = Field(None, description="deg, angles only")
+    period_s: Optional[float] = Field(None, gt=0)
+    omega_rad_s: Optional[float] = Field(None, gt=0)
+    phase: Optional[float] = Field(None, description="rad")
+    phase_deg: Optional[float] = None
+
+    @model_validator(mode="after")
+    def _one_of_each(self):
+        if (self.amplitude is None) == (self.amplitude_deg is None):
+            raise ValueError("give exactly one of amplitude, amplitude_deg")
+        if (self.period_s is None) == (self.omega_rad_s is None):
+            raise ValueError("give exactly one of period_s, omega_rad_s")
+        if self.phase is not None and self.phase_deg is not None:
+            raise ValueError("give at most one of phase, phase_deg")
+        return self
+
+    @property
+    def omega(self):
+        return self.omega_rad_s if self.omega_rad_s is not None else 2 * math.pi / self.period_s
+
+    def amplitude_si(self):
+        return self.amplitude if self.amplitude is not None else math.radians(self.amplitude_deg)
+
+    def phase_si(self):
+        if self.phase_deg is not None:
+            return math.radians(self.phase_deg)
+        return self.phase or 0.0
+
+
+class VesselMotionConfig(Strict):
+    """Pseudo-harmonic deck motion, eq. (10.40)/(10.43): a list of terms per DOF."""
+
+    surge: List[Harmonic] = []
+    sway: List[Harmonic] = []
+    heave: List[Harmonic] = []
+    roll: List[Harmonic] = []
+    pitch: List[Harmonic] = []
+    yaw: List[Harmonic] = []
+
+    @model_validator(mode="after")
+    def _degrees_only_for_angles(self):
+        for dof in ("surge", "sway", "heave"):
+            if any(h.amplitude_deg is not None for h in getattr(self, dof)):
+                raise ValueError(f"{dof}: amplitude_deg is for angles; translations take amplitude in m")
+        return self
+
+
+class VesselConfig(Strict):
+    motion: VesselMotionConfig = VesselMotionConfig()
+
+
+class SplineConfig(Strict):
+    nodes: int = Field(61, ge=3, description="nodal values M_0..M_p incl. both ends (10.11)")
+    start: Literal["natural", "clamped"] = "natural"
+    end: Literal["natural", "clamped"] = "natural"
+
+
+
+class HarmonicConfig(Strict):
+    harmonics: int = Field(2, ge=1, le=20)
+    amplitude_guess: float = Field(0.5, description="starting amplitude of each sine, rad")
+
+
+
+class IpoptConfig(Strict):
+    tol: float = Field(1e-8, gt=0)
+    max_iter: int = Field(1000, ge=1)
+    linear_solver: Literal["mumps"] = "mumps"
+
+
+
+
+class ProblemBase(Strict):
+    """Keys every problem file has: the device, the horizon and its grid, the vessel."""
+
+    device: str
+    name: str = ""
+    horizon_s: float = Field(60.0, gt=0, description="t_k, s")
+    interval_s: float = Field(0.1, gt=0, description="length of one shooting interval, s")
+    steps_per_interval: int = Field(2, ge=1, le=100, description="RK4 steps per interval")
+    vessel: VesselConfig = VesselConfig()
+
+    @field_validator("name")
+    @classmethod
+    def _one_line(cls, v):
+        if "\n" in v:
+            raise ValueError("name must be one line")
+        return v
+
+    @property
+    def intervals(self):
+        return int(round(self.horizon_s / self.interval_s))
+
+    @model_validator(mode="after")
+    def _grid(self):
+        if self.horizon_s < self.interval_s:
+            raise ValueError(f"horizon_s: {self.horizon_s} s is shorter than one interval "
+                             f"(interval_s = {self.interval_s} s)")
+        n = self.horizon_s / self.interval_s
+        if abs(n - round(n)) > 1e-6 * n:
+            raise ValueError(f"horizon_s: {self.horizon_s} s is not a whole number of "
+                             f"intervals of {self.interval_s} s")
+        return self

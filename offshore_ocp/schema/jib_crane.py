@@ -1,0 +1,77 @@
+"""Schema of jib-crane problem files (section 10.3: crane with the auxiliary system)."""
+import math
+from typing import Literal, Optional
+
+from pydantic import Field, model_validator
+
+from .common import IpoptConfig, ProblemBase, Strict, Vec3
+
+
+class JibRopeConfig(Strict):
+    EA: float = Field(1.0e8, gt=0, description="hoist rope axial stiffness, N")
+    damping_ratio: float = Field(0.05, ge=0, lt=1, description="of critical, rope-load axial mode")
+
+
+class JibLoadConfig(Strict):
+    mass: float = Field(1.0e4, gt=0, description="kg")
+    depth: float = Field(-20.0, description="z of the load at rest at t = 0, m")
+
+
+class JibCraneConfig(Strict):
+    jib_length: float = Field(14.0, gt=0, description="d of (10.52), m")
+    luffing_angle_deg: float = Field(50.0, gt=-90, lt=90, description="psi, deg")
+    slewing_angle_deg: float = Field(0.0, description="phi, deg")
+    pedestal: Vec3 = Field((0.0, 0.0, 1.025), description="jib foot in deck axes, m")
+    element_length: float = Field(5.0, gt=0, description="L_D, the auxiliary element, m")
+    drum_radius: float = Field(0.5, gt=0, description="r_B, m")
+    rope: JibRopeConfig = JibRopeConfig()
+    load: JibLoadConfig = JibLoadConfig()
+    drag: float = Field(1.6e4, ge=0, description="horizontal linear drag on the load, N s/m (our F, T)")
+
+
+class JibLimitsConfig(Strict):
+    """Drive limits for multiple shooting; null switches one off."""
+
+    drives_start_at_rest: bool = Field(False, description="drive rates 0 at t = 0; false: free (stabilisation already running)")
+    rope_speed: Optional[float] = Field(2.5, gt=0, description="|r_B alpha'|, m/s")
+    rope_acceleration: Optional[float] = Field(2.5, gt=0, description="|r_B alpha''|, m/s^2")
+    element_angle_deg: Optional[float] = Field(30.0, gt=0, lt=90, description="|theta|, |gamma|, deg")
+    element_rate_deg_s: Optional[float] = Field(20.0, gt=0, description="|theta'|, |gamma'|, deg/s")
+    element_acceleration_deg_s2: Optional[float] = Field(20.0, gt=0, description="|theta''|, |gamma''|, deg/s^2")
+    min_tension_fraction: Optional[float] = Field(0.1, ge=0, lt=1, description="rope tension >= this x m g")
+
+
+class JibNelderMeadConfig(Strict):
+    harmonics: int = Field(4, ge=1, le=12, description="n of (10.60), the same for the three drives")
+    max_evaluations: int = Field(20000, ge=10)
+    penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective")
+    amplitude_bound_factor: float = Field(2.0, gt=1, description="(10.66): |A| <= factor x |A_initial| + margin")
+    frequency_bound_fraction: float = Field(0.1, gt=0, lt=1, description="(10.66): omega within +- this fraction")
+    phase_bound_rad: float = Field(math.pi / 2, gt=0, description="(10.66): phase within +- this of the initial")
+
+
+class JibSolverConfig(Strict):
+    method: Literal["ipopt", "sqpmethod", "nelder-mead", "ik"] = "ipopt"
+    threads: int = Field(2, ge=1, le=64)
+    jit: bool = False
+    ipopt: IpoptConfig = IpoptConfig()
+    nelder_mead: JibNelderMeadConfig = JibNelderMeadConfig()
+
+
+class JibCraneProblem(ProblemBase):
+    """A problem file with ``device: jib_crane`` (section 10.3)."""
+
+    device: Literal["jib_crane"]
+    horizon_s: float = Field(20.0, gt=0, description="t_k, s")
+    interval_s: float = Field(0.05, gt=0, description="length of one shooting interval, s")
+    jib_crane: JibCraneConfig = JibCraneConfig()
+    limits: JibLimitsConfig = JibLimitsConfig()
+    solver: JibSolverConfig = JibSolverConfig()
+
+    @model_validator(mode="after")
+    def _load_below_jib(self):
+        j = self.jib_crane
+        tip_z = j.pedestal[2] + j.jib_length * math.sin(math.radians(j.luffing_angle_deg))
+        if j.load.depth >= tip_z - j.element_length:
+            raise ValueError("jib_crane.load.depth: the load must hang below the auxiliary element's end")
+        return self
