@@ -56,4 +56,18 @@ def load_config(path):
         mark = getattr(err, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
         raise ConfigError(f"{path}: not valid YAML{where}") from None
+    _resolve_rao_file(data, path)
     return parse_config(data, str(path))
+
+
+def _resolve_rao_file(data, path):
+    """A relative vessel.sea_state.rao_file is relative to the problem file; it must exist."""
+    sea = data.get("vessel", {}).get("sea_state") if isinstance(data, dict) and \
+        isinstance(data.get("vessel"), dict) else None
+    if isinstance(sea, dict) and isinstance(sea.get("rao_file"), str):
+        rao = Path(sea["rao_file"])
+        if not rao.is_absolute():
+            rao = path.parent / rao
+        if not rao.is_file():
+            raise ConfigError(f"{path}: vessel.sea_state.rao_file: no such file {rao}")
+        sea["rao_file"] = str(rao)

@@ -2,22 +2,15 @@
 import numpy as np
 
 from ..models.aframe import AFrameParameters, aframe_model
-from ..motion import HarmonicSeries, VesselMotion
 from ..ocp import HarmonicDrive, Ocp, SplineDrive
-
-
-def vessel_motion(cfg):
-    """VesselMotion from the file's pseudo-harmonic series (10.43)."""
-    series = {}
-    for dof in ("surge", "sway", "heave", "roll", "pitch", "yaw"):
-        terms = getattr(cfg.vessel.motion, dof)
-        series[dof] = HarmonicSeries(0.0, tuple(h.amplitude_si() for h in terms),
-                                     tuple(h.omega for h in terms), tuple(h.phase_si() for h in terms))
-    return VesselMotion(**series)
+from .vessel import vessel_motion
 
 
 def wave_frequencies(cfg):
-    """Distinct motion frequencies, largest translation amplitude first."""
+    """Distinct motion frequencies, largest translation amplitude first (the peak
+    frequency of a sea state)."""
+    if cfg.vessel.sea_state is not None:
+        return [2 * np.pi / cfg.vessel.sea_state.tp]
     terms = []
     for dof in ("heave", "surge", "sway", "roll", "pitch", "yaw"):
         terms += [(abs(h.amplitude_si()), h.omega) for h in getattr(cfg.vessel.motion, dof)]

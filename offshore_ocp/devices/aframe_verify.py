@@ -12,7 +12,8 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
 from ..rfem.aframe import full_aframe_from_config
-from .aframe import half_peak_to_peak, vessel_motion
+from .aframe import half_peak_to_peak
+from .vessel import vessel_motion
 
 
 def read_trajectories(path):

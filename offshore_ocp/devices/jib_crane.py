@@ -11,7 +11,8 @@ import numpy as np
 
 from ..models.jib_crane import JibCraneParameters, jib_crane_model
 from ..ocp import Ocp
-from .aframe import half_peak_to_peak, vessel_motion
+from .aframe import half_peak_to_peak
+from .vessel import vessel_motion
 
 DRIVE_STATES = ("drum_angle", "drum_speed", "theta", "theta_rate", "gamma", "gamma_rate")
 RATE_STATES = ("drum_speed", "theta_rate", "gamma_rate")

@@ -33,6 +33,8 @@ per-interval piecewise-constant accelerations the OCP's default drives take, so 
 the IK drive can be simulated on the dynamic model or used to warm-start multiple shooting.
 """
 import copy
+import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -48,42 +50,6 @@ DRIVE_ANGLES = ("drum_angle", "theta", "gamma")
 DRIVE_OF_CONTROL = {"drum_acceleration": ("drum_angle", "drum_speed"),
                     "theta_acceleration": ("theta", "theta_rate"),
                     "gamma_acceleration": ("gamma", "gamma_rate")}
-
-
-def rope_consistent_start(model, params, motion):
-    """A copy of the jib crane ``model`` whose start state also accounts for the drum.
-
-    The model completes x(0) with the load moving with point D, v_L(0) = v_D(0): right
-    while the drum is at rest, but a drive that starts paying rope in or out changes the
-    rope's length at rate r_B alpha' and the load then starts with a stretch rate
-    e.(v_D - v_L) + r_B alpha' != 0: a spurious axial transient (for the quasi-static
-    drive of (10.57) the load starts 1.9 m/s downwards, and that transient dominates the
-    goal (10.59)). Here the load's velocity along the rope also takes the rope's pay-out,
-
-        v_L(0) = v_D(0) + r_B alpha'(0) e,   e = (r_D - r_L) / |r_D - r_L|,
-
-    so the rope starts at zero stretch rate (unchanged for an idle drum). The model
-    itself is not modified.
-    """
-    t = ca.SX.sym("t")
-    x0 = ca.SX.sym("x0", model.nx)
-    ix = model.x.index
-    theta, gamma = x0[ix("theta")], x0[ix("gamma")]
-    r_D = point_D(params, motion, t, theta, gamma)
-    v_D = (ca.jacobian(r_D, t) + ca.jacobian(r_D, theta) * x0[ix("theta_rate")]
-           + ca.jacobian(r_D, gamma) * x0[ix("gamma_rate")])
-    r_L = ca.vertcat(x0[ix("load_x")], x0[ix("load_y")], x0[ix("load_z")])
-    e = (r_D - r_L) / ca.norm_2(r_D - r_L)
-    v_L = ca.substitute(v_D + params.drum_radius * x0[ix("drum_speed")] * e, t, 0.0)
-    names = ("load_vx", "load_vy", "load_vz")
-    out = [x0[i] for i in range(model.nx)]
-    for k, n in enumerate(names):
-        out[ix(n)] = v_L[k]
-    fn = ca.Function("complete_initial_rope", [x0], [ca.vertcat(*out)])
-    new = copy.copy(model)
-    new.complete_initial = (fn, names)
-    new.info = dict(model.info, start="rope_consistent")
-    return new
 
 
 class InverseKinematicsError(RuntimeError):
@@ -224,9 +190,12 @@ class IkDrives:
 
     def piecewise_constant(self, ocp):
         """Decision vector for the OCP's piecewise-constant drives (control-major, as
-        ``ocp.decision_layout()``): on interval k the mean spline acceleration
-        (rate(t_{k+1}) - rate(t_k)) / h, so the simulated rates meet the spline's at
-        every grid node. Controls other than the three drives' accelerations get 0."""
+        ``ocp.decision_layout()``): on interval k the acceleration (rate(t_{k+1}) - r_k) / h,
+        r_k the spline's rate at t_k and r_0 the OCP's start value of the chain's rate
+        (``ocp.x0``), so the simulated rates meet the spline's at every grid node t_1 .. t_N.
+        With the start rates set from the spline (:meth:`warm_start`) that is the mean spline
+        acceleration on each interval; with drives that must start at rest the first interval
+        spins them up. Controls other than the three drives' accelerations get 0."""
         grid = ocp.grid
         if grid[-1] > self.horizon * (1 + 1e-12) + 1e-12:
             raise ValueError(f"the IK drives cover {self.horizon} s, the OCP {grid[-1]} s")
@@ -236,22 +205,26 @@ class IkDrives:
             if not isinstance(par, PiecewiseConstant):
                 raise ValueError(f"control {control!r} is not piecewise constant")
             if control in DRIVE_OF_CONTROL:
-                r = self.rate(DRIVE_OF_CONTROL[control][0], grid)
+                angle, rate = DRIVE_OF_CONTROL[control]
+                r = self.rate(angle, grid)
+                r[0] = ocp.x0[ocp.x.index(rate)]
                 parts.append(np.diff(r) / h)
             else:
                 parts.append(np.zeros(par.n_decisions))
         return np.concatenate(parts)
 
     def warm_start(self, ocp):
-        """Set ``ocp``'s initial drive angles and rates from the splines at t = 0 and return
-        the piecewise-constant decision vector: ``ocp.simulate(theta)`` then simulates the
-        IK drive, and ``ocp.solve('ipopt', initial_guess=theta)`` starts multiple shooting
-        from it (its state guess is the simulation of theta)."""
+        """Set ``ocp``'s start values of the drive angles and rates from the splines at t = 0
+        (``ocp.initial_state``; which states are free is kept) and return the
+        piecewise-constant decision vector (:meth:`piecewise_constant`): ``ocp.simulate(theta)``
+        then simulates the IK drive, and ``ocp.solve('ipopt', initial_guess=theta)`` starts
+        multiple shooting from it (its state guess is the simulation of theta from ``ocp.x0``).
+        Note that later simulations of ``ocp`` (an idle reference) start from these rates too."""
         ocp.initial_state(self.initial_state(), free=tuple(ocp.free_initial))
         return self.piecewise_constant(ocp)
 
     def simulate(self, ocp):
-        """Simulate the IK drive on ``ocp`` (sets its initial drive state, see :meth:`warm_start`)."""
+        """Simulate the IK drive on ``ocp`` (sets its start drive state, see :meth:`warm_start`)."""
         return ocp.simulate(self.warm_start(ocp))
 
     def summary(self):
@@ -292,23 +265,7 @@ def fourier_fits(params, motion, harmonics, samples=512, omega=None, functions=N
     return out
 
 
-class FittedHarmonicDrive(HarmonicDrive):
-    """A :class:`HarmonicDrive` started from a Fourier fit, with Nelder-Mead simplex steps
-    scaled to that fit (``step_scales``, one per decision) instead of the generic ones
-    (0.5 rad in every phase, 5 % in every frequency, one amplitude scale for all harmonics),
-    which are far larger than the corrections a good initial approximation needs."""
-
-    def __init__(self, *args, step_scales=None, **kwargs):
-        super().__init__(*args, **kwargs)
-        self._steps = None if step_scales is None else np.asarray(step_scales, dtype=float).reshape(-1)
-        if self._steps is not None and self._steps.size != self.n_decisions:
-            raise ValueError(f"step_scales needs {self.n_decisions} values")
-
-    def scales(self):
-        return super().scales() if self._steps is None else self._steps.copy()
-
-
-def harmonic_box(X, horizon, omega, amplitude_factor=2.0, amplitude_margin=0.01,
+def harmonic_box(X, omega, amplitude_factor=2.0, amplitude_margin=0.01,
                  frequency_fraction=0.1, phase_range=np.pi / 2):
     """Bounds (10.66) around a fitted pseudo-harmonic vector X = [A_0, A_1, w_1, phi_1, ...].
 
@@ -333,44 +290,138 @@ def harmonic_box(X, horizon, omega, amplitude_factor=2.0, amplitude_margin=0.01,
     return np.array(lo), np.array(hi)
 
 
-def harmonic_steps(X, horizon, relative=0.05):
-    """Initial simplex steps for a fitted X: relative x each amplitude (A_0: x the largest),
-    ``relative`` rad in each phase, and relative / horizon in each frequency (the phase
-    drift that accumulates over the horizon is then about ``relative`` rad)."""
-    X = np.asarray(X, dtype=float)
-    A = X[1::3]
-    big = float(A.max()) if A.size else 1.0
-    steps = [relative * big]
-    for a in A:
-        steps += [relative * max(a, 1e-3 * big), relative / float(horizon), relative]
-    return np.array(steps)
-
-
-def set_harmonic_drives(ocp, fits, bounds="box", simplex="fitted", relative_step=0.05, **box):
+def set_harmonic_drives(ocp, fits, bounds="box", amplitude_scale=0.01, free_rates=True, **box):
     """Represent the three drives of ``ocp`` by pseudo-harmonic functions (10.60) started from
-    ``fits`` (:func:`fourier_fits`); A_0 is a decision (anchor=None: the Fourier mean is the
-    constant term) and the drives give the chains' initial angles and rates. Returns theta0.
+    ``fits`` (:func:`fourier_fits`) and return that start, theta0 (the initial approximation).
 
-    ``bounds``: "box" (:func:`harmonic_box`, with ``**box`` its options) or None (the drive's
-    defaults); ``simplex``: "fitted" (:func:`harmonic_steps`) or "generic" (HarmonicDrive's own).
+    A_0 is a decision (anchor=None: the Fourier mean is the constant term) and the drives
+    give the chains' initial angles and rates, so those six start values are left free
+    (``free_rates=False``: the rates keep their fixed start values, 0 for drives at rest,
+    and the drive must meet them: a penalty in Nelder-Mead, an equality in multiple shooting).
+    ``bounds``: "box" (:func:`harmonic_box`, ``**box`` its options) or None (the drive's
+    defaults: frequencies within [0.05, 20] x the start). ``amplitude_scale`` x the drive's
+    largest amplitude is the Nelder-Mead simplex step of its amplitudes (the frequencies
+    and phases keep HarmonicDrive's steps, 5 % and 0.5 rad).
     """
     omega = fits["omega"]
     theta0 = []
     for control, (angle, _) in DRIVE_OF_CONTROL.items():
         X = fits[angle]["X"]
         n = (X.size - 1) // 3
-        kwargs = dict(order=2, omegas=list(X[2::3]), anchor=None,
-                      amplitude_guess=float(X[1::3].max()),
-                      amplitude_scale=0.01 * float(X[1::3].max()))
+        big = float(X[1::3].max())
+        kwargs = dict(order=2, omegas=list(X[2::3]), anchor=None, amplitude_guess=big,
+                      amplitude_scale=amplitude_scale * big)
         if bounds == "box":
-            kwargs["bounds"] = harmonic_box(X, ocp.horizon, omega, **box)
+            kwargs["bounds"] = harmonic_box(X, omega, **box)
         elif bounds is not None:
             raise ValueError(f"bounds {bounds!r}: expected 'box' or None")
-        if simplex == "fitted":
-            kwargs["step_scales"] = harmonic_steps(X, ocp.horizon, relative_step)
-        elif simplex != "generic":
-            raise ValueError(f"simplex {simplex!r}: expected 'fitted' or 'generic'")
-        ocp.set_drive(control, FittedHarmonicDrive(n, ocp.intervals, **kwargs))
+        ocp.set_drive(control, HarmonicDrive(n, ocp.intervals, **kwargs))
         theta0.append(X)
-    ocp.initial_state(free=tuple(n for pair in DRIVE_OF_CONTROL.values() for n in pair))
+    free = [a for a, _ in DRIVE_OF_CONTROL.values()]
+    if free_rates:
+        free += [r for _, r in DRIVE_OF_CONTROL.values()]
+    ocp.initial_state(free=tuple(free))
     return np.concatenate(theta0)
+
+
+# ---- entry points for the jib-crane device (offshore_ocp/devices/jib_crane.py) --------------
+def _crane(ocp):
+    try:
+        return ocp.info["parameters"], ocp.info["motion"]
+    except KeyError:
+        raise ValueError("the OCP's info needs 'parameters' (JibCraneParameters) and 'motion' "
+                         "(VesselMotion), as devices.jib_crane.build sets them") from None
+
+
+def ik_drives(ocp, dt=0.025):
+    """The quasi-static drives over the OCP's horizon (cached in ``ocp.info['ik_drives']``);
+    samples every min(dt, interval length) s."""
+    cached = ocp.info.get("ik_drives")
+    if cached is not None and cached.horizon >= ocp.horizon * (1 - 1e-12):
+        return cached
+    params, motion = _crane(ocp)
+    t0 = time.perf_counter()
+    ik = IkDrives.solve(params, motion, ocp.horizon, dt=min(float(dt), ocp.interval_length))
+    ik.solve_time_s = time.perf_counter() - t0
+    ocp.info["ik_drives"] = ik
+    return ik
+
+
+def ik_warm_start(ocp, set_start=False):
+    """Piecewise-constant decision vector of the IK drives, for ``ocp.solve('ipopt',
+    initial_guess=...)`` (multiple shooting takes its state guess from simulating it from
+    ``ocp.x0``).
+
+    ``set_start=False`` (default) leaves ``ocp`` unchanged: the guess starts from ``ocp.x0``
+    (drives at rest), so its first interval spins the drives up to the IK rates
+    (:meth:`IkDrives.piecewise_constant`) -- a poor guess when the drive limits forbid that
+    spin-up. ``set_start=True`` also writes the IK's start angles and rates into the
+    entries of ``ocp.x0`` the OCP leaves free (guesses there; fixed entries are kept), so no
+    spin-up is needed; later simulations of ``ocp`` (an idle reference) then start from those
+    rates too -- use :func:`ik_start` to have them restored.
+    """
+    ik = ik_drives(ocp)
+    if set_start:
+        values = {k: v for k, v in ik.initial_state().items() if k in ocp.free_initial}
+        ocp.initial_state(values, free=tuple(ocp.free_initial))
+    return ik.piecewise_constant(ocp)
+
+
+@contextmanager
+def ik_start(ocp):
+    """``with ik_start(ocp) as guess: result = ocp.solve('ipopt', initial_guess=guess)``:
+    the IK warm start with the free start values set (``ik_warm_start(ocp, set_start=True)``),
+    and ``ocp.x0`` restored on exit."""
+    saved = ocp.x0.copy()
+    try:
+        yield ik_warm_start(ocp, set_start=True)
+    finally:
+        ocp.x0 = saved
+
+
+def simulate_ik(ocp):
+    """The IK drives simulated on the dynamic model from their own start (the splines'
+    angles and rates at t = 0). Runs on a copy: ``ocp`` itself (its x0, drives) is not changed."""
+    ik = ik_drives(ocp)
+    sim = copy.copy(ocp)
+    sim.x0 = ocp.x0.copy()
+    sim.free_initial = set(ocp.free_initial)
+    sim.drives = dict(ocp.drives)
+    t0 = time.perf_counter()
+    result = ik.simulate(sim)
+    result.stats.update({"method": "ik", "solver": "quasi-static inverse kinematics (10.53)-(10.56)",
+                         "success": True, "status": "simulated",
+                         "iterations": int(ik.samples["newton_iterations"].sum()),
+                         "build_time_s": float(getattr(ik, "solve_time_s", 0.0)),
+                         "solve_time_s": time.perf_counter() - t0,
+                         "initial_drive_state": ik.initial_state(), **ik.summary()})
+    return result
+
+
+def nelder_mead_from_fourier(cfg, ocp, harmonics=None, samples=512, **options):
+    """The document's method (10.60)-(10.71): Nelder-Mead on pseudo-harmonic drives started
+    from the Fourier analysis of the IK drives, within the bounds (10.66) of :func:`harmonic_box`.
+
+    ``cfg``: the problem's config (``cfg.solver.nelder_mead``: harmonics, max_evaluations,
+    penalty, amplitude_bound_factor, frequency_bound_fraction, phase_bound_rad;
+    ``cfg.limits.drives_start_at_rest``) or None for the defaults; ``options`` go to
+    ``ocp.solve('nelder-mead')`` and override the config (max_evaluations, penalty,
+    progress, xatol, fatol). stats gain ``initial_goal`` and ``harmonics``.
+    """
+    nm = getattr(getattr(cfg, "solver", None), "nelder_mead", None)
+    n = int(harmonics if harmonics is not None else getattr(nm, "harmonics", 4))
+    box = {"amplitude_factor": getattr(nm, "amplitude_bound_factor", 2.0),
+           "frequency_fraction": getattr(nm, "frequency_bound_fraction", 0.1),
+           "phase_range": getattr(nm, "phase_bound_rad", np.pi / 2)}
+    at_rest = bool(getattr(getattr(cfg, "limits", None), "drives_start_at_rest", False))
+    for key in ("max_evaluations", "penalty"):
+        if nm is not None and getattr(nm, key, None) is not None:
+            options.setdefault(key, getattr(nm, key))
+    params, motion = _crane(ocp)
+    fits = fourier_fits(params, motion, n, samples=samples)
+    theta0 = set_harmonic_drives(ocp, fits, bounds="box", free_rates=not at_rest, **box)
+    initial = ocp.simulate(theta0).objective
+    result = ocp.solve("nelder-mead", initial_guess=theta0, **options)
+    result.stats.update({"initial_goal": initial, "harmonics": n, "fourier_samples": int(samples),
+                         "base_frequency_rad_s": fits["omega"], "bounds_10_66": box})
+    return result

@@ -63,8 +63,43 @@ class VesselMotionConfig(Strict):
         return self
 
 
+class SeaStateConfig(Strict):
+    """An irregular sea (JONSWAP, DNV-RP-C205) acting on the vessel through its RAOs."""
+
+    hs: float = Field(gt=0, le=20, description="significant wave height, m")
+    tp: float = Field(ge=2, le=30, description="peak period, s")
+    heading_deg: float = Field(180.0, description="MSS convention: 0 following, 90 waves to starboard, 180 head sea")
+    seed: int = Field(ge=0, description="random phases; the same seed gives the same sea")
+    gamma: Optional[float] = Field(None, ge=1, le=7, description="peak enhancement; null: DNV's Tp/sqrt(Hs) rule")
+    n_components: int = Field(200, ge=200, le=2000)
+    spreading_s: Optional[float] = Field(None, gt=0, le=100, description="cos-2s exponent; null: long-crested")
+    rao_file: Optional[str] = Field(None, description="RAO CSV (relative to the problem file); null: the shipped supply vessel")
+    rao_axes: Literal["mss", "fwd-port-up"] = "mss"
+    omega_range_rad_s: Optional[Tuple[float, float]] = Field(None, description="null: [0.5, 4] x 2 pi / tp")
+    discretisation: Literal["perturbed", "equal_energy"] = "perturbed"
+    min_amplitude: float = Field(0.0, ge=0, description="drop components smaller than this, m or rad")
+
+    @model_validator(mode="after")
+    def _range(self):
+        r = self.omega_range_rad_s
+        if r is not None and not 0 < r[0] < r[1]:
+            raise ValueError("omega_range_rad_s: needs 0 < low < high")
+        return self
+
+
 class VesselConfig(Strict):
+    """Vessel motion: pseudo-harmonic series per DOF (10.40), or an irregular sea state."""
+
     motion: VesselMotionConfig = VesselMotionConfig()
+    sea_state: Optional[SeaStateConfig] = None
+
+    @model_validator(mode="after")
+    def _one_source(self):
+        m = self.motion
+        if self.sea_state is not None and any(getattr(m, d) for d in
+                                              ("surge", "sway", "heave", "roll", "pitch", "yaw")):
+            raise ValueError("give either motion series or a sea_state, not both")
+        return self
 
 
 class SplineConfig(Strict):
