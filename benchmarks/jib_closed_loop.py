@@ -94,15 +94,27 @@ def late_eta(run):
     return float(eta[m].min()), float(eta[m].max())
 
 
-def summarise(run):
+def late_errors(run, target):
+    """RMS and peak load error over <5 s, end of run>: without the start transient."""
+    t = run.result.t
+    m = t >= LATE
+    e = np.vstack([run.result.y[n][m] for n in ("load_x", "load_y", "load_z")]) - target.reshape(3, 1)
+    dur = t[m][-1] - t[m][0]
+    rms = np.sqrt(np.trapezoid(e ** 2, t[m], axis=1) / dur)
+    return {"window": f"{LATE:g}-{t[-1]:g}s", "rms_m": dict(zip("xyz", map(float, rms))),
+            "peak_m": dict(zip("xyz", map(float, np.abs(e).max(axis=1))))}
+
+
+def summarise(run, target):
     return {"case": run.case, "metrics": run.metrics, "usage": run.usage,
-            "eta_after_5s": late_eta(run), "wall_time_s": run.result.stats["wall_time_s"],
+            "eta_after_5s": late_eta(run), "after_5s": late_errors(run, target),
+            "wall_time_s": run.result.stats["wall_time_s"],
             "controller_time_s": run.result.stats["controller_time_s"]}
 
 
 def run_source(name, ff, horizon, loop, nominal_loop, delay_loop, log):
     out = {}
-    for case in CASES:
+    for case in (CASES if name == "IK" else CASES[1:]):      # idle: the same for every feedforward
         t0 = time.perf_counter()
         out[case] = loop.run(ff, case, horizon, windows=WINDOWS)
         log(f"  {name:12s} {case:10s} {time.perf_counter() - t0:6.2f} s")
@@ -135,6 +147,19 @@ def table(sources):
     return "\n".join(rows)
 
 
+def late_table(sources):
+    rows = ["| feedforward | case | window | RMS x / y / z (m) | peak x / y / z (m) |", "|---|---|---|---|---|"]
+    for src, runs in sources.items():
+        for case, s in runs.items():
+            if case == "idle":
+                continue
+            a = s["after_5s"]
+            rows.append(f"| {src} | {CASE_LABEL[case]} | {a['window']} | "
+                        + " / ".join(fmt(a["rms_m"][k]) for k in "xyz") + " | "
+                        + " / ".join(fmt(a["peak_m"][k]) for k in "xyz") + " |")
+    return "\n".join(rows)
+
+
 def ratio_statements(sources):
     """Statements computed from the numbers: feedback vs feedforward alone."""
     lines = []
@@ -156,34 +181,68 @@ def ratio_statements(sources):
 
 
 def transient_statements(loop_runs, target):
+    """Where the peak errors are: in the start transient or not."""
     lines = []
     for src, runs in loop_runs.items():
         for case in ("p", "pid"):
             run = runs[case]
             t = run.result.t
             e = np.vstack([run.result.y[n] for n in ("load_x", "load_y", "load_z")]) - target.reshape(3, 1)
+            parts = []
             for i, a in enumerate("xyz"):
                 k = int(np.argmax(np.abs(e[i])))
-                if t[k] < 3.0:
-                    lines.append(f"- {src}, {CASE_LABEL[case]}: the peak {a} error ({abs(e[i][k]):.3g} m) "
-                                 f"is at t = {t[k]:.2f} s, in the start transient (the load starts moving "
-                                 f"with the rope's end on the larger sea before the loops act); after 5 s "
-                                 f"the peak {a} error is {np.abs(e[i][t >= LATE]).max():.3g} m.")
+                late = np.abs(e[i][t >= LATE]).max()
+                where = "start transient" if t[k] < LATE else "steady state"
+                parts.append(f"{a} {abs(e[i][k]):.3g} m at t = {t[k]:.2f} s ({where}; after 5 s {late:.3g} m)")
+            lines.append(f"- {src}, {CASE_LABEL[case]}: peak errors " + "; ".join(parts) + ".")
     return lines
 
 
-def eta_statements(sources):
+def feedforward_statements(sources):
+    lines = []
+    idle = sources["IK"]["idle"]["metrics"]
+    for src, runs in sources.items():
+        ol, nom = runs["open-loop"]["metrics"], runs["nominal-open-loop"]["metrics"]
+        for w in ol:
+            lines.append(f"- {src}, feedforward only, {w}: goal {ol[w]['goal']:.4g} on the larger sea vs "
+                         f"{nom[w]['goal']:.3g} on the nominal one and {idle[w]['goal']:.4g} with the drives "
+                         f"idle (x{ol[w]['goal'] / idle[w]['goal']:.2g} of idle).")
+    ref = sources["IK"]
+    for src, runs in sources.items():
+        if src == "IK":
+            continue
+        diffs = [abs(runs[c]["metrics"][w]["rms_norm_m"] / ref[c]["metrics"][w]["rms_norm_m"] - 1)
+                 for c in ("open-loop", "p", "pid") for w in runs[c]["metrics"]]
+        lines.append(f"- {src} vs IK feedforward on the larger sea: RMS norms differ by at most "
+                     f"{100 * max(diffs):.2g} % (open loop, P, PID; all windows).")
+    return lines
+
+
+def p_vs_pid_statements(sources):
     lines = []
     for src, runs in sources.items():
-        ol = runs["open-loop"]
-        for case in ("p", "pid"):
-            s = runs[case]
-            w = max(s["metrics"], key=lambda k: float(k[:-1]))
-            m, o = s["metrics"][w], ol["metrics"][w]
-            lines.append(f"- {src}, {CASE_LABEL[case]}: eta {m['eta_min']:.3f}..{m['eta_max']:.3f} over {w} "
-                         f"(feedforward only {o['eta_min']:.3f}..{o['eta_max']:.3f}); after 5 s "
-                         f"{s['eta_after_5s'][0]:.3f}..{s['eta_after_5s'][1]:.3f} "
-                         f"(feedforward only {ol['eta_after_5s'][0]:.3f}..{ol['eta_after_5s'][1]:.3f}).")
+        p, pid = runs["p"]["after_5s"], runs["pid"]["after_5s"]
+        parts = []
+        for a in "xyz":
+            r = pid["rms_m"][a] / p["rms_m"][a]
+            verdict = "PID better" if r < 0.95 else ("no real difference" if r <= 1.05 else "P better")
+            parts.append(f"{a} PID/P = {r:.2f} ({verdict})")
+        lines.append(f"- {src}, RMS after 5 s: " + ", ".join(parts) + ".")
+    return lines
+
+
+def eta_statements(loop_runs, sources):
+    lines = []
+    for src, runs in loop_runs.items():
+        for case in ("open-loop", "p", "pid", "nominal-open-loop"):
+            if case not in runs:
+                continue
+            R = runs[case].result
+            eta, t = R.y["dynamic_coefficient"], R.t
+            i, j = int(np.argmin(eta)), int(np.argmax(eta))
+            late = sources[src][case]["eta_after_5s"]
+            lines.append(f"- {src}, {CASE_LABEL[case]}: eta {eta[i]:.3f} (t = {t[i]:.2f} s) .. {eta[j]:.3f} "
+                         f"(t = {t[j]:.2f} s); after 5 s {late[0]:.3f}..{late[1]:.3f}.")
     return lines
 
 
@@ -256,6 +315,23 @@ def margins_table(loop):
     return "\n".join(rows)
 
 
+def clean(obj):
+    """JSON-safe: numpy scalars/arrays to Python, non-finite floats (unbounded limits) to None."""
+    if isinstance(obj, dict):
+        return {str(k): clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [clean(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return clean(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="no 60 s IPOPT solve; files *_quick.*")
@@ -294,7 +370,7 @@ def main(argv=None):
     for name, (ff, horizon) in feedforwards.items():
         runs = run_source(name, ff, horizon, loop, nominal_loop, delay_loop if name == "IK" else None, log)
         loop_runs[name] = runs
-        sources[name] = {case: summarise(r) for case, r in runs.items()}
+        sources[name] = {case: summarise(r, loop.target) for case, r in runs.items()}
 
     plot(loop_runs["IK"], loop.target, out_dir / f"{stem}.png",
          f"Jib crane, sea +{100 * (WAVE_SCALE - 1):.0f} % vs the drives' (10.57): load position, "
@@ -319,7 +395,7 @@ def main(argv=None):
         "feedforward_solves": solve_info,
         "results": sources,
     }
-    (out_dir / f"{stem}.json").write_text(json.dumps(doc, indent=1, default=float))
+    (out_dir / f"{stem}.json").write_text(json.dumps(clean(doc), indent=1))
 
     md = [f"# Jib crane: closed-loop load stabilisation (10.3.5), sea +{100 * (WAVE_SCALE - 1):.0f} %", "",
           f"- date (UTC): {prov['date_utc']}",
@@ -361,10 +437,14 @@ def main(argv=None):
           "RMS and peak of the load's deviation from r_L0 over the window, goal (10.59) = int |r_L - r_L0|^2 dt "
           "(trapezoidal, 2.5 ms grid), eta = S / (m g) (10.58).", "",
           table(sources), "",
+          "Without the start transient (t >= 5 s to the end of the run):", "",
+          late_table(sources), "",
           "## Statements (computed from the table)", "",
+          *feedforward_statements(sources),
           *ratio_statements(sources),
+          *p_vs_pid_statements(sources),
           *transient_statements(loop_runs, loop.target),
-          *eta_statements(sources), "",
+          *eta_statements(loop_runs, sources), "",
           "## Drive usage", "",
           usage_table(sources), "",
           f"Figure: `{stem}.png` (IK feedforward, 60 s: load x, y, z without and with the control system, "

@@ -171,7 +171,8 @@ def test_plant_sea_is_scaled_and_target_is_nominal(mismatched_runs):
 def test_feedback_beats_feedforward_alone_on_a_larger_sea(mismatched_runs):
     _, runs = mismatched_runs
     ol, p, pid = (runs[k].metrics["20s"] for k in ("open-loop", "p", "pid"))
-    # measured (20 s): RMS |e| 0.152 m open loop, 0.084 m P, 0.027 m PID (x, y, z all smaller)
+    # measured (20 s): RMS |e| 0.152 m open loop, 0.0715 m P, 0.0279 m PID; PID / open loop per
+    # axis x 0.33, y 0.30, z 0.15, goal 0.034: the bounds leave about a factor 2 of margin
     assert pid["rms_norm_m"] < 0.35 * ol["rms_norm_m"]
     assert p["rms_norm_m"] < 0.8 * ol["rms_norm_m"]
     for axis in "xyz":

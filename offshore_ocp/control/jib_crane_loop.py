@@ -27,12 +27,20 @@ tracking law of bandwidth w_s with the reference's rate and acceleration fed for
 
     a = a_ref + 2 w_s (v_ref - q') + w_s^2 (q_ref - q),
 
-limited to the drive limits of the problem file: a rate limit (the acceleration is
-bounded by k_v (v_max - q') and k_v (-v_max - q')), then the acceleration limit; the
-commanded angle is kept within the angle limit by the controller. Between samples the
-reference is held as the quadratic q_ref = q_k + v_k tau + a_k tau^2 / 2 (tau the time
-since the sample) - exact for drives with piecewise-constant accelerations aligned with
-the controller period, so with zero corrections the servo reproduces the drive exactly.
+limited to the drive limits of the problem file: a braking curve for large errors (so an
+acceleration-limited drive does not overshoot), a rate limit (the acceleration is bounded
+by k_v (v_max - q') and k_v (-v_max - q')), then the acceleration limit; the commanded
+angle is kept within the angle limit by the controller. Between samples the reference is
+held as the quadratic q_ref = q_k + v_k tau + a_k tau^2 / 2 (tau the time since the
+sample) - exact for drives with piecewise-constant accelerations aligned with the
+controller period, so with zero corrections the servo reproduces the drive exactly. The
+correction itself is sent with its backward-difference rate (a ramp, not a staircase).
+
+Gains (:func:`rule_gains`): horizontal loops from the pendulum frequency sqrt(g / l) and
+the drag; the drum loop from the rope-load axial frequency sqrt(c_l / m), with the z
+measurement low-passed below that lightly damped mode. :func:`linear_margins` gives the
+linearised loops' margins. :class:`JibCraneLoop` puts it together (plant on a possibly
+scaled sea, servos, controller, simulator, metrics).
 """
 import math
 from dataclasses import dataclass, field, replace
@@ -40,7 +48,7 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
-from ..models.jib_crane import GRAVITY, jib_crane_model, point_D
+from ..models.jib_crane import jib_crane_model, point_D
 from .closed_loop import ClosedLoopSimulator
 from .pid import PID
 
@@ -441,8 +449,8 @@ class JibCraneController:
         self.previous = None          # last angle corrections (for their rate)
 
     def errors(self, r_L):
-        """The load error projected on the three loop axes (z, radial, tangential), m;
-        the measured values on those axes are returned too."""
+        """A position (3,) as coordinates on the three loop axes (z, radial, tangential), m;
+        the loops' errors are these coordinates of the target minus those of the load."""
         return {"z": float(r_L[2]), "radial": float(self.sens["radial"] @ r_L),
                 "tangential": float(self.sens["tangential"] @ r_L)}
 

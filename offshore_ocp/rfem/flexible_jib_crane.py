@@ -24,9 +24,13 @@ Generalised coordinates (10.44), 14 + m of them:
   the jib in its vertical plane), m/2 in the slewing plane (along e2, horizontal). Each
   mode is scaled to a unit tip deflection (``modal_beam.py``). Floating frame of reference,
   small elastic deflection: no foreshortening, so no geometric stiffening by the axial
-  load; the section's rotary inertia is neglected; modal (stiffness-proportional-like)
-  damping 2 zeta_i sqrt(k_i m_i) on each mode.
-- alpha: the hoisting winch drum (rotary inertia J_B; rope paid in for alpha > 0).
+  load (the jib's compression is ~1.5 % of its Euler load); the section's rotary inertia
+  and the jib's torsion are neglected; modal damping 2 zeta sqrt(k_i m_i) on each mode.
+  m = 4 by default: one mode per plane gets the static tip deflection under the hanging
+  load 2.9 % short of beam theory, two get it within 0.5 %; the second modes (139 rad/s)
+  are already far above every excitation (waves <= 1.56 rad/s, rope-load bounce ~10 rad/s).
+- alpha: the hoisting winch drum, a rotary inertia J_B (its spin is not coupled to the
+  deck's rotation: the drum's gyroscopic terms are neglected); rope paid in for alpha > 0.
 - gamma, theta: the auxiliary element, a rigid slender rod of mass m_E and length L_D
   hinged at the deflected jib tip G; its direction in the hinge frame {G} is r'_D / L_D of
   (10.50) (z' down). {G} is fixed to the jib tip: it turns with the jib (phi, psi) and with
@@ -34,7 +38,7 @@ Generalised coordinates (10.44), 14 + m of them:
   is the simplified model's T_G frame (10.52) in the loaded static state (z' vertical at
   rest: the element hangs plumb, the load under D, as in the simplified model).
 - x_L, y_L, z_L: the load, a point mass, inertial; horizontal linear drag as in the
-  simplified model.
+  simplified model. An optional pedestal mass is rigid on the deck (reactions only).
 
 Drives (Table 10.1): each drive coordinate q_j in (phi, psi, alpha, gamma, theta) is
 driven kinematically through a parallel spring and damper toward its commanded function
@@ -60,9 +64,12 @@ Integration: the average-acceleration Newmark rule (the trapezoidal rule on q, q
 implicit, A-stable, second order, no numerical dissipation, so the energy test is
 meaningful and the jib's and drives' stiff modes do not limit the step), solved each step
 by a simplified Newton iteration on q''_{n+1} with the exact Jacobian of the step residual
-refreshed every few steps (and whenever the iteration slows).
+refreshed every few steps (and whenever the iteration slows). Default step 2.5 ms: halving
+it changes the load's path by < 1 um and eta by < 3e-5 on the optimised drives (the
+benchmark measures it); the second jib modes (139 rad/s, omega h = 0.35) are resolved, the
+stiff drive modes (~700 rad/s, near-critically damped) are not and need not be.
 """
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, replace
 import time as _time
 
 import casadi as ca
@@ -93,19 +100,17 @@ class DriveSpring:
         return DriveSpring(self.stiffness * factor, self.damping * np.sqrt(factor))
 
 
-def _spring(k, zeta, inertia):
-    return DriveSpring(k, 2.0 * zeta * np.sqrt(k * inertia))
-
-
 @dataclass(frozen=True)
 class FlexibleJibParameters:
     """Data of the basic model beyond the simplified model's :class:`JibCraneParameters`.
 
-    SI units; the field names are those of the problem file's ``full_model:`` block
-    (see :meth:`from_dict`). Drive dampers are near-critical for the inertia each drive
-    moves (slewing 1.9e5 kg m^2, luffing 3.7e5 kg m^2 about the jib foot, element 4.2e3
-    kg m^2 about G, drum J_B + m_L r_B^2); the stiffnesses keep the drive errors below
-    0.1 % of the commanded angles on the optimised drives (see the tests and the benchmark).
+    SI units; the field names map onto the problem file's ``full_model:`` block (see
+    :meth:`from_dict`). Drive springs: 2e9 N m/rad for slewing, luffing and the element's
+    two angles, 2e8 N m/rad for the drum; the dampers are critical for the inertia each
+    drive moves (slewing 1.9e5 kg m^2 and luffing 3.7e5 kg m^2 about the jib foot, the
+    element 4.2e3 kg m^2 about G, the drum J_B + m_L r_B^2 = 2.7e3 kg m^2). On the
+    optimised drives the errors stay below 0.1 % of the commanded angles (theta, gamma
+    3.2e-4, the binding ones; tests and benchmark measure them).
     """
 
     modes: int = 4                                   # m: m/2 per bending plane
@@ -117,11 +122,11 @@ class FlexibleJibParameters:
     drum_inertia: float = 200.0                      # J_B, kg m^2
     pedestal_mass: float = 0.0                       # rigid on the deck (reactions only), kg
     pedestal_com: tuple = None                       # deck axes, m; None: half the foot height
-    slewing: DriveSpring = _spring(2.0e9, 1.0, 1.9e5)
-    luffing: DriveSpring = _spring(5.0e9, 1.0, 3.7e5)
-    drum: DriveSpring = _spring(2.0e8, 1.0, 2.7e3)
-    theta: DriveSpring = _spring(2.0e9, 1.0, 4.2e3)
-    gamma: DriveSpring = _spring(2.0e9, 1.0, 4.2e3)
+    slewing: DriveSpring = DriveSpring(2.0e9, 3.9e7)
+    luffing: DriveSpring = DriveSpring(2.0e9, 5.4e7)
+    drum: DriveSpring = DriveSpring(2.0e8, 1.5e6)
+    theta: DriveSpring = DriveSpring(2.0e9, 5.8e6)
+    gamma: DriveSpring = DriveSpring(2.0e9, 5.8e6)
     time_step: float = 0.0025                        # Newmark step, s
 
     def __post_init__(self):
@@ -148,7 +153,7 @@ class FlexibleJibParameters:
             pedestal: {mass: 0.0, com: null}                            # kg, m (deck axes)
             drives:                                                     # N m/rad, N m s/rad
               slewing: {stiffness: 2.0e9, damping: 3.9e7}
-              luffing: {stiffness: 5.0e9, damping: 8.6e7}
+              luffing: {stiffness: 2.0e9, damping: 5.4e7}
               drum:    {stiffness: 2.0e8, damping: 1.5e6}
               theta:   {stiffness: 2.0e9, damping: 5.8e6}
               gamma:   {stiffness: 2.0e9, damping: 5.8e6}
@@ -156,6 +161,10 @@ class FlexibleJibParameters:
 
         Every key is optional (defaults above)."""
         d = _plain(d)
+        unknown = set(d) - {"modes", "section", "material", "element", "drum_inertia", "pedestal",
+                            "drives", "time_step_s"}
+        if unknown:
+            raise ValueError(f"full_model: unknown key(s) {sorted(unknown)}")
         base = cls()
         kw = {}
         if "modes" in d:
@@ -208,14 +217,15 @@ class FlexibleJibParameters:
 
 
 def _plain(d):
+    """A plain dict from a mapping, a pydantic model or a namespace (nested too)."""
     if hasattr(d, "model_dump"):
-        return d.model_dump()
-    if isinstance(d, dict):
-        return {k: _plain(v) if isinstance(v, dict) or hasattr(v, "model_dump") else v for k, v in d.items()}
-    if hasattr(d, "__dict__"):
-        return {k: _plain(v) if hasattr(v, "__dict__") and not isinstance(v, (int, float, str, tuple, list))
-                else v for k, v in vars(d).items()}
-    raise TypeError(f"full_model: expected a mapping, got {type(d).__name__}")
+        d = d.model_dump()
+    elif not isinstance(d, dict):
+        if not hasattr(d, "__dict__"):
+            raise TypeError(f"full_model: expected a mapping, got {type(d).__name__}")
+        d = vars(d)
+    return {k: (_plain(v) if isinstance(v, dict) or hasattr(v, "model_dump")
+                or type(v).__name__ == "SimpleNamespace" else v) for k, v in d.items()}
 
 
 # ---- small symbolic helpers ---------------------------------------------------------------
@@ -426,16 +436,41 @@ class FlexibleJibCrane:
         V_drive = ca.sum1(0.5 * kd * (qdrv - cmd)**2 - preload * qdrv)
         V_rope = 0.5 * c_rope * ca.fmax(0.0, stretch)**2
         # kinetic energy of the deck-fixed pedestal is part of T (zero with the deck at rest)
-        energy = ca.vertcat(T, V, V_drive, V_rope)
+        # E = T + V + V_drive + V_rope is conserved without damping but for the rope's
+        # stiffness changing with alpha: dE/dt = 1/2 dc_l/dalpha alpha' stretch_+^2 (this power)
+        rope_power = 0.5 * ca.jacobian(c_rope, alpha) * v[self.i_alpha] * ca.fmax(0.0, stretch)**2
+        energy = ca.vertcat(T, V, V_drive, V_rope, rope_power)
         tip_world = ca.mtimes(R_B, deflection)
+        # momentum and angular momentum about the inertial origin (the drum's own spin
+        # excluded: it is not coupled to the base in T), and the weight's moment: to check
+        # the reactions against Newton-Euler, dP/dt = F_R + W + F_drag and
+        # dH/dt = M_R + p_D x F_R + M_W + r_L x F_drag
+        X = ca.cross
+        mom = (mu * (L * A0d + L**2 / 2 * A1d + sum((I1[i] * Bd[i] for i in range(m)), ca.SX.zeros(3)))
+               + fp.element_mass * vE + P.load_mass * vL + fp.pedestal_mass * vP)
+        H = mu * (L * X(A0, A0d) + L**2 / 2 * (X(A0, A1d) + X(A1, A0d)) + L**3 / 3 * X(A1, A1d))
+        for i in range(m):
+            H += mu * (I1[i] * (X(A0, Bd[i]) + X(B[i], A0d)) + I2[i] * (X(A1, Bd[i]) + X(B[i], A1d)))
+            for j in range(m):
+                if I3[i, j] != 0.0:
+                    H += mu * I3[i, j] * X(B[i], Bd[j])
+        H += (fp.element_mass * X(r_E, vE) + self.element_inertia * X(u, ud) + P.load_mass * X(rL, vL)
+              + fp.pedestal_mass * X(r_P, vP))
+        down = ca.DM([0, 0, -g])
+        first = (mu * (L * A0 + L**2 / 2 * A1 + sum((I1[i] * B[i] for i in range(m)), ca.SX.zeros(3)))
+                 + fp.element_mass * r_E + P.load_mass * rL + fp.pedestal_mass * r_P)
+        M_W = X(first, down)
         outs = ca.vertcat(rL, r_D, r_G, tension, tension_raw, stretch, tip_world,
-                          qdrv - cmd, reactions, energy, EA_, vL)
+                          qdrv - cmd, reactions, energy, EA_, vL, mom, H, M_W, X(p_D, EA_[0:3]))
         self._out_names = (["load_x", "load_y", "load_z", "D_x", "D_y", "D_z", "G_x", "G_y", "G_z",
                             "rope_tension", "rope_tension_raw", "rope_stretch",
                             "tip_dx", "tip_dy", "tip_dz"]
                            + [f"error_{nm}" for nm in DRIVE_NAMES] + list(REACTION_NAMES)
-                           + ["kinetic_energy", "potential_energy", "drive_spring_energy", "rope_energy"]
-                           + [f"R_gen_{nm}" for nm in BASE_NAMES] + ["load_vx", "load_vy", "load_vz"])
+                           + ["kinetic_energy", "potential_energy", "drive_spring_energy", "rope_energy",
+                              "rope_stiffness_power"]
+                           + [f"R_gen_{nm}" for nm in BASE_NAMES] + ["load_vx", "load_vy", "load_vz"]
+                           + [f"{k}_{c}" for k in ("momentum", "angular_momentum", "weight_moment",
+                                                   "reaction_transfer") for c in "xyz"])
         self._outputs = ca.Function("outputs", [q, v, a, base, drv, par], [ca.cse(outs)])
         self._static_rows = ca.Function("static", [q, base, drv, par],
                                         [ca.substitute(En, ca.vertcat(v, a), ca.DM.zeros(2 * n))])
@@ -645,6 +680,9 @@ class FlexibleJibCrane:
         for j, nm in enumerate(("drum", "theta", "gamma")):
             out[f"command_{nm}"] = drv[idx][:, [2, 4, 3][j]]
         out["tip_deflection"] = np.sqrt(out["tip_dx"]**2 + out["tip_dy"]**2 + out["tip_dz"]**2)
+        h2 = self.half
+        out["tip_transverse"] = Q[:, 2:2 + h2].sum(axis=1)        # along e3 (luffing plane), m
+        out["tip_lateral"] = Q[:, 2 + h2:2 + 2 * h2].sum(axis=1)  # along e2 (slewing plane), m
         s = self.static_outputs
         out["tip_deflection_dynamic"] = np.sqrt((out["tip_dx"] - s["tip_dx"])**2 + (out["tip_dy"] - s["tip_dy"])**2
                                                 + (out["tip_dz"] - s["tip_dz"])**2)
@@ -702,6 +740,19 @@ def read_trajectories_csv(path):
         rows = list(csv.reader(f))
     names, data = rows[0], np.array(rows[1:], dtype=float)
     return {nm: data[:, i] for i, nm in enumerate(names)}
+
+
+def drive_errors(out, crane):
+    """Largest drive error of each drive (rad) and relative to its largest commanded angle
+    (phi, commanded 0, relative to 1 rad; psi relative to the luffing angle)."""
+    scale = {"slewing": 1.0, "luffing": abs(crane.params.luffing_angle)}
+    for nm in COMMANDED:
+        scale[nm] = max(float(np.abs(out[f"command_{nm}"]).max()), 1e-12)
+    err = {}
+    for nm in DRIVE_NAMES:
+        e = float(np.abs(out[f"error_{nm}"]).max())
+        err[nm] = {"max_rad": e, "relative": e / scale[nm]}
+    return err
 
 
 def residuals(out, reference=None):
