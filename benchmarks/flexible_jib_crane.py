@@ -161,22 +161,34 @@ def plot(path, t_s, idle_s, ctrl_s, idle_b, ctrl_b, title):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(2, 2, figsize=(12, 7), sharex=True)
+    fig, ax = plt.subplots(3, 2, figsize=(12, 10), sharex=True)
     for k, (name, label) in enumerate((("load_x", "x_L - x_L(0) [m]"), ("load_y", "y_L - y_L(0) [m]"),
                                        ("load_z", "z_L - z_L(0) [m]"))):
         a = ax.flat[k]
         a.plot(idle_b["t"], idle_b[name] - idle_b[name][0], color="0.55", label="idle, basic model")
-        a.plot(t_s, idle_s.y[name] - idle_s.y[name][0], color="0.55", ls=":", label="idle, simplified")
+        a.plot(t_s, idle_s.y[name] - idle_s.y[name][0], color="k", ls=":", lw=1, label="idle, simplified")
         a.plot(ctrl_b["t"], ctrl_b[name] - ctrl_b[name][0], color="C0", label="controlled, basic model")
         a.plot(t_s, ctrl_s.y[name] - ctrl_s.y[name][0], color="C1", ls="--", label="controlled, simplified")
         a.set_ylabel(label)
     ax.flat[0].legend(loc="upper right", fontsize=8)
     a = ax.flat[3]
     a.plot(idle_b["t"], idle_b["dynamic_coefficient"], color="0.55", label="idle, basic model")
+    a.plot(t_s, idle_s.y["dynamic_coefficient"], color="k", ls=":", lw=1, label="idle, simplified")
     a.plot(ctrl_b["t"], ctrl_b["dynamic_coefficient"], color="C3", label="controlled, basic model")
+    a.plot(t_s, ctrl_s.y["dynamic_coefficient"], color="C1", ls="--", label="controlled, simplified")
     a.set_ylabel("eta = S / (m_L g)  (10.58)")
     a.legend(loc="upper right", fontsize=8)
-    for a in ax[1]:
+    a = ax.flat[4]
+    for c, name in zip(("C0", "C2", "C4"), ("load_x", "load_y", "load_z")):
+        a.plot(ctrl_b["t"], 1e3 * (ctrl_b[name] - ctrl_b[name][0]), color=c, label=name[-1] + ", basic model")
+    a.set_ylabel("controlled residual [mm]")
+    a.legend(loc="upper right", fontsize=8)
+    a = ax.flat[5]
+    a.plot(idle_b["t"], 1e3 * idle_b["tip_deflection_dynamic"], color="0.55", label="idle")
+    a.plot(ctrl_b["t"], 1e3 * ctrl_b["tip_deflection_dynamic"], color="C0", label="controlled")
+    a.set_ylabel("jib tip deflection - static [mm]")
+    a.legend(loc="upper right", fontsize=8)
+    for a in ax[2]:
         a.set_xlabel("t [s]")
     fig.suptitle(title)
     fig.tight_layout()
@@ -314,7 +326,8 @@ def main(argv=None):
           "F_z min .. max (kN) | M_y min .. max (kN m) |", "|---|---|---|---|---|"]
     for k in ("idle", "ipopt", "ik"):
         d = details[k]
-        e = ", ".join(f"{d['drive_errors'][n]['max_rad']:.2g} / {d['drive_errors'][n]['relative']:.2g}"
+        rel = lambda x: "-" if x is None else f"{x:.2g}"
+        e = ", ".join(f"{d['drive_errors'][n]['max_rad']:.2g} / {rel(d['drive_errors'][n]['relative'])}"
                       for n in DRIVE_NAMES)
         L.append(f"| {k} | {e} | {d['tip_deflection_dynamic_peak_m']:.4f} | "
                  f"{d['reactions_min'][2] / 1e3:.1f} .. {d['reactions_max'][2] / 1e3:.1f} | "

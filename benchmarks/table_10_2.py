@@ -208,6 +208,11 @@ def g(v, digits=4):
     return f"{v:.{digits}g}"
 
 
+def f6(v):
+    """Six decimals as the document prints them, or scientific where that would hide the value."""
+    return f"{v:.6f}" if abs(v) >= 1e-4 else f"{v:.3e}"
+
+
 def cpu_name():
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -238,7 +243,7 @@ def environment(command, load_start, load_end):
 
 def status_text(run):
     st = run["stats"]
-    return f"cap hit ({run['cap']})" if st["status"] == "evaluation_cap_reached" else st["status"]
+    return "cap hit" if st["status"] == "evaluation_cap_reached" else st["status"]
 
 
 def differences(data):
@@ -301,23 +306,38 @@ def differences(data):
         "values are not integration error Nelder-Mead learned to exploit.")
     runs = sorted(data["nelder_mead"], key=lambda r: (r["horizon_s"], r["harmonics"]))
     nm = "; ".join(f"{int(r['horizon_s'])} s, n = {r['harmonics']}: x{r['improvement_factor']:.3g} in "
-                   f"{r['stats']['evaluations']} evaluations ({status_text(r)})" for r in runs)
+                   f"{r['stats']['iterations']} iterations / {r['stats']['evaluations']} evaluations "
+                   f"({status_text(r)})" for r in runs)
+    ours = [r["improvement_factor"] for r in runs]
+    theirs = [DOCUMENT[T][n][0] / DOCUMENT[T][n][1] for T in HORIZONS for n in HARMONICS]
     doc = ", ".join(f"{int(T)} s n = {n}: x{DOCUMENT[T][n][0] / DOCUMENT[T][n][1]:.3g}"
                     for T in HORIZONS for n in HARMONICS)
+    gain = [data["idle"][r["horizon_s"]]["goal"] / r["initial_goal"] for r in runs]
+    capped = sum(r["stats"]["status"] == "evaluation_cap_reached" for r in runs)
+    at_bound = sum(r["decisions_at_bound"] for r in runs)
+    prep = max([data["ik"][T]["ik_time_s"] for T in HORIZONS] + [r["fit_time_s"] for r in init.values()])
+    below = sum(r["optimised_goal"] < DOCUMENT[r["horizon_s"]][r["harmonics"]][1] for r in runs)
     parts.append(
         "**Nelder-Mead.** scipy's Nelder-Mead (adaptive coefficients, the dimension being above 6) on all 1 + 3n "
         "parameters of each drive, inside the bounds (10.66): amplitudes in [0, 2 A + 0.01 A_max] (a harmonic "
         "may double or nearly vanish; a negative amplitude would only duplicate a phase shift of pi), "
         "frequencies within +-10 % but never more than 0.45 omega away (neighbouring harmonics keep their "
         "identity; the deck motion is exactly periodic, so v omega are the natural values and only the finite "
-        "horizon rewards a shift), phases within +-pi/2, the constant term within +-(0.01 A_max + 0.1 sum A). "
-        "Initial simplex: HarmonicDrive's steps (amplitudes 1 % of the drive's largest, frequencies 5 %, phases "
-        "0.5 rad). Evaluations are capped for the time budget (the document ran up to 10894 iterations, "
-        f"85 min): {nm}. The document's factors: {doc}; its 60 s, n = 6 row gets worse (0.000121 -> 0.000490), "
-        "which a simplex that keeps its best vertex cannot do, probably a misprint. Both agree that the "
-        "optimisation improves the initial approximations modestly next to what the initial approximations "
-        "gain over the idle drives. One 20 s evaluation costs "
-        f"{1e3 * data['seconds_per_evaluation'][20.0]:.1f} ms, one 60 s evaluation "
+        "horizon rewards a shift), phases within +-pi/2, the constant term within +-(0.01 A_max + 0.1 sum A); "
+        f"{at_bound} optimised parameters in all ended on a bound ('at a bound' column). Initial simplex: HarmonicDrive's steps (amplitudes "
+        "1 % of the drive's largest, frequencies 5 %, phases 0.5 rad); simplex steps scaled to each fitted "
+        "harmonic (a few % of its amplitude and phase) did worse in a separate trial with equal caps (20 s, not rerun here). Evaluations are "
+        f"capped for the time budget; {capped} of {len(runs)} runs stopped on their cap, i.e. were still "
+        f"improving: {nm}. The document's factors: {doc} (it does not say whether its 'iterations' count "
+        "simplex iterations or goal evaluations; its 60 s, n = 6 row gets worse, 0.000121 -> 0.000490, which a "
+        "simplex that keeps its best vertex cannot do, probably a misprint). Our optimisation improves the "
+        f"initial approximations by x{min(ours):.3g} .. x{max(ours):.3g} (the document: "
+        f"x{min(t for t in theirs if t > 1):.3g} .. x{max(theirs):.3g}) and ends below the document's optimised "
+        f"goal in {below} of {len(runs)} rows -- the document gives no NM settings (stopping rule, simplex, "
+        "bounds), and its runs may have stopped earlier; both agree that this "
+        f"is little next to the x{min(gain):.3g} .. x{max(gain):.3g} the initial approximations gain over the "
+        f"idle drives, at a cost of minutes of optimisation against at most {prep:.2g} s for the IK or a Fourier fit. "
+        f"One 20 s evaluation costs {1e3 * data['seconds_per_evaluation'][20.0]:.1f} ms, one 60 s evaluation "
         f"{1e3 * data['seconds_per_evaluation'][60.0]:.1f} ms (CasADi virtual machine, RK4) on this machine, "
         "shared with other jobs (load average in the header).")
     return "\n\n".join(parts)
@@ -366,10 +386,10 @@ def markdown(env, data, total_s):
                 continue
             n, d, st = r["harmonics"], r["document"], r["stats"]
             out.append(
-                f"| {int(T)} | {n}, {n}, {n} | {r['initial_goal']:.6f} | {d['initial']:.6f} | "
-                f"{r['optimised_goal']:.6f} | {d['optimised']:.6f} | {st['iterations']} / {st['evaluations']} "
+                f"| {int(T)} | {n}, {n}, {n} | {f6(r['initial_goal'])} | {d['initial']:.6f} | "
+                f"{f6(r['optimised_goal'])} | {d['optimised']:.6f} | {st['iterations']} / {st['evaluations']} "
                 f"({status_text(r)}) | {d['iterations']} | {st['solve_time_s'] / 60:.2f} min | {d['time_min']:g} min | "
-                f"{data['initial'][n]['goal'][T]['with_D']:.6f} | {r['optimised_goal_half_step']:.6f} |")
+                f"{f6(data['initial'][n]['goal'][T]['with_D'])} | {f6(r['optimised_goal_half_step'])} |")
     out += ["", "The same with more digits:", "",
             "| T (s) | n | initial | optimised | improvement | decisions | at a bound | "
             "max abs(r_L - r_L0) x, y, z (m), optimised |",

@@ -12,8 +12,9 @@ from offshore_ocp import load_problem
 from offshore_ocp.models.jib_crane import JibCraneParameters
 from offshore_ocp.motion import VesselMotion
 from offshore_ocp.rfem.flexible_jib_crane import (DRIVE_NAMES, DriveSpring, FlexibleJibCrane,
-                                                   FlexibleJibParameters, drive_errors,
-                                                   drives_from_result, drives_from_table, residuals)
+                                                   FlexibleJibParameters,
+                                                   drives_from_result, drives_from_table, plot_verify,
+                                                   verify)
 from offshore_ocp.rfem.modal_beam import CantileverModes
 from offshore_ocp.rfem.section import Material
 
@@ -83,7 +84,7 @@ def test_stiff_jib_and_drives_converge_to_the_simplified_model(problem, optimise
 def test_static_tip_deflection_is_beam_theory(modes, within):
     """(b) Cantilever at psi under the hanging element + load at its tip and its own weight:
     transverse deflection P cos(psi) L^3 / 3EI + mu g cos(psi) L^4 / 8EI, within 2 % for
-    m = 4 (two modes per plane); one mode per plane (m = 2) is 2.9 % short."""
+    m = 4 (two modes per plane: 0.4 %); one mode per plane (m = 2) is 2.4 % short."""
     P = JibCraneParameters()
     fp = FlexibleJibParameters(modes=modes)
     crane = FlexibleJibCrane(P, fp, AT_REST)
@@ -190,19 +191,28 @@ def test_energy_is_conserved_without_damping():
     assert drift[1] > 3.0 * drift[0]
 
 
-def test_drive_springs_hold_the_optimised_drives(problem, reference_run):
+def test_drive_springs_hold_the_optimised_drives(problem, optimised, tmp_path):
     """(e) drive errors < 0.1 % of the commanded angles on the optimised drives; the
-    controlled load on the basic model moves < 3 % of the idle one."""
-    crane, out = reference_run
-    errors = drive_errors(out, crane)
+    controlled load on the basic model moves < 3 % of the idle one (``verify``, the
+    ``ocp verify`` report, from the trajectories.csv table)."""
+    from offshore_ocp.devices.jib_crane import trajectory_table
+    idle_s = problem.simulate()
+    table = trajectory_table(problem, optimised, idle_s)
+    report, ctrl, idle = verify(problem.info["parameters"], FlexibleJibParameters(), problem.info["motion"], table)
+    basic = report["basic"]
     for name in DRIVE_NAMES:
-        assert errors[name]["relative"] < 1e-3, (name, errors[name])
-    assert errors["theta"]["max_rad"] > 0                  # the springs do give a little
-    idle = crane.simulate(None, problem.horizon)
-    ctrl, free = residuals(out), residuals(idle)
+        assert basic["controlled"]["drive_errors"][name]["relative"] < 1e-3, (name, basic["controlled"]["drive_errors"])
+    assert basic["controlled"]["drive_errors"]["theta"]["max_rad"] > 0     # the springs do give a little
+    assert basic["idle"]["drive_errors"]["theta"]["relative"] is None      # commanded 0
+    c, f = basic["controlled"], basic["idle"]
     for ax in "xyz":
-        assert ctrl[f"{ax}_peak_m"] < 0.03 * free[f"{ax}_peak_m"], ax
-    assert free["eta_max"] - free["eta_min"] > 5 * (ctrl["eta_max"] - ctrl["eta_min"])
+        assert c[f"{ax}_peak_m"] < 0.03 * f[f"{ax}_peak_m"], ax
+    assert f["eta_max"] - f["eta_min"] > 5 * (c["eta_max"] - c["eta_min"])
+    # the simplified model's own residual (from the table) is far smaller than the basic model's
+    assert report["simplified"]["controlled"]["z_peak_m"] < 1e-3 < report["simplified"]["idle"]["z_peak_m"]
+    assert report["simplified"]["idle"]["goal"] == pytest.approx(idle_s.objective, rel=1e-3)
+    plot_verify(tmp_path / "verify.png", table, ctrl, idle, "test")
+    assert (tmp_path / "verify.png").stat().st_size > 10_000
 
 
 def test_drive_functions_from_result_and_table(optimised):

@@ -201,3 +201,13 @@ def test_device_entry_points_leave_the_ocp_alone(crane):
         assert ocp.x0[ocp.x.index("drum_speed")] == pytest.approx(ik_drives(ocp).rate("drum_angle", 0.0))
         assert g2.size == ocp.n_decisions
     np.testing.assert_array_equal(ocp.x0, x0)
+
+
+def test_base_frequency():
+    from offshore_ocp.devices.jib_crane_ik import base_frequency
+    assert base_frequency(vessel_motion()) == pytest.approx(0.52)
+    odd = VesselMotion(heave=HarmonicSeries(0.0, (1.0, 0.5), (0.52, 0.78), (0.0, 0.0)))
+    with pytest.raises(ValueError, match="multiples"):
+        base_frequency(odd)
+    with pytest.raises(ValueError):
+        base_frequency(VesselMotion())

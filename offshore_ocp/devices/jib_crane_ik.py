@@ -237,13 +237,21 @@ class IkDrives:
 
 # ---- initial approximations: IK drives -> Fourier series -> pseudo-harmonic drives (10.60) ----
 def base_frequency(motion):
-    """The lowest angular frequency of the deck motion (rad/s), omega = 2 pi / T of (10.67)."""
+    """The lowest angular frequency of the deck motion (rad/s), omega = 2 pi / T of (10.67).
+
+    The motion must be periodic with that frequency (every other one an integer multiple of
+    it, as in (10.57)); otherwise pass ``omega`` to :func:`fourier_fits` yourself."""
     omegas = [w for name in ("surge", "sway", "heave", "roll", "pitch", "yaw")
               for a, w in zip(getattr(motion, name).amplitudes, getattr(motion, name).omegas)
               if a != 0.0 and w > 0.0]
     if not omegas:
         raise ValueError("the deck does not move: no base frequency")
-    return float(min(omegas))
+    w0 = float(min(omegas))
+    ratios = np.asarray(omegas) / w0
+    if np.any(np.abs(ratios - np.round(ratios)) > 1e-9):
+        raise ValueError(f"the deck motion's frequencies {sorted(set(omegas))} are not multiples of "
+                         f"the lowest, {w0}: give the base frequency (omega) explicitly")
+    return w0
 
 
 def fourier_fits(params, motion, harmonics, samples=512, omega=None, functions=None):

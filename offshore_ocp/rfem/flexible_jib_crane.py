@@ -27,7 +27,7 @@ Generalised coordinates (10.44), 14 + m of them:
   load (the jib's compression is ~1.5 % of its Euler load); the section's rotary inertia
   and the jib's torsion are neglected; modal damping 2 zeta sqrt(k_i m_i) on each mode.
   m = 4 by default: one mode per plane gets the static tip deflection under the hanging
-  load 2.9 % short of beam theory, two get it within 0.5 %; the second modes (139 rad/s)
+  load and the jib's weight 2.4 % short of beam theory, two get it within 0.5 %; the second modes (139 rad/s)
   are already far above every excitation (waves <= 1.56 rad/s, rope-load bounce ~10 rad/s).
 - alpha: the hoisting winch drum, a rotary inertia J_B (its spin is not coupled to the
   deck's rotation: the drum's gyroscopic terms are neglected); rope paid in for alpha > 0.
@@ -68,6 +68,14 @@ refreshed every few steps (and whenever the iteration slows). Default step 2.5 m
 it changes the load's path by < 1 um and eta by < 3e-5 on the optimised drives (the
 benchmark measures it); the second jib modes (139 rad/s, omega h = 0.35) are resolved, the
 stiff drive modes (~700 rad/s, near-critically damped) are not and need not be.
+
+Use::
+
+    crane = FlexibleJibCrane(JibCraneParameters(...), FlexibleJibParameters.from_dict(block), motion)
+    out = crane.simulate(drives_from_result(result), horizon=20.0)   # or drives_from_table(csv)
+    out["t"], out["load_x"], out["rope_tension"], out["eta"], out["error_theta"],
+    out["tip_deflection_dynamic"], out["reactions"]   # (k, 6): F_x, F_y, F_z, M_x, M_y, M_z
+    report, controlled, idle = verify(params, full_params, motion, trajectories)  # ocp verify
 """
 from dataclasses import dataclass, replace
 import time as _time
@@ -78,7 +86,7 @@ import scipy.linalg as sla
 from scipy.interpolate import CubicHermiteSpline
 
 from ..models.jib_crane import JibCraneParameters, element_end
-from ..motion import deck_rotation
+from ..motion import VesselMotion, deck_rotation
 from .modal_beam import CantileverModes
 from .section import BoxSection, Material
 
@@ -279,14 +287,13 @@ class FlexibleJibCrane:
     """The basic model: ``FlexibleJibCrane(params, full_params, motion).simulate(drives, ...)``."""
 
     def __init__(self, params: JibCraneParameters, full_params: FlexibleJibParameters = None, motion=None):
-        from ..motion import VesselMotion
         self.params = params
         self.full = full_params or FlexibleJibParameters()
         self.motion = motion if motion is not None else VesselMotion()
         fp = self.full
         self.m = fp.modes
         self.half = fp.modes // 2
-        self.modes = CantileverModes.compute(self.half, params.jib_length)
+        self.cantilever = CantileverModes.compute(self.half, params.jib_length)
         sec, mat = fp.section, fp.material
         self.mass_per_length = mat.density * sec.A
         self.jib_mass = self.mass_per_length * params.jib_length
@@ -303,6 +310,7 @@ class FlexibleJibCrane:
         self.i_alpha, self.i_gamma, self.i_theta = 2 + m, 3 + m, 4 + m
         self.i_load = slice(5 + m, 8 + m)
         self.drive_index = np.array([self.i_phi, self.i_psi, self.i_alpha, self.i_gamma, self.i_theta])
+        # q_J1 .. q_J(m/2): luffing-plane modes (tip deflection along e3), then the slewing plane (e2)
         self.coordinate_names = (("phi", "psi") + tuple(f"q_J{i + 1}" for i in range(m))
                                  + ("alpha", "gamma", "theta", "x_L", "y_L", "z_L"))
         self._build()
@@ -310,7 +318,7 @@ class FlexibleJibCrane:
 
     # ---- the Lagrangian ----------------------------------------------------------------
     def _build(self):
-        P, fp, md = self.params, self.full, self.modes
+        P, fp, md = self.params, self.full, self.cantilever
         m, n, h = self.m, self.n, self.half
         L, mu = P.jib_length, self.mass_per_length
         g = P.gravity
@@ -556,6 +564,7 @@ class FlexibleJibCrane:
         Y = np.asarray(self._outputs.map(k)(q.T, v.T, a.T, base.T, drv.T, par))
         out = {name: Y[i] for i, name in enumerate(self._out_names)}
         out["dynamic_coefficient"] = out["rope_tension"] / (self.params.load_mass * self.params.gravity)
+        out["eta"] = out["dynamic_coefficient"]                                      # (10.58)
         return out
 
     def mass_matrix(self, q=None, base=None):
@@ -607,7 +616,17 @@ class FlexibleJibCrane:
         (e.g. :func:`drives_from_result`); None: idle (all zero). ``initial``: optional
         (q, v) to start from instead of the consistent start. Returns a dict of arrays over
         the recorded times (every ``record_every`` steps, default every 0.025 s). The Newton
-        iteration stops when the correction moves q_{n+1} by at most ``tol`` (m or rad)."""
+        iteration stops when the correction moves q_{n+1} by at most ``tol`` (m or rad).
+
+        Keys (SI): t; load_x, load_y, load_z (and load_v*); D_*, G_* (points D, G);
+        rope_tension S (clipped at 0), rope_tension_raw, eta = dynamic_coefficient (10.58);
+        error_{slewing,luffing,drum,gamma,theta} = q_j - c_j (rad) and command_{drum,theta,
+        gamma}; tip_dx, tip_dy, tip_dz (elastic tip displacement, inertial axes),
+        tip_deflection (its norm), tip_deflection_dynamic (norm of the change from the
+        static state), tip_transverse / tip_lateral (along e3 / e2, jib axes);
+        F_x .. M_z and ``reactions`` (k, 6): R^(A) of (10.46), inertial axes, moment about
+        the deck origin; energy terms; momentum / angular_momentum; q, v, a (k, 8 + m);
+        stats (time step, steps, wall time, Newton iterations)."""
         h = float(time_step or self.full.time_step)
         n_steps = int(round(horizon / h))
         h = horizon / n_steps
@@ -744,14 +763,15 @@ def read_trajectories_csv(path):
 
 def drive_errors(out, crane):
     """Largest drive error of each drive (rad) and relative to its largest commanded angle
-    (phi, commanded 0, relative to 1 rad; psi relative to the luffing angle)."""
-    scale = {"slewing": 1.0, "luffing": abs(crane.params.luffing_angle)}
+    (slewing, commanded 0 here, relative to 1 rad; luffing relative to the luffing angle;
+    None for a drive commanded to stay at 0, e.g. idle drives)."""
+    scale = {"slewing": 1.0, "luffing": abs(crane.params.luffing_angle) or 1.0}
     for nm in COMMANDED:
-        scale[nm] = max(float(np.abs(out[f"command_{nm}"]).max()), 1e-12)
+        scale[nm] = float(np.abs(out[f"command_{nm}"]).max())
     err = {}
     for nm in DRIVE_NAMES:
         e = float(np.abs(out[f"error_{nm}"]).max())
-        err[nm] = {"max_rad": e, "relative": e / scale[nm]}
+        err[nm] = {"max_rad": e, "relative": e / scale[nm] if scale[nm] > 0 else None}
     return err
 
 
@@ -767,3 +787,91 @@ def residuals(out, reference=None):
     eta = out["dynamic_coefficient"]
     res["eta_min"], res["eta_max"] = float(eta.min()), float(eta.max())
     return res
+
+
+# ---- `ocp verify` for the jib crane ---------------------------------------------------------------
+def _table_residuals(t, x, y, z, eta):
+    return residuals({"load_x": np.asarray(x), "load_y": np.asarray(y), "load_z": np.asarray(z),
+                      "dynamic_coefficient": np.asarray(eta)}) | {
+        "goal": float(np.trapezoid((x - x[0])**2 + (y - y[0])**2 + (z - z[0])**2, t))}
+
+
+def verify(params, full_params, motion, traj, horizon=None):
+    """Replay a trajectories.csv mapping (``ocp solve`` of the jib crane: t_s, the drive
+    columns, load_{x,y,z}_m, dynamic_coefficient, idle_load_{x,y,z}_m,
+    idle_dynamic_coefficient) on the basic model, controlled and idle.
+
+    Returns (report, controlled run, idle run): the report (JSON-ready) has, for the
+    simplified model (from the table) and the basic model, the load residual about its
+    start (x, y, z RMS and peak, m), the goal (10.59) and eta's range, idle and controlled;
+    for the basic model also the drive errors, the jib tip's dynamic deflection, the base
+    reactions' range (10.46) and the run time."""
+    traj = {k: np.asarray(v, float) for k, v in traj.items()}
+    horizon = float(traj["t_s"][-1]) if horizon is None else float(horizon)
+    t0 = _time.perf_counter()
+    crane = FlexibleJibCrane(params, full_params, motion)
+    build = _time.perf_counter() - t0
+    runs = {}
+    for name, drives in (("controlled", drives_from_table(traj)), ("idle", None)):
+        t0 = _time.perf_counter()
+        runs[name] = crane.simulate(drives, horizon)
+        runs[name]["stats"]["run_s"] = _time.perf_counter() - t0
+    t = traj["t_s"]
+    simplified = {"controlled": _table_residuals(t, traj["load_x_m"], traj["load_y_m"], traj["load_z_m"],
+                                                 traj["dynamic_coefficient"])}
+    if "idle_load_x_m" in traj:
+        simplified["idle"] = _table_residuals(t, traj["idle_load_x_m"], traj["idle_load_y_m"],
+                                              traj["idle_load_z_m"], traj["idle_dynamic_coefficient"])
+    basic = {}
+    for name, out in runs.items():
+        r = residuals(out)
+        r["goal"] = float(np.trapezoid((out["load_x"] - out["load_x"][0])**2 + (out["load_y"] - out["load_y"][0])**2
+                                       + (out["load_z"] - out["load_z"][0])**2, out["t"]))
+        R = out["reactions"]
+        r.update({"drive_errors": drive_errors(out, crane),
+                  "peak_tip_deflection_dynamic_m": float(out["tip_deflection_dynamic"].max()),
+                  "reactions_min": dict(zip(REACTION_NAMES, R.min(axis=0).tolist())),
+                  "reactions_max": dict(zip(REACTION_NAMES, R.max(axis=0).tolist())),
+                  "min_rope_tension_N": float(out["rope_tension_raw"].min()),
+                  "run_s": out["stats"]["run_s"], "time_step_s": out["stats"]["time_step_s"]})
+        basic[name] = r
+    report = {"horizon_s": horizon, "simplified": simplified, "basic": basic,
+              "full_model": crane.full.to_dict(), "build_s": build,
+              "static_tip_deflection_m": float(np.hypot(crane.static_outputs["tip_dx"], crane.static_outputs["tip_dz"])),
+              "jib_frequencies_rad_s": sorted(set(np.round(crane.jib_frequencies, 3).tolist()))}
+    return report, runs["controlled"], runs["idle"]
+
+
+def plot_verify(path, traj, controlled, idle, title=None):
+    """x, y, z of the load (about the start) and eta, idle vs controlled, basic model (solid)
+    and simplified model (dotted/dashed, from the table): the document's Figs. 10.20-10.23."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t = np.asarray(traj["t_s"], float)
+    fig, ax = plt.subplots(2, 2, figsize=(12, 7), sharex=True)
+    for k, ax_name in enumerate("xyz"):
+        a = ax.flat[k]
+        col = f"load_{ax_name}"
+        a.plot(idle["t"], idle[col] - idle[col][0], color="0.55", label="idle, basic model")
+        if f"idle_{col}_m" in traj:
+            ref = np.asarray(traj[f"idle_{col}_m"], float)
+            a.plot(t, ref - ref[0], color="k", ls=":", lw=1, label="idle, simplified")
+        a.plot(controlled["t"], controlled[col] - controlled[col][0], color="C0", label="controlled, basic model")
+        ref = np.asarray(traj[f"{col}_m"], float)
+        a.plot(t, ref - ref[0], color="C1", ls="--", label="controlled, simplified")
+        a.set_ylabel(f"{ax_name}_L - {ax_name}_L(0) [m]")
+    ax.flat[0].legend(loc="upper right", fontsize=8)
+    a = ax.flat[3]
+    a.plot(idle["t"], idle["dynamic_coefficient"], color="0.55", label="idle, basic model")
+    a.plot(controlled["t"], controlled["dynamic_coefficient"], color="C3", label="controlled, basic model")
+    a.plot(t, traj["dynamic_coefficient"], color="C1", ls="--", label="controlled, simplified")
+    a.set_ylabel("eta = S / (m_L g)  (10.58)")
+    a.legend(loc="upper right", fontsize=8)
+    for a in ax[1]:
+        a.set_xlabel("t [s]")
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
