@@ -123,14 +123,12 @@ def cmd_solve(args):
 
 def cmd_verify(args):
     from .devices import device_of
-    from .devices.aframe_verify import plot_verify, read_trajectories, verify
+    from .devices.aframe_verify import read_trajectories
     from .results import AtomicOutput, provenance, write_json
 
     cfg = _load(args.file)
-    if cfg.device != "aframe":
-        raise InputError(f"{args.file}: device: ocp verify has no full model for {cfg.device!r}")
     if cfg.full_model is None:
-        raise InputError(f"{args.file}: full_model: required by ocp verify (the RFEM frame's data)")
+        raise InputError(f"{args.file}: full_model: required by ocp verify (the full model's data)")
     if args.source:
         path = Path(args.source) / "trajectories.csv"
         if not path.is_file():
@@ -139,8 +137,7 @@ def cmd_verify(args):
             traj = read_trajectories(path)
         except (ValueError, IndexError):
             raise InputError(f"{path}: not a trajectories.csv written by ocp solve") from None
-        missing = {"t_s", "drum_angle_rad", "drum_speed_rad_s", "load_z_m", "rope_tension_N",
-                   "idle_load_z_m"} - set(traj)
+        missing = set(device_of(cfg).VERIFY_COLUMNS) - set(traj)
         if missing:
             raise InputError(f"{path}: missing columns {sorted(missing)}")
         horizon, source = float(traj["t_s"][-1]), str(path)
@@ -151,24 +148,17 @@ def cmd_verify(args):
                               "nothing written")
         traj = device_of(cfg).trajectory_table(ocp, result, idle)
         horizon, source = ocp.horizon, "solved now"
-    report, full, idle_full = verify(cfg, traj, horizon)
+    verifier = device_of(cfg).verifier()
+    report, plot_data = verifier.verify(cfg, traj, horizon)
     report["drive_from"] = source
     report["provenance"] = provenance(args.file)
-    s, f = report["simplified"], report["full"]
-    print(f"load amplitude, second half: idle {report['idle']['full_amplitude_m']:.4g} m (full model); "
-          f"optimised {s['residual_amplitude_m']:.3g} m simplified -> {f['residual_amplitude_m']:.3g} m full")
-    print(f"idle drum, full vs simplified load depth: RMS {report['idle']['load_z_rms_difference_m']:.3g} m, "
-          f"peak {report['idle']['load_z_peak_difference_m']:.3g} m")
-    print(f"full model: peak servomotor force {max(f['peak_servo_force_N'].values()) / 1e3:.4g} kN, "
-          f"peak hinge reaction {max(f['peak_deck_reaction_N'].values()) / 1e3:.4g} kN, "
-          f"pulley deflection {f['peak_frame_tip_deflection_m'] * 1e3:.3g} mm, "
-          f"run {f['wall_time_s']:.1f} s")
+    print(verifier.format_report(report))
     out = Path(args.out) if args.out else (Path(args.source) if args.source
                                            else Path("results") / Path(args.file).stem)
     with AtomicOutput(out) as tmp:
         write_json(tmp / "verify.json", report)
         if not args.no_plot:
-            plot_verify(cfg, traj, full, idle_full, tmp / "verify.png", cfg.name)
+            verifier.plot(cfg, traj, plot_data, tmp / "verify.png")
     print(f"wrote {out}/verify.json")
 
 

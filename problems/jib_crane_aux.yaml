@@ -60,3 +60,17 @@ solver:
   nelder_mead:
     harmonics: 4
     max_evaluations: 20000
+
+full_model:                  # the basic model (Table 10.1) for `ocp verify`
+  modes: 4                   # cantilever modes of the jib, 2 per bending plane
+  section: {width: 0.6, height: 0.6, wall: 0.016}           # steel box jib, m
+  material: {E: 2.1e11, G: 8.1e10, density: 7850.0, damping_ratio: 0.02}
+  element: {mass: 500.0, inertia: null, com_fraction: 0.5}  # auxiliary element
+  drum_inertia: 200.0        # kg m^2 (ours)
+  drives:                    # kinematic driving through a parallel spring and damper
+    slewing: {stiffness: 2.0e9, damping: 3.9e7}             # N m/rad, N m s/rad
+    luffing: {stiffness: 2.0e9, damping: 5.4e7}
+    drum:    {stiffness: 2.0e8, damping: 1.5e6}
+    theta:   {stiffness: 2.0e9, damping: 5.8e6}
+    gamma:   {stiffness: 2.0e9, damping: 5.8e6}
+  time_step_s: 0.0025

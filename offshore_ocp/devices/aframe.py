@@ -161,3 +161,13 @@ def format_summary(s):
         f"drive peaks: rope speed {s['peak_rope_speed_m_s']:.3g} m/s, rope acceleration "
         f"{s['peak_rope_acceleration_m_s2']:.3g} m/s^2, tension {s['peak_rope_tension_N'] / 1e3:.4g} kN",
     ])
+
+
+VERIFY_COLUMNS = ("t_s", "drum_angle_rad", "drum_speed_rad_s", "load_z_m", "rope_tension_N",
+                  "idle_load_z_m")
+
+
+def verifier():
+    """The ``ocp verify`` module of this device (the full RFEM A-frame)."""
+    from . import aframe_verify
+    return aframe_verify

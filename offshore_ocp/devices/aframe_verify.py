@@ -31,9 +31,13 @@ def depth_metrics(t, z, tension, target, horizon):
             "peak_rope_tension_N": float(np.max(tension))}
 
 
+VERIFY_COLUMNS = ("t_s", "drum_angle_rad", "drum_speed_rad_s", "load_z_m", "rope_tension_N",
+                  "idle_load_z_m")
+
+
 def verify(cfg, traj, horizon):
-    """Replay ``traj`` (t_s, drum_angle_rad, drum_speed_rad_s, load_z_m, rope_tension_N,
-    idle_load_z_m) on the full model; returns (report dict, full run, idle full run)."""
+    """Replay ``traj`` (the VERIFY_COLUMNS of a trajectories.csv) on the full model;
+    returns (report dict, (full run, idle full run))."""
     fm = cfg.full_model
     t_build = time.perf_counter()
     frame = full_aframe_from_config(cfg)
@@ -87,7 +91,25 @@ def verify(cfg, traj, horizon):
             "build_time_s": build_time,
         },
     }
-    return report, full, idle_full
+    return report, (full, idle_full)
+
+
+def format_report(report):
+    s, f, i = report["simplified"], report["full"], report["idle"]
+    return "\n".join([
+        f"load amplitude, second half: idle {i['full_amplitude_m']:.4g} m (full model); "
+        f"optimised {s['residual_amplitude_m']:.3g} m simplified -> {f['residual_amplitude_m']:.3g} m full",
+        f"idle drum, full vs simplified load depth: RMS {i['load_z_rms_difference_m']:.3g} m, "
+        f"peak {i['load_z_peak_difference_m']:.3g} m",
+        f"full model: peak servomotor force {max(f['peak_servo_force_N'].values()) / 1e3:.4g} kN, "
+        f"peak hinge reaction {max(f['peak_deck_reaction_N'].values()) / 1e3:.4g} kN, "
+        f"pulley deflection {f['peak_frame_tip_deflection_m'] * 1e3:.3g} mm, run {f['wall_time_s']:.1f} s",
+    ])
+
+
+def plot(cfg, traj, runs, path):
+    full, idle_full = runs
+    plot_verify(cfg, traj, full, idle_full, path, cfg.name)
 
 
 def plot_verify(cfg, traj, full, idle_full, path, title=""):

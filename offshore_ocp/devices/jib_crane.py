@@ -167,3 +167,14 @@ def format_summary(s):
         f"({s['peak_theta_rate_deg_s']:.3g} deg/s), gamma {s['peak_gamma_deg']:.3g} deg "
         f"({s['peak_gamma_rate_deg_s']:.3g} deg/s)",
     ])
+
+
+VERIFY_COLUMNS = ("t_s", "drum_angle_rad", "drum_speed_rad_s", "theta_rad", "theta_rate_rad_s",
+                  "gamma_rad", "gamma_rate_rad_s", "load_x_m", "load_y_m", "load_z_m",
+                  "dynamic_coefficient")
+
+
+def verifier():
+    """The ``ocp verify`` module of this device (the basic flexible-jib model)."""
+    from . import jib_crane_verify
+    return jib_crane_verify

@@ -50,6 +50,70 @@ class JibNelderMeadConfig(Strict):
     phase_bound_rad: float = Field(math.pi / 2, gt=0, description="(10.66): phase within +- this of the initial")
 
 
+class JibSectionConfig(Strict):
+    width: float = Field(0.6, gt=0, description="box jib, m")
+    height: float = Field(0.6, gt=0, description="m")
+    wall: float = Field(0.016, gt=0, description="m")
+
+    @model_validator(mode="after")
+    def _wall_fits(self):
+        if 2 * self.wall >= min(self.width, self.height):
+            raise ValueError("wall: thicker than half the section")
+        return self
+
+
+class JibMaterialConfig(Strict):
+    E: float = Field(2.1e11, gt=0, description="Pa")
+    G: float = Field(8.1e10, gt=0, description="Pa")
+    density: float = Field(7850.0, gt=0, description="kg/m^3")
+    damping_ratio: float = Field(0.02, ge=0, lt=1, description="modal damping of the jib")
+
+
+class ElementConfig(Strict):
+    mass: float = Field(500.0, gt=0, description="auxiliary element, kg")
+    inertia: Optional[float] = Field(None, gt=0, description="about its hinge's centre of mass, kg m^2; null: m L_D^2 / 12")
+    com_fraction: float = Field(0.5, ge=0, le=1, description="centre of mass along the element, from the hinge")
+
+
+class PedestalConfig(Strict):
+    mass: float = Field(0.0, ge=0, description="kg")
+    com: Optional[Vec3] = Field(None, description="deck axes, m")
+
+
+class DriveSpringConfig(Strict):
+    stiffness: float = Field(gt=0, description="N m/rad")
+    damping: float = Field(ge=0, description="N m s/rad")
+
+
+class DriveSpringsConfig(Strict):
+    """Kinematic driving through a parallel spring and damper (Table 10.1)."""
+
+    slewing: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=3.9e7)
+    luffing: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=5.4e7)
+    drum: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e8, damping=1.5e6)
+    theta: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=5.8e6)
+    gamma: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=5.8e6)
+
+
+class FlexibleJibConfig(Strict):
+    """The basic model (Table 10.1) on which ``ocp verify`` replays the drives."""
+
+    modes: int = Field(4, ge=2, le=40, description="m cantilever modes of the jib, m/2 per bending plane (even)")
+    section: JibSectionConfig = JibSectionConfig()
+    material: JibMaterialConfig = JibMaterialConfig()
+    element: ElementConfig = ElementConfig()
+    drum_inertia: float = Field(200.0, gt=0, description="kg m^2")
+    pedestal: PedestalConfig = PedestalConfig()
+    drives: DriveSpringsConfig = DriveSpringsConfig()
+    time_step_s: float = Field(0.0025, gt=0, le=0.05, description="Newmark step, s")
+
+    @model_validator(mode="after")
+    def _even_modes(self):
+        if self.modes % 2:
+            raise ValueError("modes: must be even (m/2 per bending plane)")
+        return self
+
+
 class JibSolverConfig(Strict):
     method: Literal["ipopt", "sqpmethod", "nelder-mead", "ik"] = "ipopt"
     threads: int = Field(2, ge=1, le=64)
@@ -67,6 +131,7 @@ class JibCraneProblem(ProblemBase):
     jib_crane: JibCraneConfig = JibCraneConfig()
     limits: JibLimitsConfig = JibLimitsConfig()
     solver: JibSolverConfig = JibSolverConfig()
+    full_model: Optional[FlexibleJibConfig] = None
 
     @model_validator(mode="after")
     def _load_below_jib(self):
