@@ -69,13 +69,13 @@ def build(cfg, method):
 
 def solve(cfg, ocp, method, options):
     """Solve by the method; returns a Result (stats say which drives were used)."""
-    from .jib_crane_ik import ik_warm_start, nelder_mead_from_fourier, simulate_ik
+    from .jib_crane_ik import ik_start, nelder_mead_from_fourier, simulate_ik
     if method == "ik":
         return simulate_ik(ocp)
     if method == "nelder-mead":
         return nelder_mead_from_fourier(cfg, ocp, **options)
-    guess = ik_warm_start(ocp)
-    return ocp.solve(method, initial_guess=guess, **options)
+    with ik_start(ocp) as guess:    # the guess starts at the IK's own drive rates
+        return ocp.solve(method, initial_guess=guess, **options)
 
 
 def summary(ocp, result, idle):

@@ -93,9 +93,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     Xlo = np.repeat(xlo.reshape(-1, 1), N + 1, axis=1)
     Xhi = np.repeat(xhi.reshape(-1, 1), N + 1, axis=1)
     for i in range(nx):
-        if i in driven or i in free:
-            Xlo[i, 0], Xhi[i, 0] = -np.inf, np.inf
-        else:
+        if i not in driven and i not in free:    # free and drive-given starts keep the state bounds
             Xlo[i, 0] = Xhi[i, 0] = fixed0[i]
     tlo, thi = [], []
     for name, par, sl in ocp.decision_layout():
