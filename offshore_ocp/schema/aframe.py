@@ -3,7 +3,8 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
-from .common import (HarmonicConfig, IpoptConfig, ProblemBase, SplineConfig, Strict, Vec3)
+from .common import (BoxSectionConfig, HarmonicConfig, IpoptConfig, MaterialConfig, ProblemBase,
+                     SplineConfig, Strict, Vec3)
 
 
 class RopeConfig(Strict):
@@ -30,27 +31,6 @@ class AFrameConfig(Strict):
         return self
 
 
-class SectionConfig(Strict):
-    """Rectangular box section of the frame beams."""
-
-    width: float = Field(0.8, gt=0, description="m")
-    height: float = Field(0.8, gt=0, description="m")
-    wall: float = Field(0.02, gt=0, description="wall thickness, m")
-
-    @model_validator(mode="after")
-    def _wall_fits(self):
-        if 2 * self.wall >= min(self.width, self.height):
-            raise ValueError("wall: thicker than half the section")
-        return self
-
-
-class MaterialConfig(Strict):
-    E: float = Field(2.1e11, gt=0, description="Young's modulus, Pa")
-    G: float = Field(8.1e10, gt=0, description="shear modulus, Pa")
-    density: float = Field(7850.0, gt=0, description="kg/m^3")
-    damping_ratio: float = Field(0.02, ge=0, lt=1, description="structural damping at the first frame mode")
-
-
 class FullAFrameConfig(Strict):
     """The RFEM A-frame (10.15)-(10.36) on which optimised drives are verified.
 
@@ -65,7 +45,7 @@ class FullAFrameConfig(Strict):
     servo_deck_right: Vec3 = Field((-6.0, 4.0, 3.0), description="m")
     servo_leg_left: Vec3 = Field((2.5, -4.0, 8.0), description="servomotor S_L leg end, m")
     servo_leg_right: Vec3 = Field((2.5, 4.0, 8.0), description="m")
-    section: SectionConfig = SectionConfig()
+    section: BoxSectionConfig = BoxSectionConfig(width=0.8, height=0.8, wall=0.02)
     material: MaterialConfig = MaterialConfig()
     elements_per_beam: int = Field(10, ge=1, le=200, description="spring-damping elements per straight beam")
     time_step_s: float = Field(0.005, gt=0, le=0.1, description="Newmark step, s")

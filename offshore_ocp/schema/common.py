@@ -123,6 +123,27 @@ class IpoptConfig(Strict):
 
 
 
+class BoxSectionConfig(Strict):
+    """Rectangular steel box section of a beam (defaults are set where it is used)."""
+
+    width: float = Field(gt=0, description="m")
+    height: float = Field(gt=0, description="m")
+    wall: float = Field(gt=0, description="wall thickness, m")
+
+    @model_validator(mode="after")
+    def _wall_fits(self):
+        if 2 * self.wall >= min(self.width, self.height):
+            raise ValueError("wall: thicker than half the section")
+        return self
+
+
+class MaterialConfig(Strict):
+    E: float = Field(2.1e11, gt=0, description="Young's modulus, Pa")
+    G: float = Field(8.1e10, gt=0, description="shear modulus, Pa")
+    density: float = Field(7850.0, gt=0, description="kg/m^3")
+    damping_ratio: float = Field(0.02, ge=0, lt=1, description="structural damping of the first mode")
+
+
 class ProblemBase(Strict):
     """Keys every problem file has: the device, the horizon and its grid, the vessel."""
 

@@ -4,7 +4,7 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
-from .common import IpoptConfig, ProblemBase, Strict, Vec3
+from .common import BoxSectionConfig, IpoptConfig, MaterialConfig, ProblemBase, Strict, Vec3
 
 
 class JibRopeConfig(Strict):
@@ -50,25 +50,6 @@ class JibNelderMeadConfig(Strict):
     phase_bound_rad: float = Field(math.pi / 2, gt=0, description="(10.66): phase within +- this of the initial")
 
 
-class JibSectionConfig(Strict):
-    width: float = Field(0.6, gt=0, description="box jib, m")
-    height: float = Field(0.6, gt=0, description="m")
-    wall: float = Field(0.016, gt=0, description="m")
-
-    @model_validator(mode="after")
-    def _wall_fits(self):
-        if 2 * self.wall >= min(self.width, self.height):
-            raise ValueError("wall: thicker than half the section")
-        return self
-
-
-class JibMaterialConfig(Strict):
-    E: float = Field(2.1e11, gt=0, description="Pa")
-    G: float = Field(8.1e10, gt=0, description="Pa")
-    density: float = Field(7850.0, gt=0, description="kg/m^3")
-    damping_ratio: float = Field(0.02, ge=0, lt=1, description="modal damping of the jib")
-
-
 class ElementConfig(Strict):
     mass: float = Field(500.0, gt=0, description="auxiliary element, kg")
     inertia: Optional[float] = Field(None, gt=0, description="about its hinge's centre of mass, kg m^2; null: m L_D^2 / 12")
@@ -99,8 +80,8 @@ class FlexibleJibConfig(Strict):
     """The basic model (Table 10.1) on which ``ocp verify`` replays the drives."""
 
     modes: int = Field(4, ge=2, le=40, description="m cantilever modes of the jib, m/2 per bending plane (even)")
-    section: JibSectionConfig = JibSectionConfig()
-    material: JibMaterialConfig = JibMaterialConfig()
+    section: BoxSectionConfig = BoxSectionConfig(width=0.6, height=0.6, wall=0.016)
+    material: MaterialConfig = MaterialConfig()
     element: ElementConfig = ElementConfig()
     drum_inertia: float = Field(200.0, gt=0, description="kg m^2")
     pedestal: PedestalConfig = PedestalConfig()
