@@ -20,7 +20,6 @@ Writes benchmarks/results/flexible_jib_crane.{md,json,png} (``--quick``: 20 s ru
 """
 import argparse
 import dataclasses
-import json
 import os
 import platform
 import statistics

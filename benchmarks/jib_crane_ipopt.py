@@ -14,7 +14,6 @@
 Writes benchmarks/results/jib_crane_ipopt.md and .json.
 """
 import argparse
-import copy
 import json
 import platform
 import statistics

@@ -123,8 +123,7 @@ def cmd_solve(args):
 
 def cmd_verify(args):
     from .devices import device_of
-    from .devices.aframe_verify import read_trajectories
-    from .results import AtomicOutput, provenance, write_json
+    from .results import AtomicOutput, provenance, read_csv, write_json
 
     cfg = _load(args.file)
     if cfg.full_model is None:
@@ -134,7 +133,7 @@ def cmd_verify(args):
         if not path.is_file():
             raise InputError(f"{args.source}: --from: no trajectories.csv there (run ocp solve first)")
         try:
-            traj = read_trajectories(path)
+            traj = read_csv(path)
         except (ValueError, IndexError):
             raise InputError(f"{path}: not a trajectories.csv written by ocp solve") from None
         missing = set(device_of(cfg).VERIFY_COLUMNS) - set(traj)

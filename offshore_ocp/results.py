@@ -70,6 +70,14 @@ def write_csv(path, columns):
             writer.writerow([f"{v:.10g}" for v in row])
 
 
+def read_csv(path):
+    """A CSV written by :func:`write_csv` as a dict of column arrays."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    names, values = rows[0], np.array(rows[1:], dtype=float)
+    return {n: values[:, i] for i, n in enumerate(names)}
+
+
 class AtomicOutput:
     """``with AtomicOutput(dir) as tmp: write files into tmp`` -> moved into dir on success."""
 

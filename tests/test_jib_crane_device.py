@@ -1,8 +1,6 @@
 """The jib crane end to end: IPOPT with drive limits, the IK and Nelder-Mead methods, the CLI."""
 import json
 
-import numpy as np
-import pytest
 
 from offshore_ocp.cli import main
 from offshore_ocp.config import parse_config

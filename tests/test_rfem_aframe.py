@@ -4,12 +4,11 @@ import json
 
 import numpy as np
 import pytest
-from scipy.interpolate import CubicHermiteSpline
 
 from offshore_ocp.cli import main
 from offshore_ocp.config import parse_config
 from offshore_ocp.devices import build_problem
-from offshore_ocp.devices.aframe import half_peak_to_peak, vessel_motion
+from offshore_ocp.devices.vessel import vessel_motion
 from offshore_ocp.motion import VesselMotion
 from offshore_ocp.rfem.aframe import GRAVITY, full_aframe_from_config
 

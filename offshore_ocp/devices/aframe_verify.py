@@ -5,7 +5,6 @@ speed on the integration grid (exact for the piecewise-quadratic angle of a
 piecewise-constant acceleration). The full model also runs with the drum idle, for the
 comparison of the document's Fig. 10.12.
 """
-import csv
 import time
 
 import numpy as np
@@ -16,14 +15,6 @@ from .aframe import half_peak_to_peak
 from .vessel import vessel_motion
 
 
-def read_trajectories(path):
-    """Columns of a trajectories.csv written by ``ocp solve``."""
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    names, values = rows[0], np.array(rows[1:], dtype=float)
-    return {n: values[:, i] for i, n in enumerate(names)}
-
-
 def depth_metrics(t, z, tension, target, horizon):
     e = z - target
     return {"residual_amplitude_m": half_peak_to_peak(t, z, horizon),
@@ -31,12 +22,8 @@ def depth_metrics(t, z, tension, target, horizon):
             "peak_rope_tension_N": float(np.max(tension))}
 
 
-VERIFY_COLUMNS = ("t_s", "drum_angle_rad", "drum_speed_rad_s", "load_z_m", "rope_tension_N",
-                  "idle_load_z_m")
-
-
 def verify(cfg, traj, horizon):
-    """Replay ``traj`` (the VERIFY_COLUMNS of a trajectories.csv) on the full model;
+    """Replay ``traj`` (the device's VERIFY_COLUMNS of a trajectories.csv) on the full model;
     returns (report dict, (full run, idle full run))."""
     fm = cfg.full_model
     t_build = time.perf_counter()

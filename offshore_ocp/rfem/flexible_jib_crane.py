@@ -423,7 +423,7 @@ class FlexibleJibCrane:
              + ca.gradient(V, Q) - Qnc)
         En, EA_ = E[6:], E[:6]
         # reactions: generalised base forces -> force and moment about the deck origin
-        roll, pitch, yaw = QA[3], QA[4], QA[5]
+        pitch, yaw = QA[4], QA[5]          # the roll axis is the last in R = Rz Ry Rx
         Gm = ca.horzcat(ca.mtimes(ca.mtimes(_rz(yaw), _ry(pitch)), e1), ca.mtimes(_rz(yaw), e2), e3)
         reactions = ca.vertcat(EA_[0:3], ca.solve(Gm.T, EA_[3:6]))
 
@@ -750,15 +750,6 @@ def drives_from_table(table):
     c = lambda k: np.asarray(table[k], float)
     return drives_from_arrays(c("t_s"), c("drum_angle_rad"), c("drum_speed_rad_s"), c("theta_rad"),
                               c("theta_rate_rad_s"), c("gamma_rad"), c("gamma_rate_rad_s"))
-
-
-def read_trajectories_csv(path):
-    """A trajectories.csv file as a dict of column arrays."""
-    import csv
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    names, data = rows[0], np.array(rows[1:], dtype=float)
-    return {nm: data[:, i] for i, nm in enumerate(names)}
 
 
 def drive_errors(out, crane):
