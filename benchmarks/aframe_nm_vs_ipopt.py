@@ -133,7 +133,8 @@ def run_once(rel, method, drive=None, size=None, cap=None):
         "setup_time_s": setup,
         "build_time_s": float(st["build_time_s"]),
         "solve_time_s": float(st["solve_time_s"]),
-        "max_violation": float(st["max_violation"]),
+        # bounds (scaled) and the drum-at-rest start (m/s; a penalty for Nelder-Mead)
+        "max_violation": max(float(st["max_violation"]), max(per_limit.values(), default=0.0)),
         "per_limit_violation": per_limit,
         "status": str(st.get("status")),
         "success": bool(st.get("success")),
