@@ -40,9 +40,9 @@ from offshore_ocp.devices.jib_crane_ik import simulate_ik
 from offshore_ocp.models.jib_crane import JibCraneParameters
 from offshore_ocp.motion import VesselMotion
 from offshore_ocp.results import write_json
-from offshore_ocp.rfem.flexible_jib_crane import (DRIVE_NAMES, DriveSpring, FlexibleJibCrane,
-                                                   FlexibleJibParameters, drive_errors,
-                                                   drives_from_result, residuals)
+from offshore_ocp.rfem.flexible_jib_crane import FlexibleJibCrane
+from offshore_ocp.rfem.flexible_jib_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
+from offshore_ocp.rfem.flexible_jib_replay import drive_errors, drives_from_result, residuals
 from offshore_ocp.rfem.section import Material
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -11,9 +11,9 @@ import pytest
 from offshore_ocp import load_problem
 from offshore_ocp.models.jib_crane import JibCraneParameters
 from offshore_ocp.motion import VesselMotion
-from offshore_ocp.rfem.flexible_jib_crane import (DRIVE_NAMES, DriveSpring, FlexibleJibCrane,
-                                                   FlexibleJibParameters,
-                                                   drives_from_result, drives_from_table, plot_verify,
+from offshore_ocp.rfem.flexible_jib_crane import FlexibleJibCrane
+from offshore_ocp.rfem.flexible_jib_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
+from offshore_ocp.rfem.flexible_jib_replay import (drives_from_result, drives_from_table, plot_verify,
                                                    verify)
 from offshore_ocp.rfem.modal_beam import CantileverModes
 from offshore_ocp.rfem.section import Material

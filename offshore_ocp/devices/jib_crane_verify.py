@@ -4,7 +4,8 @@ The document's Figs. 10.20-10.23: x, y, z of the load and the dynamic coefficien
 idle vs controlled, on the basic model (Table 10.1), with the simplified model's own
 trajectories beside them.
 """
-from ..rfem.flexible_jib_crane import FlexibleJibParameters, plot_verify, verify as replay
+from ..rfem.flexible_jib_parameters import FlexibleJibParameters
+from ..rfem.flexible_jib_replay import plot_verify, verify as replay
 from .jib_crane import parameters
 from .vessel import vessel_motion
 
