@@ -41,6 +41,7 @@ from tqdm import tqdm
 import offshore_ocp
 from offshore_ocp.config import parse_config
 from offshore_ocp.devices import build_problem, device_of
+from _environment import cpu_name, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEMS = {
@@ -293,23 +294,6 @@ def format_targets(checks, markdown):
         lines += [("- " if markdown else "    ") + b for b in body]
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
-
-
-def cpu_name():
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
-def load_average():
-    try:
-        return [round(v, 2) for v in os.getloadavg()]
-    except (OSError, AttributeError):
-        return None
 
 
 def environment(command, load_start, load_end):

@@ -46,6 +46,7 @@ from offshore_ocp.devices.jib_crane_ik import DRIVE_ANGLES, IkDrives, fourier_fi
 from offshore_ocp.drives.fourier import evaluate_series
 from offshore_ocp.models.jib_crane import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.motion import HarmonicSeries, VesselMotion
+from _environment import cpu_name, load_average
 
 HORIZONS = (20.0, 60.0)
 HARMONICS = (2, 4, 6)
@@ -211,23 +212,6 @@ def g(v, digits=4):
 def f6(v):
     """Six decimals as the document prints them, or scientific where that would hide the value."""
     return f"{v:.6f}" if abs(v) >= 1e-4 else f"{v:.3e}"
-
-
-def cpu_name():
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
-def load_average():
-    try:
-        return [round(v, 2) for v in os.getloadavg()]
-    except (OSError, AttributeError):
-        return None
 
 
 def environment(command, load_start, load_end):
