@@ -30,7 +30,7 @@ from tqdm import tqdm
 
 import offshore_ocp
 from offshore_ocp.config import parse_config
-from offshore_ocp.control.jib_crane_loop import Feedforward, JibCraneLoop
+from offshore_ocp.control import Feedforward, JibCraneLoop
 from offshore_ocp.devices import build_problem
 from offshore_ocp.devices.jib_crane import solve, summary
 from offshore_ocp.devices.jib_crane_ik import ik_drives
