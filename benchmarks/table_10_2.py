@@ -45,7 +45,8 @@ from offshore_ocp import Ocp
 from offshore_ocp.devices.jib_crane_ik import DRIVE_ANGLES, IkDrives, fourier_fits, set_harmonic_drives
 from offshore_ocp.drives.fourier import evaluate_series
 from offshore_ocp.models.jib_crane import JibCraneParameters, jib_crane_model, point_D
-from offshore_ocp.motion import HarmonicSeries, VesselMotion
+from offshore_ocp.config import load_config
+from offshore_ocp.devices.vessel import vessel_motion as motion_of_file
 from _environment import cpu_name, load_average
 
 HORIZONS = (20.0, 60.0)
@@ -70,14 +71,8 @@ DOCUMENT = {
 
 
 def vessel_motion():
-    """Deck motion (10.57); the document gives the angles in degrees."""
-    w, k = (0.52, 1.04, 1.56), (1.0, 1 / 4, 1 / 9)
-
-    def ser(a, ph, deg=False):
-        s = np.radians(a) if deg else a
-        return HarmonicSeries(0.0, tuple(s * kk for kk in k), w, (ph,) * 3)
-    return VesselMotion(surge=ser(0.6, 0.0), sway=ser(0.6, 3.14), heave=ser(1.2, 3.14),
-                        roll=ser(3, 3.14, True), pitch=ser(5, 0.0, True), yaw=ser(5, 0.0, True))
+    """Deck motion (10.57) as the reference problem file gives it (angles in degrees there)."""
+    return motion_of_file(load_config(Path(__file__).resolve().parent.parent / "problems/jib_crane_aux.yaml"))
 
 
 def start_moving_with_D(model, params, motion):

@@ -10,20 +10,17 @@ from offshore_ocp.devices.jib_crane_ik import (DRIVE_ANGLES, IkDrives, InverseKi
                                                ik_warm_start, quasi_static_drives, set_harmonic_drives,
                                                simulate_ik)
 from offshore_ocp.models.jib_crane import JibCraneParameters, jib_crane_model, point_D
+from offshore_ocp.config import load_config
 from offshore_ocp.motion import HarmonicSeries, VesselMotion
+from offshore_ocp.devices.vessel import vessel_motion as motion_of_file
+from conftest import PROBLEMS
 
 DOC_IDLE = {20.0: 47.07, 60.0: 142.10}
 
 
 def vessel_motion():
-    """(10.57), angles in degrees in the document."""
-    w, k = (0.52, 1.04, 1.56), (1, 1 / 4, 1 / 9)
-
-    def ser(a, ph, deg=False):
-        s = np.radians(a) if deg else a
-        return HarmonicSeries(0.0, tuple(s * kk for kk in k), w, (ph,) * 3)
-    return VesselMotion(surge=ser(0.6, 0), sway=ser(0.6, 3.14), heave=ser(1.2, 3.14),
-                        roll=ser(3, 3.14, True), pitch=ser(5, 0, True), yaw=ser(5, 0, True))
+    """Deck motion (10.57) as the reference problem file gives it (angles in degrees there)."""
+    return motion_of_file(load_config(PROBLEMS / "jib_crane_aux.yaml"))
 
 
 @pytest.fixture(scope="module")
