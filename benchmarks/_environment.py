@@ -1,7 +1,14 @@
 """What machine a benchmark ran on: shared by the benchmark scripts."""
 import os
 import platform
+from datetime import datetime, timezone
 from pathlib import Path
+
+import casadi
+import numpy as np
+import scipy
+
+import offshore_ocp
 
 
 def cpu_name():
@@ -19,3 +26,31 @@ def load_average():
         return [round(v, 2) for v in os.getloadavg()]
     except (OSError, AttributeError):
         return None
+
+
+def environment(command, load_start, load_end):
+    """Date, machine, versions, command and the load average around the run."""
+    return {
+        "load_average_1_5_15_min_at_start": load_start, "load_average_1_5_15_min_at_end": load_end,
+        "date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+        "platform": platform.platform(), "machine": platform.machine(), "cpu": cpu_name(),
+        "cpu_count": os.cpu_count(), "python": platform.python_version(),
+        "offshore_ocp": offshore_ocp.__version__, "casadi": casadi.__version__,
+        "numpy": np.__version__, "scipy": scipy.__version__, "command": command,
+    }
+
+
+def header_lines(env, total_s):
+    """The provenance lines every results file starts with (markdown list items)."""
+    la0, la1 = env["load_average_1_5_15_min_at_start"], env["load_average_1_5_15_min_at_end"]
+    busy = max((la0 or [0])[:1] + (la1 or [0])[:1]) > 0.5
+    return [
+        f"- date (UTC): {env['date_utc']}",
+        f"- machine: {env['platform']}, {env['cpu']}, {env['cpu_count']} CPUs",
+        f"- versions: offshore_ocp {env['offshore_ocp']}, casadi {env['casadi']}, numpy {env['numpy']}, "
+        f"scipy {env['scipy']}, Python {env['python']}",
+        f"- command: `{env['command']}` (run from the repository root)",
+        f"- total runtime: {total_s:.1f} s",
+        f"- load average (1, 5, 15 min) at start {la0}, at end {la1}"
+        + (" -- the machine was busy: timings are inflated" if busy else ""),
+    ]

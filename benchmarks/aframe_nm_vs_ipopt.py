@@ -23,25 +23,18 @@ smoke check: one repeat, two NM variants with a 2000-evaluation cap, IPOPT once)
 import argparse
 import copy
 import math
-import os
-import platform
 import shlex
 import statistics
 import sys
 import time
-from datetime import datetime, timezone
 from pathlib import Path
 
-import casadi
-import numpy as np
-import scipy
 import yaml
 from tqdm import tqdm
 
-import offshore_ocp
 from offshore_ocp.config import parse_config
 from offshore_ocp.devices import build_problem, device_of
-from _environment import cpu_name, load_average
+from _environment import environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEMS = {
@@ -296,32 +289,11 @@ def format_targets(checks, markdown):
     return "\n".join(lines).rstrip() + "\n"
 
 
-def environment(command, load_start, load_end):
-    return {
-        "load_average_1_5_15_min_at_start": load_start, "load_average_1_5_15_min_at_end": load_end,
-        "date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-        "platform": platform.platform(), "machine": platform.machine(), "cpu": cpu_name(),
-        "cpu_count": os.cpu_count(), "python": platform.python_version(),
-        "offshore_ocp": offshore_ocp.__version__, "casadi": casadi.__version__,
-        "numpy": np.__version__, "scipy": scipy.__version__, "command": command,
-    }
-
-
 def markdown(env, rows_by_problem, checks, settings, total_s):
     out = [
         "# A-frame heave compensation: Nelder-Mead vs IPOPT",
         "",
-        f"- date (UTC): {env['date_utc']}",
-        f"- machine: {env['platform']}, {env['cpu']}, {env['cpu_count']} CPUs",
-        f"- versions: offshore_ocp {env['offshore_ocp']}, casadi {env['casadi']}, numpy {env['numpy']}, "
-        f"scipy {env['scipy']}, Python {env['python']}",
-        f"- command: `{env['command']}` (run from the repository root)",
-        f"- total runtime: {total_s:.1f} s",
-        f"- load average (1, 5, 15 min) at start {env['load_average_1_5_15_min_at_start']}, at end "
-        f"{env['load_average_1_5_15_min_at_end']}"
-        + (" -- the machine was busy: timings are inflated"
-           if max((env['load_average_1_5_15_min_at_start'] or [0])[:1] + (env['load_average_1_5_15_min_at_end'] or [0])[:1]) > 0.5
-           else ""),
+        *header_lines(env, total_s),
         "",
         f"IPOPT: multiple shooting, 600 intervals, piecewise-constant drum acceleration, 2 threads, "
         f"tol 1e-8; {plural(settings['ipopt_repeats'], 'repeat')}. Nelder-Mead: single shooting, limits and the "

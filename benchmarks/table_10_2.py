@@ -27,27 +27,22 @@ Writes ``<out-dir>/table_10_2.md`` and ``.json``. Progress bar on stderr only wh
 """
 import argparse
 import json
-import os
-import platform
 import shlex
 import sys
 import time
-from datetime import datetime, timezone
 from pathlib import Path
 
 import casadi
 import numpy as np
-import scipy
 from tqdm import tqdm
 
-import offshore_ocp
 from offshore_ocp import Ocp
 from offshore_ocp.devices.jib_crane_ik import DRIVE_ANGLES, IkDrives, fourier_fits, set_harmonic_drives
 from offshore_ocp.drives.fourier import evaluate_series
 from offshore_ocp.models.jib_crane import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.config import load_config
 from offshore_ocp.devices.vessel import vessel_motion as motion_of_file
-from _environment import cpu_name, load_average
+from _environment import environment, header_lines, load_average
 
 HORIZONS = (20.0, 60.0)
 HARMONICS = (2, 4, 6)
@@ -209,17 +204,6 @@ def f6(v):
     return f"{v:.6f}" if abs(v) >= 1e-4 else f"{v:.3e}"
 
 
-def environment(command, load_start, load_end):
-    return {
-        "date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-        "platform": platform.platform(), "cpu": cpu_name(), "cpu_count": os.cpu_count(),
-        "python": platform.python_version(), "offshore_ocp": offshore_ocp.__version__,
-        "casadi": casadi.__version__, "numpy": np.__version__, "scipy": scipy.__version__,
-        "command": command, "load_average_1_5_15_min_at_start": load_start,
-        "load_average_1_5_15_min_at_end": load_end,
-    }
-
-
 def status_text(run):
     st = run["stats"]
     return "cap hit" if st["status"] == "evaluation_cap_reached" else st["status"]
@@ -323,19 +307,10 @@ def differences(data):
 
 
 def markdown(env, data, total_s):
-    la0, la1 = env["load_average_1_5_15_min_at_start"], env["load_average_1_5_15_min_at_end"]
-    busy = max((la0 or [0])[:1] + (la1 or [0])[:1]) > 0.5
     out = [
         "# Table 10.2: stabilising the jib crane's load -- IK, Fourier initial approximations, Nelder-Mead",
         "",
-        f"- date (UTC): {env['date_utc']}",
-        f"- machine: {env['platform']}, {env['cpu']}, {env['cpu_count']} CPUs",
-        f"- versions: offshore_ocp {env['offshore_ocp']}, casadi {env['casadi']}, numpy {env['numpy']}, "
-        f"scipy {env['scipy']}, Python {env['python']}",
-        f"- command: `{env['command']}` (run from the repository root)",
-        f"- total runtime: {total_s:.1f} s",
-        f"- load average (1, 5, 15 min) at start {la0}, at end {la1}"
-        + (" -- the machine was shared: timings are inflated" if busy else ""),
+        *header_lines(env, total_s),
         "",
         "Model: `offshore_ocp.models.jib_crane` with its reference parameters (jib 14 m at 50 deg, L_D = 5 m, "
         "10 t at z = -20 m, EA 1e8 N, 5 % rope damping, horizontal drag 1.6e4 N s/m), deck motion (10.57), "
