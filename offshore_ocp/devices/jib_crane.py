@@ -36,11 +36,11 @@ def add_limits(ocp, cfg, params):
     if lim.rope_acceleration is not None:
         a = lim.rope_acceleration / r
         ocp.bound(ocp.u["drum_acceleration"], -a, a, name="rope_acceleration")
-    for name, key, conv in (("theta", "element_angle_deg", 1), ("gamma", "element_angle_deg", 1),
-                            ("theta_rate", "element_rate_deg_s", 1), ("gamma_rate", "element_rate_deg_s", 1)):
+    for name, key in (("theta", "element_angle_deg"), ("gamma", "element_angle_deg"),
+                      ("theta_rate", "element_rate_deg_s"), ("gamma_rate", "element_rate_deg_s")):
         value = getattr(lim, key)
         if value is not None:
-            v = math.radians(value) * conv
+            v = math.radians(value)
             ocp.bound(ocp.x[name], -v, v, name=f"{name}_limit")
     if lim.element_acceleration_deg_s2 is not None:
         v = math.radians(lim.element_acceleration_deg_s2)
