@@ -38,7 +38,7 @@ def test_no_wave_steady_state_holds(reel):
 
 def test_model_rhs_zero_at_steady_state(reel):
     m = reel.casadi_model()
-    xdot = np.asarray(m.rhs(0.0, m.x0, 0.0, [m.param_values[0], 0.0])).ravel()
+    xdot = np.asarray(m.rhs(0.0, m.x0, 0.0, reel.parameters(0.0))).ravel()
     ss = reel.passive_steady_state()
     assert xdot[-3] == pytest.approx(ss["omega"])
     assert abs(xdot[-2]) < 1e-9 and abs(xdot[-1]) < 1e-12
@@ -52,8 +52,8 @@ def test_inertial_torque_sign_and_value(reel):
     m = reel.casadi_model()
     t = 1.3
     Mb, Md = m.param_values[0], 2.0e5
-    xdot = np.asarray(m.rhs(t, m.x0, Md, [Mb, 4.0])).ravel()
-    y = dict(zip(m.output_names, np.asarray(m.outputs(t, m.x0, Md, [Mb, 4.0])).ravel()))
+    xdot = np.asarray(m.rhs(t, m.x0, Md, reel.parameters(4.0))).ravel()
+    y = dict(zip(m.output_names, np.asarray(m.outputs(t, m.x0, Md, reel.parameters(4.0))).ravel()))
     _, _, ddpsi = vessel_motion(t, 4.0, 8.0)
     assert y["inertial_torque"] == pytest.approx(-3e7 * ddpsi)
     J = reel.reel.inertia

@@ -138,3 +138,20 @@ def first_order_loop_reference(K, tau, kp, dt, n, r=1.0, y0=0.0):
     y_inf = K * kp * r / (1 + K * kp)
     k = np.arange(n)
     return y_inf + (y0 - y_inf) * lam ** k
+
+
+def pi_step_expr(integral, setpoint, measurement, lo, hi, kp, ki, dt, bias=0.0):
+    """Symbolic (CasADi) form of one :meth:`PID.update` of a PI with back-calculation
+    anti-windup and unit set-point weight, for controllers compiled into a loop Function.
+
+    Returns (u, next integral, unsaturated v). Tracking time ``Tt = kp / ki`` (at least
+    ``dt``) as in :class:`PID`. Works on floats too (``ca.fmin`` / ``ca.fmax``).
+    """
+    import casadi as ca
+
+    e = setpoint - measurement
+    v = kp * e + integral + bias
+    u = ca.fmin(ca.fmax(v, lo), hi)
+    tt = max(kp / ki, dt) if ki > 0 else math.inf
+    step = ki * dt * e + (dt / tt * (u - v) if ki > 0 else 0.0)
+    return u, integral + step, v
