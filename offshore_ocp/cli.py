@@ -1,8 +1,9 @@
 """The ``ocp`` command.
 
     ocp validate FILE
-    ocp solve FILE [--method ipopt|nelder-mead|sqpmethod] [--out DIR] [--no-plot]
+    ocp solve FILE [--method ipopt|nelder-mead|sqpmethod|ik|pid] [--out DIR] [--no-plot]
     ocp verify FILE [--from DIR] [--method ...] [--out DIR] [--no-plot]
+    ocp sweep FILE [--out DIR] [--no-plot]        (reel lay: the Fig. 10.38 surfaces)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
 naming the key and the reason).
@@ -89,10 +90,66 @@ def solve_file(path, method=None, progress=True):
     return cfg, ocp, result, idle
 
 
+def cmd_report(args, cfg, device):
+    """``ocp solve`` for devices whose main job is a set of runs, not one OCP (reel lay)."""
+    from .results import AtomicOutput, provenance, write_csv, write_json
+
+    method = args.method or cfg.solver.method
+    if method not in device.METHODS:
+        raise InputError(f"{args.file}: --method {method}: {cfg.device} takes one of "
+                         f"{', '.join(device.METHODS)}")
+    _build(cfg, args.file, method)              # the same checks as ocp validate
+    try:
+        summary, table, plotter, success = device.report(cfg, args.file, method)
+    except RuntimeError as err:
+        raise SolveFailed(f"{args.file}: solver {method} failed: {str(err).splitlines()[-1]}") from None
+    summary.update({"method": method, "provenance": provenance(args.file),
+                    "problem": cfg.model_dump(mode="json")})
+    print(device.format_summary(summary))
+    if not success:
+        raise SolveFailed(f"{args.file}: solver {method} failed with status "
+                          f"{summary['optimal']['status']}; nothing written")
+    out = Path(args.out) if args.out else Path("results") / Path(args.file).stem
+    with AtomicOutput(out) as tmp:
+        write_json(tmp / "summary.json", summary)
+        write_csv(tmp / "trajectories.csv", table)
+        if not args.no_plot:
+            plotter(tmp / "result.png")
+    print(f"wrote {out}/")
+
+
+def cmd_sweep(args):
+    from .devices import device_of
+    from .results import AtomicOutput, provenance, write_json
+
+    cfg = _load(args.file)
+    device = device_of(cfg)
+    if not hasattr(device, "sweep"):
+        raise InputError(f"{args.file}: ocp sweep: only the reel_lay device has a sweep "
+                         f"(this file is {cfg.device})")
+    _build(cfg, args.file, cfg.solver.method)
+    table, plotter = device.sweep(cfg)
+    table["provenance"] = provenance(args.file)
+    table["problem"] = cfg.model_dump(mode="json")
+    print(device.format_sweep(table))
+    out = Path(args.out) if args.out else Path("results") / (Path(args.file).stem + "_sweep")
+    with AtomicOutput(out) as tmp:
+        write_json(tmp / "sweep.json", table)
+        if not args.no_plot:
+            plotter(tmp / "sweep.png")
+    print(f"wrote {out}/")
+
+
 def cmd_solve(args):
     from .devices import device_of
     from .results import AtomicOutput, provenance, write_csv, write_json
 
+    cfg = _load(args.file)
+    if hasattr(device_of(cfg), "report"):
+        return cmd_report(args, cfg, device_of(cfg))
+    if args.method == "pid":
+        raise InputError(f"{args.file}: --method pid: only the reel_lay device runs closed loops "
+                         f"as its solve")
     cfg, ocp, result, idle = solve_file(args.file, args.method)
     device = device_of(cfg)
     st = result.stats
@@ -183,7 +240,7 @@ def parser():
     v.set_defaults(func=cmd_validate)
     s = sub.add_parser("solve", help="solve a problem file and write summary, trajectories, plot")
     s.add_argument("file")
-    s.add_argument("--method", choices=METHODS + ("ik",), default=None,
+    s.add_argument("--method", choices=METHODS + ("ik", "pid"), default=None,
                    help="default: the file's solver.method")
     s.add_argument("--out", default=None, help="output folder (default results/<file stem>)")
     s.add_argument("--no-plot", action="store_true", help="skip result.png")
@@ -196,6 +253,11 @@ def parser():
     v.add_argument("--out", default=None, help="output folder (default: --from DIR or results/<stem>)")
     v.add_argument("--no-plot", action="store_true", help="skip verify.png")
     v.set_defaults(func=cmd_verify)
+    w = sub.add_parser("sweep", help="passive vs active over a grid of seas (reel lay, Fig. 10.38)")
+    w.add_argument("file")
+    w.add_argument("--out", default=None, help="output folder (default results/<file stem>_sweep)")
+    w.add_argument("--no-plot", action="store_true", help="skip sweep.png")
+    w.set_defaults(func=cmd_sweep)
     return ap
 
 

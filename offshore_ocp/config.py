@@ -12,8 +12,9 @@ from pydantic import ValidationError
 
 from .schema.aframe import AFrameProblem
 from .schema.jib_crane import JibCraneProblem
+from .schema.reel_lay import ReelLayProblem
 
-SCHEMAS = {"aframe": AFrameProblem, "jib_crane": JibCraneProblem}
+SCHEMAS = {"aframe": AFrameProblem, "jib_crane": JibCraneProblem, "reel_lay": ReelLayProblem}
 
 
 class ConfigError(ValueError):

@@ -29,7 +29,8 @@ def stable_substeps(lay, period, safety=1.0):
 @dataclass
 class ReelRun:
     """One closed-loop run: samples every ``dt`` (``t``), model outputs ``y`` by name, the
-    commanded moment ``command``, the controller's ``log`` and the :func:`reel_metrics`."""
+    commanded moment ``command``, the controller's ``log``, the :func:`reel_metrics` and
+    the plant states ``x`` (nx x samples)."""
 
     mode: str
     amplitude_deg: float
@@ -39,13 +40,16 @@ class ReelRun:
     command: np.ndarray
     log: dict
     metrics: dict
+    x: np.ndarray = None
 
 
 class ReelLoop:
     """Compiled closed loops of one :class:`~offshore_ocp.models.reel.ReelLay`."""
 
-    def __init__(self, lay, t_end=50.0, dt=0.02, substeps=None, gains=None, threads=2):
+    def __init__(self, lay, t_end=50.0, dt=0.02, substeps=None, gains=None, threads=2,
+                 min_speed_ratio=0.15):
         self.lay, self.dt, self.threads = lay, float(dt), int(threads)
+        self.min_speed_ratio = float(min_speed_ratio)
         self.n = int(round(t_end / self.dt))
         self.t_end = self.n * self.dt
         self.substeps = int(substeps or stable_substeps(lay, self.dt))
@@ -55,7 +59,8 @@ class ReelLoop:
         self.build_time = 0.0
 
     def controller(self, mode, knowledge=None):
-        return ReelDriveController(self.lay, mode, knowledge, self.gains, self.dt)
+        return ReelDriveController(self.lay, mode, knowledge, self.gains, self.dt,
+                                   min_speed_ratio=self.min_speed_ratio)
 
     def function(self, mode, knowledge=None):
         knowledge = knowledge or ControllerKnowledge()
@@ -80,12 +85,12 @@ class ReelLoop:
         cases = [tuple(map(float, c)) for c in cases]
         if params is None:
             params = np.column_stack([self.lay.parameters(A, T) for A, T in cases])
-        Y, U, L = run_cases(F, self.model.x0, params, self.threads)
+        Y, U, L, X = run_cases(F, self.model.x0, params, self.threads)
         t = np.arange(self.n) * self.dt
         runs = []
         for i, (A, T) in enumerate(cases):
             y = {name: Y[i, j] for j, name in enumerate(self.model.output_names)}
             log = {name: L[i, j] for j, name in enumerate(ctrl.log_names)}
             runs.append(ReelRun(mode, A, T, t, y, U[i, 0], log,
-                                reel_metrics(y, self.lay.omega0, self.dt)))
+                                reel_metrics(y, self.lay.omega0, self.dt), X[i]))
         return runs

@@ -39,6 +39,8 @@ def reel_metrics(y, omega0, dt):
             "peak_structure_force_kN": float(np.abs(y["structure_force"]).max()) / 1e3,
             "time_at_limits_s": time_at_limits(y["drive_moment"], y["drive_moment_min"],
                                                y["drive_moment_max"], dt),
+            "tension_rms_deviation_kN": float(np.sqrt(np.mean((np.asarray(y["top_tension"])
+                                                               - y["top_tension"][0]) ** 2))) / 1e3,
             "tension_min_kN": float(np.min(y["top_tension"])) / 1e3,
             "tension_max_kN": float(np.max(y["top_tension"])) / 1e3,
             "reel_speed_min": float(np.min(y["reel_speed"])),

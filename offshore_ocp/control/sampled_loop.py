@@ -19,8 +19,9 @@ from .closed_loop import period_step_function
 
 
 def loop_function(model, controller, period, substeps, measured, n_periods, delay_periods=0):
-    """Function (x0, p) -> (Y, U, LOG, x_end): outputs ``Y`` (model outputs at the sample
-    instants t_k, k = 0..n-1, with u_k), commands ``U`` and the controller log ``LOG``."""
+    """Function (x0, p) -> (Y, U, LOG, x_end, X): outputs ``Y`` (model outputs at the
+    sample instants t_k, k = 0..n-1, with u_k), commands ``U``, the controller log ``LOG``
+    and the states ``X`` at t_k."""
     step_plant = period_step_function(model, period, substeps)
     exprs = [model.x[n] if n in model.x else model.y[n] for n in measured]
     measure = model.function("measure", ca.vertcat(*exprs))
@@ -45,7 +46,7 @@ def loop_function(model, controller, period, substeps, measured, n_periods, dela
     y = model.outputs(t, x, u, p)
     acc = ca.vertcat(t, x, u_prev, c, buf)
     acc_next = ca.vertcat(t + period, xf, u, c_next, buf_next)
-    one = ca.Function("loop_step", [acc, p], [acc_next, ca.vertcat(y, u, log)])
+    one = ca.Function("loop_step", [acc, p], [acc_next, ca.vertcat(y, u, log, x)])
     run = one.mapaccum("loop", int(n_periods))
 
     x0 = ca.MX.sym("x0", model.nx)
@@ -54,18 +55,20 @@ def loop_function(model, controller, period, substeps, measured, n_periods, dela
     m0 = measure(0.0, x0, u0, P)
     acc0 = ca.vertcat(0.0, x0, u0, ca.DM(controller.initial_state()), ca.repmat(m0, d, 1))
     A, out = run(acc0, ca.repmat(P, 1, int(n_periods)))
-    ny = len(model.output_names)
+    ny, nu = len(model.output_names), model.nu
+    nl = out.shape[0] - ny - nu - model.nx
     return ca.Function("closed_loop", [x0, P],
-                       [out[:ny, :], out[ny:ny + model.nu, :], out[ny + model.nu:, :],
-                        A[1:1 + model.nx, -1]], ["x0", "p"], ["y", "u", "log", "x_end"])
+                       [out[:ny, :], out[ny:ny + nu, :], out[ny + nu:ny + nu + nl, :],
+                        A[1:1 + model.nx, -1], out[ny + nu + nl:, :]],
+                       ["x0", "p"], ["y", "u", "log", "x_end", "x"])
 
 
 def run_cases(function, x0, params, threads=2):
     """Evaluate a :func:`loop_function` for every parameter column of ``params`` (np x n)
-    in parallel threads; returns (Y, U, LOG) each (cases, rows, periods)."""
+    in parallel threads; returns (Y, U, LOG, X) each (cases, rows, periods)."""
     params = np.atleast_2d(np.asarray(params, float))
     n = params.shape[1]
     F = function.map(n, "thread", max(1, min(int(threads), n)))
-    Y, U, L, _ = F(ca.repmat(ca.DM(x0), 1, n), params)
-    split = lambda M, k: np.asarray(M).reshape(M.shape[0], n, -1).transpose(1, 0, 2) if k else None
-    return split(Y, 1), split(U, 1), split(L, 1)
+    Y, U, L, _, X = F(ca.repmat(ca.DM(x0), 1, n), params)
+    periods = X.shape[1] // n
+    return tuple(np.asarray(M).reshape(M.shape[0], n, periods).transpose(1, 0, 2) for M in (Y, U, L, X))

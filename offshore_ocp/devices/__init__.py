@@ -3,11 +3,14 @@
 Each device module gives ``build(cfg, method) -> Ocp``, ``summary(ocp, result, idle)``,
 ``trajectory_table(ocp, result, idle)``, ``plot(ocp, result, idle, path)`` and
 ``format_summary(summary)``; optionally ``solve(cfg, ocp, method, options)`` when a
-method needs more than ``ocp.solve`` (the jib crane's IK warm start, say).
+method needs more than ``ocp.solve`` (the jib crane's IK warm start, say). A device whose
+main job is a set of runs rather than one OCP (the reel lay's passive and active closed
+loops) gives ``report(cfg, path, method) -> (summary, table, plot, success)`` and its
+``METHODS`` instead, and may give ``sweep(cfg)`` for ``ocp sweep``.
 """
-from . import aframe, jib_crane
+from . import aframe, jib_crane, reel_lay
 
-DEVICES = {"aframe": aframe, "jib_crane": jib_crane}
+DEVICES = {"aframe": aframe, "jib_crane": jib_crane, "reel_lay": reel_lay}
 
 
 def device_of(cfg):

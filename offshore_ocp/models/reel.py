@@ -284,15 +284,23 @@ class ReelLay:
         self._xdot, self._outputs = self._pieces[True]
         self.out_fn = ca.Function("out", [t, x, M_cmd, p], [ca.vertcat(*self._outputs.values())])
 
-    def casadi_model(self, limiter=True):
+    def casadi_model(self, limiter=True, moment_unit=1.0):
         """:class:`Model`: states [q, v, theta, omega, delta], control ``M_drive`` (the
         commanded drive moment; applied through the converter's limits if ``limiter``),
-        parameters M_brake, A_deg, period_s, power_max, force_max."""
+        parameters M_brake, A_deg, period_s, power_max, force_max. ``moment_unit`` (e.g.
+        1e6) makes the control the moment in that unit (``M_drive_MNm``), which an
+        optimiser needs: in N m its steps are a million times the states'."""
         names = [f"{c}{i}" for i in range(1, self.pipe.nfree + 1) for c in ("x", "z")]
         states = names + ["v" + s for s in names] + ["theta", "omega", "delta"]
         xdot, outputs = self._pieces[bool(limiter)]
-        return Model("reel_lay", self._t, self._x, self._u, self._p, xdot, states,
-                     ["M_drive"], ["M_brake", "A_deg", "period_s", "power_max", "force_max"],
+        u, control = self._u, "M_drive"
+        if moment_unit != 1.0:
+            u = ca.SX.sym("M_drive_scaled")
+            control = "M_drive_MNm" if moment_unit == 1e6 else f"M_drive_per_{moment_unit:g}Nm"
+            xdot = ca.substitute(xdot, self._u, moment_unit * u)
+            outputs = {k: ca.substitute(v, self._u, moment_unit * u) for k, v in outputs.items()}
+        return Model("reel_lay", self._t, self._x, u, self._p, xdot, states,
+                     [control], ["M_brake", "A_deg", "period_s", "power_max", "force_max"],
                      self.parameters(), outputs=outputs, x0=self.passive_steady_state()["x0"])
 
     # ------------------------------------------------------------------ simulation

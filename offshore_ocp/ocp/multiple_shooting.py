@@ -32,9 +32,12 @@ SOLVER_OPTIONS = {
 
 
 def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=None,
-                            threads=None, jit=False):
+                            threads=None, jit=False, state_guess=None):
     """Transcribe and solve; returns a :class:`Result` with build and solve times apart.
 
+    ``initial_guess``: drive parameters (default the drives' own guess); ``state_guess``:
+    the states at the N + 1 nodes (nx x (N+1), e.g. from a closed-loop run), default the
+    simulation of the initial drive.
     ``threads``: intervals are evaluated on that many threads (default: all cores, at most 4);
     ``jit``: compile the interval Function and its derivatives (faster solve, slower build).
     """
@@ -109,6 +112,10 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     steps = ocp.steps
     X0 = np.hstack([np.asarray(XS0)[:, ::steps], np.asarray(x_end0).reshape(-1, 1)])
     s0 = peak_values(ocp, E0)
+    if state_guess is not None:
+        X0 = np.asarray(state_guess, dtype=float)
+        if X0.shape != (nx, N + 1):
+            raise ValueError(f"state_guess must be {nx} x {N + 1}, not {X0.shape[0]} x {X0.shape[1]}")
 
     z = ca.vertcat(ca.vec(X), theta, s)
     lbz = np.concatenate([Xlo.ravel(order="F"), *tlo, np.zeros(len(ocp.peaks))])

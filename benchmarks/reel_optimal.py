@@ -1,0 +1,99 @@
+"""Benchmark: the optimal reel-drive moment (multiple shooting + IPOPT) against the
+feedforward PI, on the 10-segment reel-lay model over 50 s (section 10.4 extension).
+
+    python benchmarks/reel_optimal.py [--quick]
+
+Cases: the reference sea (A = 4 deg, T = 8 s, limits not binding for the PI) and the
+short sea (A = 4 deg, T = 6 s, power limit binding). Each: the active closed loop (50 Hz,
+exact knowledge), then IPOPT over the drive moment on a 0.1 s grid (4 RK4 steps per
+interval), started from the closed loop. Target: under 2 min (build + solve).
+Writes benchmarks/results/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*).
+"""
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import yaml
+
+from offshore_ocp.config import parse_config
+from offshore_ocp.devices import reel_lay
+from offshore_ocp.devices.reel_lay_optimal import solve_optimal
+from offshore_ocp.results import write_json
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _environment import environment, header_lines, load_average  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+TARGET_S = 120.0
+KEYS = ("delta_U_F_kN", "tension_rms_deviation_kN", "delta_omega_E_pct", "peak_power_kW",
+        "peak_moment_kNm", "time_at_limits_s")
+
+
+def config(amplitude, period, horizon):
+    data = yaml.safe_load((ROOT / "problems/reel_lay.yaml").read_text())
+    data["horizon_s"] = horizon
+    data["vessel_swaying"].update(amplitude_deg=amplitude, period_s=period)
+    data["solver"]["method"] = "ipopt"
+    return parse_config(data)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    horizon = 20.0 if args.quick else 50.0
+    load0, start = load_average(), time.perf_counter()
+    rows = []
+    for A, T in ((4.0, 8.0), (4.0, 6.0)):
+        cfg = config(A, T, horizon)
+        lay = reel_lay.lay_from_config(cfg)
+        runs, _ = reel_lay.run_cases(cfg, lay)
+        ocp = reel_lay.build(cfg, "ipopt")
+        opt = solve_optimal(ocp, runs["active"], cfg)
+        s = opt.summary
+        row = {"amplitude_deg": A, "period_s": T,
+               "passive": {k: runs["passive"].metrics[k] for k in KEYS},
+               "active_pi": {k: runs["active"].metrics[k] for k in KEYS},
+               "optimal": {k: s[k] for k in KEYS},
+               "status": s["status"], "iterations": s["iterations"],
+               "build_time_s": s["build_time_s"], "solve_time_s": s["solve_time_s"],
+               "total_time_s": s["build_time_s"] + s["solve_time_s"],
+               "max_bound_violation": s["max_bound_violation"], "nlp_variables": s["nlp_variables"]}
+        rows.append(row)
+        print(f"A={A} T={T}: {s['status']} {s['iterations']} it, build {s['build_time_s']:.1f} s, "
+              f"solve {s['solve_time_s']:.1f} s; dU_F passive {row['passive']['delta_U_F_kN']:.1f}, "
+              f"PI {row['active_pi']['delta_U_F_kN']:.1f}, optimal {row['optimal']['delta_U_F_kN']:.1f} kN",
+              file=sys.stderr, flush=True)
+    total = time.perf_counter() - start
+    env = environment(" ".join(["python", "benchmarks/reel_optimal.py"] + sys.argv[1:]), load0, load_average())
+    out = ROOT / "benchmarks/results" / ("reel_optimal_quick" if args.quick else "reel_optimal")
+    write_json(out.with_suffix(".json"), {"environment": env, "horizon_s": horizon, "segments": 10,
+                                          "interval_s": 0.1, "steps_per_interval": 4,
+                                          "target_s": TARGET_S, "cases": rows})
+    lines = [f"# Optimal reel-drive moment vs the feedforward PI ({horizon:g} s, 10 segments)", ""]
+    lines += header_lines(env, total) + ["",
+        "IPOPT over the drive moment (piecewise constant, 0.1 s; 4 RK4 steps per interval; power and "
+        "structure-force limits at every step), started from the active closed loop (50 Hz).", "",
+        "| sea | case | delta U_F [kN] | RMS tension deviation [kN] | delta omega_E [%] | peak power [kW] | peak moment [kN m] | at limits [s] |",
+        "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        for case in ("passive", "active_pi", "optimal"):
+            m = r[case]
+            lines.append(f"| A = {r['amplitude_deg']:g} deg, T = {r['period_s']:g} s | {case} | "
+                         f"{m['delta_U_F_kN']:.1f} | {m['tension_rms_deviation_kN']:.1f} | {m['delta_omega_E_pct']:.0f} | "
+                         f"{m['peak_power_kW']:.0f} | {m['peak_moment_kNm']:.0f} | {m['time_at_limits_s']:.1f} |")
+    lines += ["", "| sea | status | iterations | build [s] | solve [s] | total [s] | target | max violation |",
+              "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        met = "met" if r["total_time_s"] < TARGET_S else "missed"
+        lines.append(f"| A = {r['amplitude_deg']:g}, T = {r['period_s']:g} | {r['status']} | {r['iterations']} | "
+                     f"{r['build_time_s']:.1f} | {r['solve_time_s']:.1f} | {r['total_time_s']:.1f} | "
+                     f"< {TARGET_S:.0f} s: {met} | {r['max_bound_violation']:.1e} |")
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

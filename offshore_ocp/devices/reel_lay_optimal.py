@@ -1,0 +1,77 @@
+"""The optimal drive moment of a reel-lay file: direct multiple shooting + IPOPT.
+
+With the vessel's motion known over the whole horizon, find the drive moment (piecewise
+constant on the shooting grid) that keeps the pipe tension nearest its nominal value,
+
+    min  int_0^T ((U_F - U_F0) / 100 kN)^2 dt
+    s.t. |M_drive omega| <= P_max,  |M_brake(omega) + M_drive| / r_R <= F_max  (every RK4 step)
+
+on the same reel + lumped pipeline model the closed loops run (its converter limiter off:
+the limits are constraints here). Started from the active closed loop's run (its applied
+moment averaged per interval, its states at the nodes), so the optimum is at least as
+good as the feedforward PI where the grid can represent the PI's moment.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..control.reel_metrics import reel_metrics
+from ..ocp import Ocp
+
+MOMENT_UNIT = 1e6      # the optimiser's control is the drive moment in MN m
+
+
+def drive_ocp(lay, amplitude_deg, period, horizon, intervals, steps):
+    """The Ocp above for the sea (A, T) (not solved)."""
+    ocp = Ocp(lay.casadi_model(limiter=False, moment_unit=MOMENT_UNIT), horizon, intervals, steps)
+    ocp.param_values = lay.parameters(amplitude_deg, period)
+    y = ocp.y
+    ocp.minimize_integral(((y["top_tension"] - lay.T0) / 1e5) ** 2, name="tension_deviation")
+    ocp.bound(y["drive_power"], -lay.limits.power, lay.limits.power, name="drive_power")
+    ocp.bound(y["structure_force"], -lay.limits.force, lay.limits.force, name="structure_force")
+    return ocp
+
+
+def guess_from_run(ocp, run):
+    """(drive guess per interval, states at the nodes) from a closed-loop run sampled on
+    a grid that the shooting grid divides."""
+    N = ocp.intervals
+    k = run.t.size // N
+    if k < 1 or k * N != run.t.size:
+        raise ValueError(f"interval_s: the {N} shooting intervals must divide the closed loop's "
+                         f"{run.t.size} controller periods")
+    theta = run.y["drive_moment"].reshape(N, k).mean(axis=1) / MOMENT_UNIT
+    X = np.hstack([run.x[:, ::k], run.x[:, -1:]])
+    return theta, X
+
+
+@dataclass
+class OptimalDrive:
+    result: object
+    summary: dict
+    success: bool
+
+    def on_grid(self, t):
+        r = self.result
+        return {"tension_N": np.interp(t, r.t, r.y["top_tension"]),
+                "reel_speed_rad_s": np.interp(t, r.t, r.y["reel_speed"]),
+                "drive_moment_Nm": np.interp(t, r.t, r.y["drive_moment"])}
+
+
+def solve_optimal(ocp, active_run, cfg):
+    lay = ocp.info["lay"]
+    theta, X = guess_from_run(ocp, active_run)
+    options = {"ipopt.tol": cfg.solver.ipopt.tol, "ipopt.max_iter": cfg.solver.ipopt.max_iter,
+               "ipopt.linear_solver": cfg.solver.ipopt.linear_solver}
+    result = ocp.solve("ipopt", initial_guess=theta, state_guess=X, threads=cfg.solver.threads,
+                       jit=cfg.solver.jit, options=options)
+    st = result.stats
+    dt = ocp.interval_length / ocp.steps
+    summary = dict(reel_metrics(result.y, lay.omega0, dt))
+    summary.update({"objective": float(result.objective), "status": st["status"],
+                    "success": bool(st["success"]), "iterations": st["iterations"],
+                    "build_time_s": st["build_time_s"], "solve_time_s": st["solve_time_s"],
+                    "max_bound_violation": st["max_violation"], "intervals": ocp.intervals,
+                    "steps_per_interval": ocp.steps, "nlp_variables": st["nlp_variables"],
+                    "solver_options": st["options"]})
+    return OptimalDrive(result, summary, bool(st["success"]))

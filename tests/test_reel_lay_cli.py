@@ -1,0 +1,102 @@
+"""``ocp solve`` / ``ocp sweep`` on reel-lay files: outputs, and one-line errors for bad input."""
+import csv
+import json
+
+import pytest
+
+from offshore_ocp.cli import main
+
+from conftest import PROBLEMS, problem_data
+
+BLOCK_KEYS = {"delta_omega_E_pct", "delta_U_F_kN", "peak_power_kW", "peak_moment_kNm",
+              "time_at_limits_s"}
+
+
+def run(argv, capsys):
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def reel(**changes):
+    data = problem_data("reel_lay.yaml")
+    for key, value in changes.items():
+        node = data
+        *path, last = key.split(".")
+        for p in path:
+            node = node.setdefault(p, {})
+        node[last] = value
+    return data
+
+
+def test_solve_writes_passive_and_active_blocks(tmp_path, capsys):
+    code, out, err = run(["solve", PROBLEMS / "reel_lay.yaml", "--out", tmp_path / "o"], capsys)
+    assert code == 0, err
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    for block in ("passive", "active", "velocity"):
+        assert BLOCK_KEYS <= set(s[block])
+    assert s["passive"]["peak_power_kW"] == 0.0
+    assert s["active"]["delta_U_F_kN"] < s["passive"]["delta_U_F_kN"] / 3
+    assert s["active"]["peak_power_kW"] <= 670.0 + 1e-6
+    assert s["lay_power_kW"] == pytest.approx(715, abs=5)          # 1287 kN x 2000 m/h
+    assert s["provenance"]["problem_file"].endswith("reel_lay.yaml")
+    with open(tmp_path / "o" / "trajectories.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert {"t_s", "passive_tension_N", "active_tension_N", "active_reel_speed_rad_s"} <= set(rows[0])
+    assert len(rows) == 2500
+    assert (tmp_path / "o" / "result.png").stat().st_size > 10_000
+    assert "passive / active" in out
+
+
+def test_optimal_drive_on_a_small_model(tmp_path, write_problem, capsys):
+    path = write_problem(reel(**{"horizon_s": 12.0, "interval_s": 0.2, "pipeline.segments": 4,
+                                 "vessel_swaying.ramp_s": 4.0, "solver.method": "ipopt"}))
+    code, out, err = run(["solve", path, "--out", tmp_path / "o", "--no-plot"], capsys)
+    assert code == 0, err
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    opt = s["optimal"]
+    assert opt["success"] and opt["max_bound_violation"] < 1e-6
+    assert opt["tension_rms_deviation_kN"] < s["passive"]["tension_rms_deviation_kN"]
+    assert opt["peak_power_kW"] <= 670.0 * (1 + 1e-6)
+
+
+def test_sweep_writes_the_four_surfaces(tmp_path, write_problem, capsys):
+    path = write_problem(reel(**{"horizon_s": 20.0, "sweep.amplitudes_deg": [1, 4],
+                                 "sweep.periods_s": [6, 10]}))
+    code, out, err = run(["sweep", path, "--out", tmp_path / "s"], capsys)
+    assert code == 0, err
+    t = json.loads((tmp_path / "s" / "sweep.json").read_text())
+    assert t["cases"] == 4
+    for mode in ("passive", "active"):
+        for key in ("delta_omega_E_pct", "delta_U_F_kN"):
+            assert len(t[mode][key]) == 2 and len(t[mode][key][0]) == 2
+    # bigger and shorter waves: more dynamic force, passive
+    assert t["passive"]["delta_U_F_kN"][1][0] > t["passive"]["delta_U_F_kN"][0][1]
+    assert (tmp_path / "s" / "sweep.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("changes, key", [
+    ({"reel.brake": "disc"}, "reel.brake"),
+    ({"drive.reading": "hybrid"}, "drive.reading"),
+    ({"controller.knowledge.delay_s": 0.013}, "controller.knowledge.delay_s"),
+    ({"pipeline.segments": 2}, "pipeline.segments"),
+    ({"vessel": {"motion": {}}}, "vessel"),
+    ({"pipe.wall": 0.2}, "pipe.wall"),
+    ({"sweep.periods_s": [1, 8]}, "sweep.periods_s"),
+    ({"reel.radius": "big"}, "reel.radius"),
+])
+def test_bad_reel_input_is_one_line_exit_2(tmp_path, write_problem, capsys, changes, key):
+    path = write_problem(reel(**changes))
+    code, out, err = run(["solve", path, "--out", tmp_path / "o"], capsys)
+    assert code == 2
+    assert err.count("\n") == 1 and all(part in err for part in key.split("."))
+    assert not (tmp_path / "o").exists()
+
+
+def test_sweep_and_pid_are_reel_only(tmp_path, capsys):
+    code, _, err = run(["sweep", PROBLEMS / "aframe_heave.yaml", "--out", tmp_path / "s"], capsys)
+    assert code == 2 and "only the reel_lay device" in err and err.count("\n") == 1
+    code, _, err = run(["solve", PROBLEMS / "aframe_heave.yaml", "--method", "pid"], capsys)
+    assert code == 2 and "--method pid" in err
+    code, _, err = run(["solve", PROBLEMS / "reel_lay.yaml", "--method", "nelder-mead"], capsys)
+    assert code == 2 and "reel_lay takes one of pid, ipopt" in err
