@@ -1,44 +1,39 @@
 """Neural-network surrogate of the pipe force on the reel (book section 10.4.1).
 
-The document replaces the pipeline by a small artificial neural network that gives the
-force the pipe puts on the reel. Here: an MLP (tanh hidden layers plus a linear skip from
-the inputs to the output) trained on closed-loop runs of the lumped-mass model
-(:class:`~offshore_ocp.models.reel.ReelLay` in :class:`~offshore_ocp.control.reel_loop.ReelLoop`)
-to predict ``top_tension``, and a reel model (:class:`ReelSurrogate`) that uses it in
-place of the pipeline.
+The document replaces the pipeline by a small artificial neural network giving the force
+the pipe puts on the reel. Here: an MLP (tanh hidden layers plus a linear skip from the
+inputs) trained on closed-loop runs of the lumped-mass model (:class:`ReelLay` in
+:class:`ReelLoop`) to predict ``top_tension``, and a reel model (:class:`ReelSurrogate`)
+with that MLP in place of the pipeline.
 
-Features (why these): the pipe only feels the motion of its top node, ``tip(psi) -
-delta t0``, i.e. its displacement ``s`` along the static top tangent ``t0`` (``top_along``
-= ``tip_along - delta``) and ``n`` across it (``tip_normal``, a function of ``psi`` alone).
-The force is a functional of that motion's history, so the inputs are
+Features, and why: the pipe only feels the motion of its top node ``tip(psi) - delta t0``:
+its displacement ``s`` along the static top tangent ``t0`` (``top_along = tip_along -
+delta``) and ``n`` across it (``tip_normal``, a function of ``psi`` only). The force is a
+functional of that motion's history, so the inputs are the current motion ``s``,
+``s' = tip_along' - (r_R omega - v_lay)``, ``psi``, ``psi'``, ``psi''`` (these fix ``n``,
+``n'``, ``n''``) and its history as first-order filter states ``z_i' = (s - z_i) / tau_i``,
+``w_j' = (n - w_j) / tau_j``, fed as the high-passes ``s - z_i``, ``n - w_j`` (a fixed
+linear filter bank, then a static nonlinearity: a Wiener model). All are functions of the
+reel state, the time and the filter states: the surrogate is an ODE without algebraic
+loop. Left out on purpose: ``omega`` (it is ``s'`` plus a function of ``psi, psi'``), and
+the top's acceleration ``s''``: on passive runs the reel equation ``J omega' = r_R T - M_b
+- J psi''`` makes ``T`` linear in ``s''`` and ``psi''``, so a network given ``s''`` learns
+that identity instead of the pipe (fitted "pipe mass" coefficients came out negative).
 
-* the current top motion: ``s``, ``s' = tip_along' - (r_R omega - v_lay)``, ``psi``,
-  ``psi'``, ``psi''`` (which fix ``n``, ``n'``, ``n''``);
-* its recent history as first-order filter states ``z_i' = (s - z_i) / tau_i`` of ``s``
-  and ``w_j' = (n - w_j) / tau_j`` of ``n``, fed as the high-passed ``s - z_i``, ``n - w_j``
-  (a fixed linear filter bank then a static nonlinearity: a Wiener model).
+Limits (``benchmarks/results/reel_surrogate.md``): the lumped pipeline has lightly damped
+catenary modes of 3.6-17 s (in the wave band), quadratic drag and a stiff axial path
+(``EA / L`` ~ 2.9 MN/m: 1 mm of top motion ~ 3 kN), so its tension depends on internal
+pipe state that fixed filters of the top motion only approximate: even on its training
+data the benchmark's fit is 9 kN RMS (held-out 4-30 kN RMS), above a 5 kN bar.
 
-All of them are functions of the reel state ``(omega, delta)``, the time (through
-``psi``) and the filter states, so the surrogate is an ODE with no algebraic loop. Left
-out on purpose: the reel speed ``omega`` (it is ``s'`` plus a function of ``psi, psi'``,
-so it adds nothing), and the pipe top's *acceleration* ``s''``: on passive runs the reel
-equation itself makes ``T`` a linear function of ``s''`` and ``psi''`` (``J omega' = r_R
-T - M_b - J psi''``), so a network given ``s''`` learns that identity instead of the
-pipe, and as a reel model it would be singular.
-
-Limits (measured, see ``benchmarks/results/reel_surrogate.md``): the lumped pipeline has
-lightly damped catenary modes with periods of 3.6-17 s (in the wave band) and a stiff
-axial path (``EA / L`` ~ 2.9 MN/m: 1 mm of top motion is ~3 kN), so its tension keeps a
-memory of the start transient and of the amplitude (quadratic drag) that a bank of fixed
-filters only approximates.
-
-Training: inputs and output standardised, mean square error plus a small L2 on the
-weights, numpy forward/backward, scipy L-BFGS-B, fixed seed; the output bias is then
-shifted so that the no-wave steady state (``s = 0``, ``omega = v_lay / r_R``) gives
-exactly the static tension ``T0`` (it stays an exact equilibrium of :class:`ReelSurrogate`).
+Training: standardised inputs and output, mean square error plus a small L2 on the
+weights, numpy backpropagation, scipy L-BFGS-B, fixed seed; the output bias is then
+shifted so that the no-wave steady state (all features zero) gives exactly ``T0`` and
+stays an exact equilibrium of :class:`ReelSurrogate`.
 """
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -51,13 +46,15 @@ from ..control.sampled_loop import loop_function, run_cases
 from .model import Model
 from .reel import brake_moment, drive_moment_limits, inertial_torque, tip_kinematics, vessel_motion
 
+WEIGHTS = Path(__file__).resolve().parent.parent / "data" / "reel_surrogate.npz"   # benchmark's fit
+
 
 @dataclass(frozen=True)
 class FeatureSpec:
     """Filter time constants [s] for the pipe top's along (``s``) and normal (``n``) motion."""
 
-    along_taus: tuple = (0.5, 1.0, 2.0, 4.0, 8.0)
-    normal_taus: tuple = (0.5, 1.0, 2.0, 4.0, 8.0)
+    along_taus: tuple = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
+    normal_taus: tuple = (0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
 
     @property
     def taus(self):
@@ -70,19 +67,17 @@ class FeatureSpec:
                 + tuple(f"tip_normal_hp_{t:g}s" for t in self.normal_taus))
 
 
-def tip_normal(lay, psi, psi_dot):
-    """Ramp tip's displacement and speed across the static top tangent (normal ``(-t0z, t0x)``)."""
-    r = lay.reel
-    x, z, vx, vz = tip_kinematics(psi, psi_dot, lay.centre, r.tip_aft, r.tip_above)
-    nx, nz = -lay.t0[1], lay.t0[0]
-    return (x - lay.tip0[0]) * nx + (z - lay.tip0[1]) * nz, vx * nx + vz * nz
+def tip_normal(lay, psi):
+    """Ramp tip's displacement [m] across the static top tangent (normal ``(-t0z, t0x)``)."""
+    x, z, _, _ = tip_kinematics(psi, 0.0 * psi, lay.centre, lay.reel.tip_aft, lay.reel.tip_above)
+    return -(x - lay.tip0[0]) * lay.t0[1] + (z - lay.tip0[1]) * lay.t0[0]
 
 
 def top_motion(lay, psi, psi_dot, psi_ddot, omega, delta):
     """(s, s', n) of the pipe top: along the tangent ``tip_along - delta``, its rate, across."""
     r = lay.reel
     along, along_dot, _ = lay.tip_along(psi, psi_dot, psi_ddot)
-    return along - delta, along_dot - (r.radius * omega - r.lay_speed), tip_normal(lay, psi, psi_dot)[0]
+    return along - delta, along_dot - (r.radius * omega - r.lay_speed), tip_normal(lay, psi)
 
 
 def features(spec, s, s_dot, n, psi, psi_dot, psi_ddot, filters):
@@ -95,11 +90,9 @@ def features(spec, s, s_dot, n, psi, psi_dot, psi_ddot, filters):
 def filter_history(signal, dt, tau):
     """States of ``z' = (u - z) / tau`` from ``z(0) = u(0)`` for ``u`` sampled every ``dt``
     and linear in between (exact for that first-order hold)."""
-    a = np.exp(-dt / tau)
+    a, u = np.exp(-dt / tau), np.asarray(signal, float)
     b = 1.0 - tau / dt * (1.0 - a)
-    u = np.asarray(signal, float)
-    z, _ = lfilter([b, 1.0 - a - b], [1.0, -a], u, zi=[a * u[0]])
-    return z
+    return lfilter([b, 1.0 - a - b], [1.0, -a], u, zi=[a * u[0]])[0]
 
 
 def run_features(lay, run, spec):
@@ -198,6 +191,12 @@ class TensionMLP:
         x = ca.SX.sym("features", self.n_inputs)
         return ca.Function("top_tension_mlp", [x], [self.expression(x)], ["features"], ["top_tension"])
 
+    def anchored(self, x, T):
+        """Copy with the output bias shifted so that the MLP gives exactly ``T`` at ``x``."""
+        theta = self.theta.copy()
+        theta[theta.size - self.n_inputs - 1] -= (self.predict(x)[0] - T) / self.y_std
+        return TensionMLP(theta, self.hidden, self.x_mean, self.x_std, self.y_mean, self.y_std, self.spec, self.info)
+
     def save(self, path):
         np.savez(path, theta=self.theta, hidden=np.array(self.hidden), x_mean=self.x_mean, x_std=self.x_std,
                  y=np.array([self.y_mean, self.y_std]), along_taus=np.array(self.spec.along_taus, float),
@@ -233,12 +232,7 @@ def train_mlp(X, T, hidden=(32, 32), spec=None, seed=0, max_iter=3000, l2=1e-6, 
     info = {"train_time_s": time.perf_counter() - start, "iterations": int(res.nit), "loss": float(res.fun),
             "samples": int(len(X)), "seed": int(seed), "l2": float(l2), "message": str(res.message)}
     mlp = TensionMLP(res.x, hidden, x_mean, x_std, y_mean, y_std, spec, info)
-    if anchor is not None:
-        theta = mlp.theta.copy()
-        n_out_bias = theta.size - mlp.n_inputs - 1
-        theta[n_out_bias] -= (mlp.predict(anchor[0])[0] - anchor[1]) / y_std
-        mlp = TensionMLP(theta, hidden, x_mean, x_std, y_mean, y_std, spec, info)
-    return mlp
+    return mlp if anchor is None else mlp.anchored(*anchor)
 
 
 # ---------------------------------------------------------------------------- reel model
@@ -248,23 +242,18 @@ class ReelSurrogate:
     :mod:`~offshore_ocp.models.reel`); states theta, omega, delta and the feature filters."""
 
     def __init__(self, lay, mlp):
-        self.lay, self.mlp, self.spec = lay, mlp, mlp.spec
+        self.lay, self.mlp, self.spec, self._loops = lay, mlp, mlp.spec, {}
 
-    def steady_features(self):
-        """Features of the no-wave steady state (``s = n = 0``, filters at rest)."""
-        return np.zeros(len(self.spec.names))
-
-    def parameters(self, *args, **kwargs):
-        return self.lay.parameters(*args, **kwargs)
-
-    def casadi_model(self, limiter=True):
-        """:class:`Model` with the control and parameters of ``ReelLay.casadi_model``."""
-        lay, r, spec = self.lay, self.lay.reel, self.spec
-        taus = spec.taus
-        t = ca.SX.sym("t")
-        x = ca.SX.sym("x", 3 + len(taus))
+    def casadi_model(self, limiter=True, moment_unit=1.0):
+        """:class:`Model` with the control and parameters of ``ReelLay.casadi_model`` (same
+        ``limiter`` and ``moment_unit`` meaning: 1e6 makes the control ``M_drive_MNm``)."""
+        lay, r, spec, taus = self.lay, self.lay.reel, self.spec, self.spec.taus
+        t, x = ca.SX.sym("t"), ca.SX.sym("x", 3 + len(taus))
         omega, delta, filters = x[1], x[2], x[3:]
-        M_cmd, p = ca.SX.sym("M_drive"), ca.SX.sym("p", 5)
+        u, p = ca.SX.sym("M_drive"), ca.SX.sym("p", 5)
+        M_cmd = moment_unit * u                      # the commanded drive moment [N m]
+        control = "M_drive" if moment_unit == 1.0 else (
+            "M_drive_MNm" if moment_unit == 1e6 else f"M_drive_per_{moment_unit:g}Nm")
         M_b, A, period, P_max, F_max = (p[i] for i in range(5))
         psi, dpsi, ddpsi = vessel_motion(t, A, period, r.ramp_s)
         s, s_dot, n = top_motion(lay, psi, dpsi, ddpsi, omega, delta)
@@ -286,19 +275,21 @@ class ReelSurrogate:
         states = ["theta", "omega", "delta"] + [f"filter_along_{t:g}s" for t in spec.along_taus] \
             + [f"filter_normal_{t:g}s" for t in spec.normal_taus]
         x0 = np.r_[0.0, lay.omega0, 0.0, np.zeros(len(taus))]
-        return Model("reel_surrogate", t, x, M_cmd, p, xdot, states, ["M_drive"],
+        return Model("reel_surrogate", t, x, u, p, xdot, states, [control],
                      ["M_brake", "A_deg", "period_s", "power_max", "force_max"], lay.parameters(),
                      outputs=outputs, x0=x0)
 
     def run(self, mode, cases, knowledge=None, t_end=50.0, dt=0.02, substeps=1, threads=2):
         """Closed loops like :meth:`ReelLoop.run` (same controller, same sampling) on the
         surrogate; returns (t, list of output dicts by case)."""
-        knowledge = knowledge or ControllerKnowledge()
+        knowledge, n = knowledge or ControllerKnowledge(), int(round(t_end / dt))
+        key = (mode, knowledge, n, dt, substeps)
         model = self.casadi_model(limiter=True)
-        n = int(round(t_end / dt))
-        ctrl = ReelDriveController(self.lay, mode, knowledge, None, dt)
-        F = loop_function(model, ctrl, dt, substeps, MEASURED, n, int(round(knowledge.delay_s / dt)))
-        params = np.column_stack([self.lay.parameters(A, T) for A, T in cases])
-        Y, _, _ = run_cases(F, model.x0, params, threads)
+        if key not in self._loops:
+            ctrl = ReelDriveController(self.lay, mode, knowledge, None, dt)
+            self._loops[key] = loop_function(model, ctrl, dt, substeps, MEASURED, n,
+                                             int(round(knowledge.delay_s / dt)))
+        F, params = self._loops[key], np.column_stack([self.lay.parameters(A, T) for A, T in cases])
+        Y = run_cases(F, model.x0, params, threads)[0]
         return np.arange(n) * dt, [{k: Y[i, j] for j, k in enumerate(model.output_names)}
                                    for i in range(len(cases))]
