@@ -92,7 +92,7 @@ def solve_file(path, method=None, progress=True):
 
 def cmd_report(args, cfg, device):
     """``ocp solve`` for devices whose main job is a set of runs, not one OCP (reel lay)."""
-    from .results import AtomicOutput, provenance, write_csv, write_json
+    from .results import provenance
 
     method = args.method or cfg.solver.method
     if method not in device.METHODS:
@@ -109,18 +109,28 @@ def cmd_report(args, cfg, device):
     if not success:
         raise SolveFailed(f"{args.file}: solver {method} failed with status "
                           f"{summary['optimal']['status']}; nothing written")
-    out = Path(args.out) if args.out else Path("results") / Path(args.file).stem
+    write_outputs(args, Path(args.file).stem, {"summary.json": summary},
+                  {"trajectories.csv": table}, ("result.png", plotter))
+
+
+def write_outputs(args, default_name, json_files, csv_files, plot):
+    """Write the files into ``--out`` (default results/<default_name>) atomically."""
+    from .results import AtomicOutput, write_csv, write_json
+
+    out = Path(args.out) if args.out else Path("results") / default_name
     with AtomicOutput(out) as tmp:
-        write_json(tmp / "summary.json", summary)
-        write_csv(tmp / "trajectories.csv", table)
+        for name, data in json_files.items():
+            write_json(tmp / name, data)
+        for name, data in csv_files.items():
+            write_csv(tmp / name, data)
         if not args.no_plot:
-            plotter(tmp / "result.png")
+            plot[1](tmp / plot[0])
     print(f"wrote {out}/")
 
 
 def cmd_sweep(args):
     from .devices import device_of
-    from .results import AtomicOutput, provenance, write_json
+    from .results import provenance
 
     cfg = _load(args.file)
     device = device_of(cfg)
@@ -132,12 +142,8 @@ def cmd_sweep(args):
     table["provenance"] = provenance(args.file)
     table["problem"] = cfg.model_dump(mode="json")
     print(device.format_sweep(table))
-    out = Path(args.out) if args.out else Path("results") / (Path(args.file).stem + "_sweep")
-    with AtomicOutput(out) as tmp:
-        write_json(tmp / "sweep.json", table)
-        if not args.no_plot:
-            plotter(tmp / "sweep.png")
-    print(f"wrote {out}/")
+    write_outputs(args, Path(args.file).stem + "_sweep", {"sweep.json": table}, {},
+                  ("sweep.png", plotter))
 
 
 def cmd_solve(args):

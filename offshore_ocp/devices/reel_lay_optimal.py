@@ -19,6 +19,11 @@ from ..control.reel_metrics import reel_metrics
 from ..ocp import Ocp
 
 MOMENT_UNIT = 1e6      # the optimiser's control is the drive moment in MN m
+# The closed loop is a good start; IPOPT's default barrier (mu = 0.1) throws it away
+# (measured: 15 iterations on 50 s without getting back to the PI's tension deviation),
+# a small initial barrier keeps it (20 s: 12 iterations, deviation 14 -> 0.18 kN RMS).
+WARM_START = {"ipopt.mu_init": 1e-4, "ipopt.warm_start_init_point": "yes",
+              "ipopt.warm_start_bound_push": 1e-6, "ipopt.warm_start_mult_bound_push": 1e-6}
 
 
 def drive_ocp(lay, amplitude_deg, period, horizon, intervals, steps):
@@ -62,7 +67,7 @@ def solve_optimal(ocp, active_run, cfg):
     lay = ocp.info["lay"]
     theta, X = guess_from_run(ocp, active_run)
     options = {"ipopt.tol": cfg.solver.ipopt.tol, "ipopt.max_iter": cfg.solver.ipopt.max_iter,
-               "ipopt.linear_solver": cfg.solver.ipopt.linear_solver}
+               "ipopt.linear_solver": cfg.solver.ipopt.linear_solver, **WARM_START}
     result = ocp.solve("ipopt", initial_guess=theta, state_guess=X, threads=cfg.solver.threads,
                        jit=cfg.solver.jit, options=options)
     st = result.stats
