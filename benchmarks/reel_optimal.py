@@ -11,7 +11,6 @@ Target: under 2 min (build + solve).
 Writes benchmarks/results/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*).
 """
 import argparse
-import os
 import sys
 import time
 from pathlib import Path

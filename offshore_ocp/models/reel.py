@@ -59,7 +59,7 @@ swing on a 0.56 m/s lay speed, so following it exactly would need the reel to tu
 backwards, which the brake forbids: full compensation is impossible there, as the
 document says.
 """
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
