@@ -50,9 +50,8 @@ def main():
     rows = []
     for A, T in ((4.0, 8.0), (4.0, 6.0)):
         cfg = config(A, T, horizon, args.max_iter)
-        lay = reel_lay.lay_from_config(cfg)
-        runs, _ = reel_lay.run_cases(cfg, lay)
         ocp = reel_lay.build(cfg, "ipopt")
+        runs, _ = reel_lay.run_cases(cfg, ocp.info["lay"])
         opt = solve_optimal(ocp, runs["active"], cfg)
         s = opt.summary
         row = {"amplitude_deg": A, "period_s": T,

@@ -98,9 +98,9 @@ def cmd_report(args, cfg, device):
     if method not in device.METHODS:
         raise InputError(f"{args.file}: --method {method}: {cfg.device} takes one of "
                          f"{', '.join(device.METHODS)}")
-    _build(cfg, args.file, method)              # the same checks as ocp validate
+    ocp = _build(cfg, args.file, method)        # the same checks as ocp validate
     try:
-        summary, table, plotter, success = device.report(cfg, args.file, method)
+        summary, table, plotter, success = device.report(cfg, ocp, method)
     except RuntimeError as err:
         raise SolveFailed(f"{args.file}: solver {method} failed: {str(err).splitlines()[-1]}") from None
     summary.update({"method": method, "provenance": provenance(args.file),
@@ -137,8 +137,8 @@ def cmd_sweep(args):
     if not hasattr(device, "sweep"):
         raise InputError(f"{args.file}: ocp sweep: only the reel_lay device has a sweep "
                          f"(this file is {cfg.device})")
-    _build(cfg, args.file, cfg.solver.method)
-    table, plotter = device.sweep(cfg)
+    ocp = _build(cfg, args.file, cfg.solver.method)
+    table, plotter = device.sweep(cfg, ocp.info["lay"])
     table["provenance"] = provenance(args.file)
     table["problem"] = cfg.model_dump(mode="json")
     print(device.format_sweep(table))

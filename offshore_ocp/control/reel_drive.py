@@ -109,7 +109,7 @@ class ReelDriveController:
             s, ds, dds = lay.tip_along(m["psi"], m["psi_dot"], m["psi_ddot"], self.aft, self.above)
             omega_ref = omega_ref + (ds + self.gains.payout_gain * (s - m["excess_payout"])) / r.radius
             clamped = omega_ref < self.min_speed
-            omega_ref = ca.fmax(omega_ref, self.min_speed) if self.min_speed > -math.inf else omega_ref
+            omega_ref = ca.fmax(omega_ref, self.min_speed)
             feedforward = -self.inertia * (m["psi_ddot"] + ca.if_else(clamped, 0.0, dds / r.radius))
             if self.M_brake > 0 and lay.slip_speed:   # the brake slips less near standstill
                 feedforward += r.radius * lay.T0 - brake_moment(omega_ref, self.M_brake, lay.slip_speed)

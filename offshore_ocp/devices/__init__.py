@@ -5,7 +5,7 @@ Each device module gives ``build(cfg, method) -> Ocp``, ``summary(ocp, result, i
 ``format_summary(summary)``; optionally ``solve(cfg, ocp, method, options)`` when a
 method needs more than ``ocp.solve`` (the jib crane's IK warm start, say). A device whose
 main job is a set of runs rather than one OCP (the reel lay's passive and active closed
-loops) gives ``report(cfg, path, method) -> (summary, table, plot, success)`` and its
+loops) gives ``report(cfg, ocp, method) -> (summary, table, plot, success)`` and its
 ``METHODS`` instead, and may give ``sweep(cfg)`` for ``ocp sweep``.
 """
 from . import aframe, jib_crane, reel_lay

@@ -76,11 +76,13 @@ def run_cases(cfg, lay, loop=None):
     return runs, loop
 
 
-def report(cfg, path, method, threads=None):
-    """What ``ocp solve`` writes for a reel-lay file: (summary, table, plot callable, success)."""
+def report(cfg, ocp, method):
+    """What ``ocp solve`` writes for a reel-lay file: (summary, table, plot callable, success).
+    ``ocp`` is the file's built optimal-drive problem (:func:`build`); its lay serves the
+    closed loops too."""
     import time
     start = time.perf_counter()
-    lay = lay_from_config(cfg)
+    lay = ocp.info["lay"]
     runs, loop = run_cases(cfg, lay)
     loop_time = time.perf_counter() - start
     summary = _header(cfg, lay)
@@ -95,7 +97,6 @@ def report(cfg, path, method, threads=None):
     success = True
     if method == "ipopt":
         from .reel_lay_optimal import solve_optimal
-        ocp = build(cfg, method)
         optimal = solve_optimal(ocp, runs["active"], cfg)
         summary["optimal"] = optimal.summary
         success = optimal.success

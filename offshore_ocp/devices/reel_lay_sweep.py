@@ -13,11 +13,12 @@ FIGURES = ("delta_omega_E_pct", "delta_U_F_kN", "peak_power_kW", "peak_moment_kN
            "time_at_limits_s", "tension_rms_deviation_kN")
 
 
-def sweep(cfg):
-    """(table, plot callable): the figures per mode as amplitude x period grids."""
+def sweep(cfg, lay=None):
+    """(table, plot callable): the figures per mode as amplitude x period grids; ``lay``
+    (default: built from the file) the reel and pipeline to run."""
     from .reel_lay import knowledge_from_config, lay_from_config, loop_from_config
     start = time.perf_counter()
-    lay = lay_from_config(cfg)
+    lay = lay or lay_from_config(cfg)
     loop = loop_from_config(cfg, lay)
     A, T = list(cfg.sweep.amplitudes_deg), list(cfg.sweep.periods_s)
     cases = [(a, t) for a in A for t in T]
