@@ -23,7 +23,6 @@ after the first 5 s, without the start transient).
 Writes ``<out-dir>/jib_closed_loop.md``, ``.json`` and ``.png`` (``--quick``: ``*_quick.*``).
 """
 import argparse
-import json
 import math
 import os
 import platform
@@ -43,6 +42,7 @@ import offshore_ocp
 from offshore_ocp.config import parse_config
 from offshore_ocp.control import Feedforward, JibCraneLoop
 from offshore_ocp.devices import build_problem
+from offshore_ocp.results import write_json
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = "problems/jib_crane_aux.yaml"
@@ -315,23 +315,6 @@ def margins_table(loop):
     return "\n".join(rows)
 
 
-def clean(obj):
-    """JSON-safe: numpy scalars/arrays to Python, non-finite floats (unbounded limits) to None."""
-    if isinstance(obj, dict):
-        return {str(k): clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [clean(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return clean(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        return float(obj) if math.isfinite(obj) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="no 60 s IPOPT solve; files *_quick.*")
@@ -395,7 +378,8 @@ def main(argv=None):
         "feedforward_solves": solve_info,
         "results": sources,
     }
-    (out_dir / f"{stem}.json").write_text(json.dumps(clean(doc), indent=1))
+    # unbounded limits are written as null, not "inf"
+    write_json(out_dir / f"{stem}.json", doc, indent=1, non_finite=lambda v: None)
 
     md = [f"# Jib crane: closed-loop load stabilisation (10.3.5), sea +{100 * (WAVE_SCALE - 1):.0f} %", "",
           f"- date (UTC): {prov['date_utc']}",

@@ -35,17 +35,18 @@ def provenance(source=None):
     return info
 
 
-def _plain(value):
-    """JSON-ready copy: numpy scalars/arrays to Python, non-finite floats to strings."""
+def _plain(value, non_finite=str):
+    """JSON-ready copy: numpy scalars/arrays to Python; a non-finite float becomes
+    ``non_finite(v)`` (default its string, "inf"; ``lambda v: None`` writes null)."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): _plain(v, non_finite) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [_plain(v, non_finite) for v in value]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
+        return _plain(value.tolist(), non_finite)
     if isinstance(value, (np.floating, float)):
         v = float(value)
-        return v if np.isfinite(v) else str(v)
+        return v if np.isfinite(v) else non_finite(v)
     if isinstance(value, (np.integer,)):
         return int(value)
     if isinstance(value, (bool, np.bool_)):
@@ -55,8 +56,8 @@ def _plain(value):
     return str(value)
 
 
-def write_json(path, data):
-    Path(path).write_text(json.dumps(_plain(data), indent=2) + "\n")
+def write_json(path, data, indent=2, non_finite=str):
+    Path(path).write_text(json.dumps(_plain(data, non_finite), indent=indent) + "\n")
 
 
 def write_csv(path, columns):
