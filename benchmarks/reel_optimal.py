@@ -6,7 +6,8 @@ feedforward PI, on the 10-segment reel-lay model over 50 s (section 10.4 extensi
 Cases: the reference sea (A = 4 deg, T = 8 s, limits not binding for the PI) and the
 short sea (A = 4 deg, T = 6 s, power limit binding). Each: the active closed loop (50 Hz,
 exact knowledge), then IPOPT over the drive moment on a 0.1 s grid (4 RK4 steps per
-interval), started from the closed loop, at most ``--max-iter`` (80) IPOPT iterations.
+interval), started from the closed loop, at most ``--max-iter`` (150) IPOPT iterations,
+with the Hessian ``--hessian`` (gauss-newton, or exact: the Lagrangian's).
 Target: under 2 min (build + solve).
 Writes benchmarks/results/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*).
 """
@@ -31,25 +32,26 @@ KEYS = ("delta_U_F_kN", "tension_rms_deviation_kN", "delta_omega_E_pct", "peak_p
         "peak_moment_kNm", "time_at_limits_s")
 
 
-def config(amplitude, period, horizon, max_iter):
+def config(amplitude, period, horizon, max_iter, hessian):
     data = yaml.safe_load((ROOT / "problems/reel_lay.yaml").read_text())
     data["horizon_s"] = horizon
     data["vessel_swaying"].update(amplitude_deg=amplitude, period_s=period)
     data["solver"]["method"] = "ipopt"
-    data["solver"]["ipopt"] = {"tol": 1e-6, "max_iter": max_iter}
+    data["solver"]["ipopt"] = {"tol": 1e-6, "max_iter": max_iter, "hessian": hessian}
     return parse_config(data)
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--max-iter", type=int, default=80, help="IPOPT iteration cap per case")
+    ap.add_argument("--max-iter", type=int, default=150, help="IPOPT iteration cap per case")
+    ap.add_argument("--hessian", choices=("gauss-newton", "exact"), default="gauss-newton")
     args = ap.parse_args()
     horizon = 20.0 if args.quick else 50.0
     load0, start = load_average(), time.perf_counter()
     rows = []
     for A, T in ((4.0, 8.0), (4.0, 6.0)):
-        cfg = config(A, T, horizon, args.max_iter)
+        cfg = config(A, T, horizon, args.max_iter, args.hessian)
         ocp = reel_lay.build(cfg, "ipopt")
         runs, _ = reel_lay.run_cases(cfg, ocp.info["lay"])
         opt = solve_optimal(ocp, runs["active"], cfg)
@@ -72,11 +74,12 @@ def main():
     out = ROOT / "benchmarks/results" / ("reel_optimal_quick" if args.quick else "reel_optimal")
     write_json(out.with_suffix(".json"), {"environment": env, "horizon_s": horizon, "segments": 10,
                                           "interval_s": 0.1, "steps_per_interval": 4,
-                                          "target_s": TARGET_S, "max_iter": args.max_iter, "cases": rows})
+                                          "target_s": TARGET_S, "max_iter": args.max_iter, "hessian": args.hessian, "cases": rows})
     lines = [f"# Optimal reel-drive moment vs the feedforward PI ({horizon:g} s, 10 segments)", ""]
     lines += header_lines(env, total) + ["",
         "IPOPT over the drive moment (piecewise constant, 0.1 s; 4 RK4 steps per interval; power and "
-        "structure-force limits at every step), started from the active closed loop (50 Hz).", "",
+        "structure-force limits at every step), started from the active closed loop (50 Hz); "
+        f"Hessian: {args.hessian}.", "",
         "| sea | case | delta U_F [kN] | RMS tension deviation [kN] | delta omega_E [%] | peak power [kW] | peak moment [kN m] | at limits [s] |",
         "|---|---|---|---|---|---|---|---|"]
     for r in rows:

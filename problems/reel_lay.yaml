@@ -43,4 +43,6 @@ sweep:
   amplitudes_deg: [1, 2, 3, 4]
   periods_s: [6, 8, 10, 12]
 solver:
-  method: pid              # ipopt: also the optimal drive moment (a few minutes)
+  method: pid              # ipopt: also the optimal drive moment (about 2 min)
+  ipopt:
+    hessian: gauss-newton  # the optimal drive's objective is least squares (exact: about 400 s)

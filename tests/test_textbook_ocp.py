@@ -150,3 +150,35 @@ def test_spline_drive_ipopt_and_nelder_mead_agree(spline_problem):
         # (RK4 with a cubic control is accurate to ~1e-9 at this step)
         assert res.objective > J_STAR
         assert res.objective == pytest.approx(J_STAR, rel=0.02)
+
+
+def test_gauss_newton_reaches_the_exact_hessian_optimum():
+    """Gauss-Newton changes the path, not the optimum: on a nonlinear plant
+    (x' = -x^3 + u) with a least-squares objective both Hessians give the same KKT point;
+    on the LQR it also meets tanh(T)."""
+    x, u = ca.SX.sym("x"), ca.SX.sym("u")
+    results = {}
+    for name, rhs in (("cubic", -x**3 + u), ("lqr", u)):
+        for hessian in ("exact", "gauss-newton"):
+            ocp = Ocp(Model.from_casadi(x, u, rhs), horizon=T, intervals=100)
+            ocp.minimize_least_squares(ca.vertcat(x, u))
+            ocp.initial_state([1.5])
+            ocp.bound(u, -0.8, None)
+            res = ocp.solve(method="ipopt", hessian=hessian)
+            assert res.stats["success"], (name, hessian, res.stats["status"])
+            assert res.stats["hessian"] == hessian
+            results[name, hessian] = res
+    for name in ("cubic", "lqr"):
+        a, b = results[name, "exact"], results[name, "gauss-newton"]
+        assert b.objective == pytest.approx(a.objective, rel=1e-7)
+        # the controls agree to the solver's tolerance; largest (1e-4) where the bound lets go
+        assert np.abs(b.u["u"] - a.u["u"]).max() < 1e-3
+        assert np.abs(b.x["x"] - a.x["x"]).max() < 1e-5
+    assert results["lqr", "exact"].u["u"].min() == pytest.approx(-0.8, abs=1e-6)  # the bound binds
+
+
+def test_gauss_newton_needs_least_squares_terms(integrator):
+    with pytest.raises(ValueError, match="gauss-newton.*minimize_least_squares"):
+        lqr(integrator, 10).solve(method="ipopt", hessian="gauss-newton")
+    with pytest.raises(ValueError, match="hessian 'newton': expected one of exact, gauss-newton"):
+        lqr(integrator, 10).solve(method="ipopt", hessian="newton")

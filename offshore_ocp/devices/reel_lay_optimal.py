@@ -31,9 +31,10 @@ def drive_ocp(lay, amplitude_deg, period, horizon, intervals, steps):
     ocp = Ocp(lay.casadi_model(limiter=False, moment_unit=MOMENT_UNIT), horizon, intervals, steps)
     ocp.param_values = lay.parameters(amplitude_deg, period)
     y = ocp.y
-    ocp.minimize_integral(((y["top_tension"] - lay.T0) / 1e5) ** 2, name="tension_deviation")
-    ocp.bound(y["drive_power"], -lay.limits.power, lay.limits.power, name="drive_power")
-    ocp.bound(y["structure_force"], -lay.limits.force, lay.limits.force, name="structure_force")
+    ocp.minimize_least_squares((y["top_tension"] - lay.T0) / 1e5, name="tension_deviation")
+    # the limits as fractions of themselves: IPOPT measures infeasibility in the constraints' units
+    ocp.bound(y["drive_power"] / lay.limits.power, -1.0, 1.0, name="drive_power")
+    ocp.bound(y["structure_force"] / lay.limits.force, -1.0, 1.0, name="structure_force")
     return ocp
 
 
@@ -69,7 +70,8 @@ def solve_optimal(ocp, active_run, cfg):
     options = {"ipopt.tol": cfg.solver.ipopt.tol, "ipopt.max_iter": cfg.solver.ipopt.max_iter,
                "ipopt.linear_solver": cfg.solver.ipopt.linear_solver, **WARM_START}
     result = ocp.solve("ipopt", initial_guess=theta, state_guess=X, threads=cfg.solver.threads,
-                       jit=cfg.solver.jit, options=options)
+                       jit=cfg.solver.jit, options=options,
+                       hessian=cfg.solver.ipopt.hessian)
     st = result.stats
     dt = ocp.interval_length / ocp.steps
     summary = dict(reel_metrics(result.y, lay.omega0, dt))
@@ -77,6 +79,7 @@ def solve_optimal(ocp, active_run, cfg):
                     "success": bool(st["success"]), "iterations": st["iterations"],
                     "build_time_s": st["build_time_s"], "solve_time_s": st["solve_time_s"],
                     "max_bound_violation": st["max_violation"], "intervals": ocp.intervals,
-                    "steps_per_interval": ocp.steps, "nlp_variables": st["nlp_variables"],
+                    "steps_per_interval": ocp.steps, "hessian": cfg.solver.ipopt.hessian,
+                    "nlp_variables": st["nlp_variables"],
                     "solver_options": st["options"]})
     return OptimalDrive(result, summary, bool(st["success"]))

@@ -76,11 +76,21 @@ class AFrameParameters:
 
 
 def aframe_model(params: AFrameParameters, motion) -> Model:
-    """Build the symbolic simplified A-frame for given parameters and vessel motion."""
+    """Build the symbolic simplified A-frame for given parameters and vessel motion.
+
+    ``motion``: a vessel motion of time (``point``, ``point_velocity``), or a
+    :class:`~offshore_ocp.motion.pulley_input.PulleyInput`, whose 12 symbols become
+    parameters after the physical ones (the model's t is then the time in an interval)."""
     t = ca.SX.sym("t")
     x = ca.vertcat(*[ca.SX.sym(n) for n in STATE_NAMES])
     u = ca.vertcat(*[ca.SX.sym(n) for n in CONTROL_NAMES])
     p = ca.vertcat(*[ca.SX.sym(n) for n in PARAM_NAMES])
+    param_names, param_values = PARAM_NAMES, [params.load_mass, params.rope_EA, params.rope_damping]
+    inputs = getattr(motion, "symbols", None)
+    if inputs is not None:
+        p = ca.vertcat(p, inputs)
+        param_names = PARAM_NAMES + tuple(motion.names)
+        param_values = param_values + list(motion.default_values)
     load_mass, rope_EA, rope_damping = p[0], p[1], p[2]
     r_load, v_load = x[0:3], x[3:6]
     drum_angle, drum_speed = x[6], x[7]
@@ -116,6 +126,6 @@ def aframe_model(params: AFrameParameters, motion) -> Model:
         "pulley_x": pulley[0], "pulley_y": pulley[1], "pulley_z": pulley[2],
     }
     x0 = np.array([*params.load_start, 0.0, 0.0, 0.0, 0.0, 0.0])
-    return Model("aframe", t, x, u, p, xdot, STATE_NAMES, CONTROL_NAMES, PARAM_NAMES,
-                 [params.load_mass, params.rope_EA, params.rope_damping], outputs,
+    return Model("aframe", t, x, u, p, xdot, STATE_NAMES, CONTROL_NAMES, param_names,
+                 param_values, outputs,
                  chains={"drum_acceleration": ("drum_speed", "drum_angle")}, x0=x0)

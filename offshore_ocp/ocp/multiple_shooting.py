@@ -31,8 +31,11 @@ SOLVER_OPTIONS = {
 }
 
 
+HESSIANS = ("exact", "gauss-newton")
+
+
 def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=None,
-                            threads=None, jit=False, state_guess=None):
+                            threads=None, jit=False, state_guess=None, hessian="exact"):
     """Transcribe and solve; returns a :class:`Result` with build and solve times apart.
 
     ``initial_guess``: drive parameters (default the drives' own guess); ``state_guess``:
@@ -40,9 +43,18 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     simulation of the initial drive.
     ``threads``: intervals are evaluated on that many threads (default: all cores, at most 4);
     ``jit``: compile the interval Function and its derivatives (faster solve, slower build).
+    ``hessian``: "exact" (the Lagrangian's, IPOPT's default) or "gauss-newton" (the
+    least-squares terms' 2 J^T J, every integral must be a least-squares one; the
+    constraints' curvature is left out, which is cheap and works where the constraints
+    are close to linear near the optimum).
     """
     if solver not in SOLVER_OPTIONS:
         raise ValueError(f"solver {solver!r}: expected one of {sorted(SOLVER_OPTIONS)}")
+    if hessian not in HESSIANS:
+        raise ValueError(f"hessian {hessian!r}: expected one of {', '.join(HESSIANS)}")
+    if hessian == "gauss-newton" and len(ocp.residuals) != len(ocp.integrals):
+        raise ValueError("hessian 'gauss-newton': every integral objective must be added by "
+                         "minimize_least_squares")
     t_build = time.perf_counter()
     model, N = ocp.model, ocp.intervals
     nx = model.nx
@@ -56,7 +68,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     p = ca.MX.sym("p", len(ocp.p))
     W = ocp.interval_params(theta)
     t0 = ca.DM(ocp.grid[:-1]).T
-    XF, Q, G, E, _, _, UE = Fmap(X[:, :-1], t0, W, ca.repmat(p, 1, N))
+    XF, Q, G, E, _, _, UE, R = Fmap(X[:, :-1], t0, W, ca.repmat(p, 1, N))
     _, _, _, terminal, path = ocp.functions()
 
     J = ca.sum2(Q) + terminal(ocp.horizon, X[:, -1], UE[:, -1], p)
@@ -124,6 +136,9 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     nlp = {"x": z, "p": p, "f": J, "g": ca.vertcat(*g)}
     opts = dict(SOLVER_OPTIONS[solver])
     opts.update(options or {})
+    if hessian == "gauss-newton":
+        opts["hess_lag"] = gauss_newton_hessian(z, p, R, J - ca.sum2(Q), ocp.interval_length / ocp.steps,
+                                                sum(gi.numel() for gi in g))
     nlpsol = ca.nlpsol("ms", solver, nlp, opts)
     build_time = time.perf_counter() - t_build
 
@@ -136,7 +151,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     zopt = np.asarray(sol["x"]).reshape(-1)
     Xopt = zopt[: nx * (N + 1)].reshape((nx, N + 1), order="F")
     theta_opt = zopt[nx * (N + 1): nx * (N + 1) + ocp.n_decisions]
-    _, _, _, _, XS, US_, UE_ = (np.asarray(v) for v in Fmap(Xopt[:, :-1], t0, ca.Function("W", [theta], [W])(theta_opt),
+    _, _, _, _, XS, US_, UE_, _ = (np.asarray(v) for v in Fmap(Xopt[:, :-1], t0, ca.Function("W", [theta], [W])(theta_opt),
                                                             np.repeat(ocp.param_values.reshape(-1, 1), N, axis=1)))
     t, x, u, y = trajectories(ocp, XS, US_, Xopt[:, -1], UE_[:, -1])
     stats = {
@@ -146,13 +161,27 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
         "build_time_s": build_time, "solve_time_s": solve_time,
         "nlp_variables": int(z.numel()), "nlp_constraints": int(sum(gi.numel() for gi in g)),
         "options": {k: v for k, v in opts.items() if not isinstance(v, dict)},
-        "threads": threads, "jit": bool(jit),
+        "threads": threads, "jit": bool(jit), "hessian": hessian,
         "time_in_derivatives_s": float(sum(v for k, v in st.items()
                                            if k in ("t_wall_nlp_hess_l", "t_wall_nlp_jac_g", "t_wall_nlp_grad_f"))),
     }
     result = Result(float(sol["f"]), t, x, u, y, theta_opt, stats)
     stats["max_violation"] = max_violation(ocp, result)
     return result
+
+
+def gauss_newton_hessian(z, p, R, rest, dt, n_g):
+    """hess_lag for nlpsol: sigma (2 dt sum_j J_j^T J_j + Hessian of the non-integral
+    objective terms); R holds the residuals at every RK4 step start (the integral
+    int |r|^2 dt read as the rectangle rule)."""
+    Jr = ca.jacobian(ca.vec(R), z)
+    H = 2.0 * dt * ca.mtimes(Jr.T, Jr)
+    if ca.depends_on(rest, z):
+        H = H + ca.hessian(rest, z)[0]
+    sigma = ca.MX.sym("lam_f")
+    lam_g = ca.MX.sym("lam_g", n_g)
+    return ca.Function("nlp_hess_l", [z, p, sigma, lam_g], [ca.triu(sigma * H)],
+                       ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
 
 
 def max_violation(ocp, result):

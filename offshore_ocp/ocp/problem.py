@@ -43,6 +43,7 @@ class Ocp:
         self.x, self.u, self.y, self.p, self.t = model.x, model.u, model.y, model.p, model.t
         self.param_values = model.param_values.copy()
         self.integrals, self.terminals, self.peaks, self.bounds = [], [], [], []
+        self.residuals = []       # (name, sqrt(weight) r) of least-squares integrals
         self.x0 = model.x0.copy()
         self.free_initial = set()
         self.drives = {name: PiecewiseConstant(intervals) for name in model.u.names}
@@ -60,6 +61,18 @@ class Ocp:
     def minimize_integral(self, expr, weight=1.0, name=None):
         """Add weight * int_0^T expr dt."""
         self.integrals.append((name or f"integral{len(self.integrals)}", weight * expr))
+        return self
+
+    def minimize_least_squares(self, residual, weight=1.0, name=None):
+        """Add weight * int_0^T |residual|^2 dt. Solving with ``hessian="gauss-newton"``
+        approximates the Lagrangian's Hessian by 2 int J_r^T J_r dt from these residuals."""
+        weight = float(weight)
+        if weight < 0:
+            raise ValueError(f"least-squares weight {weight}: must not be negative")
+        r = ca.vec(residual)
+        name = name or f"integral{len(self.integrals)}"
+        self.integrals.append((name, weight * ca.sumsqr(r)))
+        self.residuals.append((name, np.sqrt(weight) * r))
         return self
 
     def minimize_terminal(self, expr, weight=1.0, name=None):
@@ -202,11 +215,16 @@ class Ocp:
         terminal = m.function("terminal", sum((e for _, e in self.terminals), ca.SX(0)))
         return integrand, path_f, peak_f, terminal, path
 
+    def residual_function(self):
+        """The stacked least-squares residuals as a Function of (t, x, u, p)."""
+        return self.model.function("residuals", ca.vertcat(*[r for _, r in self.residuals])
+                                   if self.residuals else ca.SX(0, 1))
+
     def interval_function(self, steps=None, jit=False, as_path=False):
         integrand, path_f, peak_f, _, _ = self.functions(as_path)
         law, size = self.control_law()
         return build_interval(self.model, law, size, self.interval_length, steps or self.steps,
-                              integrand, path_f, peak_f, jit=jit)
+                              integrand, path_f, peak_f, self.residual_function(), jit=jit)
 
     # ---- solving --------------------------------------------------------------------
     def solve(self, method="ipopt", **options):

@@ -119,6 +119,9 @@ class IpoptConfig(Strict):
     tol: float = Field(1e-8, gt=0)
     max_iter: int = Field(1000, ge=1)
     linear_solver: Literal["mumps"] = "mumps"
+    hessian: Literal["exact", "gauss-newton"] = Field(
+        "exact", description="gauss-newton: 2 J^T J of least-squares objectives (cheaper per "
+                             "iteration; the reel-lay optimal drive uses it)")
 
 
 

@@ -1,0 +1,128 @@
+"""Heave-compensation controllers for the A-frame's drum, each a step
+``controller.step(k, measured) -> drum acceleration`` at the controller's rate.
+
+What every controller is given at step k (the ``measured`` dict, ``delay`` periods old):
+the plant's state (load position and velocity, drum angle and speed) and the motion
+reference unit's pulley position, velocity and acceleration at sample k - delay.
+
+- :class:`MpcController`: receding-horizon multiple shooting (``control/mpc.py``) on its
+  own model of the A-frame, the pulley's motion over the horizon from a predictor; the
+  delayed state is first carried forward over the delay with the model and the controls
+  it has itself applied since.
+- :class:`FeedforwardPid`: the industrial standard. Rope speed = feedforward of the
+  pulley's velocity along the rope (extrapolated over the delay by the measured
+  acceleration) + PID on the load's depth error; an inner speed loop turns the drum-speed
+  error into acceleration (the drum speed carried over the delay by the accelerations it
+  has itself applied); both clamped to the drive limits.
+- :class:`OpenLoopDrive`: a drum-acceleration sequence computed beforehand (the
+  open-loop optimal drive), replayed without feedback.
+"""
+import numpy as np
+
+from .pid import PID
+
+
+def clamp_acceleration(a, speed, period, speed_max, accel_max):
+    """The acceleration nearest a that keeps |speed + a T| <= speed_max and |a| <= accel_max."""
+    a = min(max(a, -accel_max), accel_max)
+    hi = (speed_max - speed) / period
+    lo = (-speed_max - speed) / period
+    return float(min(max(a, max(lo, -accel_max)), min(hi, accel_max)))
+
+
+class OpenLoopDrive:
+    name = "open-loop"
+
+    def __init__(self, accelerations):
+        self.accelerations = np.asarray(accelerations, dtype=float).reshape(-1)
+
+    def step(self, k, measured):
+        return float(self.accelerations[k]) if k < self.accelerations.size else 0.0
+
+
+class FeedforwardPid:
+    """Feedforward of the pulley's motion + PID on the depth error + a speed loop.
+
+    ``gains``: kp [1/s], ki [1/s^2], kd [-] of the rope-speed correction from the depth
+    error; ``speed_gain`` [1/s] of the inner loop (drum acceleration per speed error)."""
+
+    name = "pid"
+
+    def __init__(self, params, period, delay_periods, target_depth, speed_max, accel_max,
+                 kp=0.02, ki=0.0, kd=0.0, speed_gain=10.0):
+        self.r = params.drum_radius
+        self.period, self.delay = float(period), int(delay_periods)
+        self.target = float(target_depth)
+        self.speed_max, self.accel_max = speed_max / self.r, accel_max / self.r
+        self.speed_gain = float(speed_gain)
+        self.pid = PID(kp, ki, kd, period, derivative_filter=period if kd else None)
+        self.applied = []
+
+    def step(self, k, m):
+        lag = self.delay * self.period
+        pulley = np.array([m["pulley_x"], m["pulley_y"], m["pulley_z"]])
+        velocity = np.array([m["pulley_vx"], m["pulley_vy"], m["pulley_vz"]])
+        accel = np.array([m["pulley_ax"], m["pulley_ay"], m["pulley_az"]])
+        velocity_now = velocity + accel * lag                 # over the measurement delay
+        load = np.array([m["load_x"], m["load_y"], m["load_z"]])
+        rope = pulley - load
+        direction = rope / np.linalg.norm(rope)
+        # d|SL|/dt = e.(v_S - v_L): pay out what the pulley rises along the rope
+        feedforward = -float(direction @ velocity_now) / self.r
+        correction = self.pid.update(0.0, self.target - m["load_z"]) / self.r   # haul in if low
+        speed_ref = min(max(feedforward - correction, -self.speed_max), self.speed_max)
+        # the drum's speed now: the delayed reading plus what this controller has applied since
+        speed = m["drum_speed"] + self.period * sum(self.applied[max(k - self.delay, 0):k])
+        a_ff = -float(direction @ accel) / self.r            # the rope acceleration to follow
+        a = clamp_acceleration(a_ff + self.speed_gain * (speed_ref - speed), speed, self.period,
+                               self.speed_max, self.accel_max)
+        self.applied.append(a)
+        return a
+
+
+class MpcController:
+    """Receding horizon on the controller's model with predicted pulley motion.
+
+    ``horizon``: a :class:`~offshore_ocp.control.mpc.RecedingHorizon` on a model fed by
+    :class:`~offshore_ocp.motion.pulley_input.PulleyInput`; ``predictor``: predicts the
+    pulley from sample k - delay on; ``step_model``: Function (x, u, p) -> x over one
+    period (the delay compensation)."""
+
+    name = "mpc"
+
+    def __init__(self, horizon, predictor, step_model, delay_periods, state_names, limits):
+        from ..motion.pulley_input import interval_inputs
+        self.horizon, self.predictor, self.step_model = horizon, predictor, step_model
+        self.delay = int(delay_periods)
+        self.state_names = tuple(state_names)
+        self.speed_index = self.state_names.index("drum_speed")   # exact after the carry-forward
+        self.applied = []
+        self._inputs = interval_inputs
+        self.failures = 0
+        self.period, self.speed_max, self.accel_max = limits   # the drive's own limiter
+        self.largest_clamp = 0.0
+
+    def step(self, k, m):
+        N, d = self.horizon.N, self.delay
+        x = np.array([m[n] for n in self.state_names])
+        seen = max(k - d, 0)
+        position, velocity = self.predictor.predict(seen, d + N)
+        inputs = self._inputs(position, velocity)            # intervals seen .. seen + d + N - 1
+        pf = self.horizon.fixed_values
+        for j in range(k - seen):                            # carry the delayed state to now
+            u = self.applied[seen + j] if seen + j < len(self.applied) else 0.0
+            x = np.asarray(self.step_model(x, u, self._params(pf, inputs[:, j]))).ravel()
+        u, info = self.horizon.solve(x, inputs[:, k - seen:k - seen + N])
+        if not info["success"]:
+            self.failures += 1
+        a = clamp_acceleration(float(u[0]), x[self.speed_index], self.period,
+                               self.speed_max, self.accel_max)
+        self.largest_clamp = max(self.largest_clamp, abs(a - float(u[0])))
+        self.applied.append(a)
+        return a
+
+    def _params(self, fixed, stage):
+        p = np.empty(self.horizon.fixed_index.size + self.horizon.stage_index.size)
+        p[self.horizon.fixed_index] = fixed
+        p[self.horizon.stage_index] = stage
+        return p

@@ -1,0 +1,49 @@
+# Closed-loop heave compensation in an irregular sea (issue 7): `ocp simulate`.
+# The A-frame sits on the stern of the shipped 83 m supply vessel (MSS RAOs; CG 5.4 m aft
+# of midships, so the stern is about 36 m aft of it), pulley 2 m beyond the stern.
+# Frame: x aft, z up, z = 0 at the water line. SI units, radians unless a key ends in _deg.
+device: aframe
+name: A-frame on a supply vessel's stern, Hs 2.5 m, Tp 9 s, head seas
+horizon_s: 60.0            # for `ocp solve` (the open-loop OCP over this sea)
+interval_s: 0.1
+steps_per_interval: 2
+target_depth: -300.0
+
+vessel:
+  sea_state: {hs: 2.5, tp: 9.0, heading_deg: 180.0, seed: 1}
+
+aframe:
+  pulley: [38.0, 0.0, 13.0]
+  drum_centre: [21.0, 0.0, 4.0]
+  drum_radius: 1.0
+  rope: {EA: 5.0265e8, damping: 1.557e4}
+  load: {mass: 1.0e5, start: [38.0, 0.0, -300.0]}
+
+limits:
+  drum_starts_at_rest: true
+  rope_speed: 2.5            # m/s
+  rope_acceleration: 2.0     # m/s^2
+  min_rope_tension: 0.0
+
+closed_loop:
+  duration_s: 600.0          # 10 minutes
+  period_s: 0.1              # 10 Hz
+  substeps: 10               # plant RK4 at 10 ms
+  delay_s: 0.1               # every measurement is 0.1 s old
+  history_s: 120.0           # MRU record before t = 0
+  settle_s: 20.0
+  plant: {rope_stiffness_factor: 0.8, load_mass_factor: 1.1}
+  mru_noise: {position_m: 0.01, velocity_m_s: 0.01, acceleration_m_s2: 0.02}
+  mpc:
+    horizon_s: 3.0
+    steps_per_interval: 2
+    solver: sqp              # ipopt | fatrop | sqp (sqpmethod + qrqp)
+    predictor: autoregressive
+    ar_order: 24
+    ar_window_s: 120.0
+    ar_refit_s: 10.0
+    weights: {load_depth_m: 0.01, rope_paid_out_m: 1.0, rope_acceleration_m_s2: 20.0}
+  pid: {kp: 0.02, ki: 0.0, kd: 0.0, speed_gain: 10.0}
+
+solver:
+  method: ipopt
