@@ -4,7 +4,7 @@
     ocp solve FILE [--method ipopt|nelder-mead|sqpmethod|ik|pid] [--out DIR] [--no-plot]
     ocp verify FILE [--from DIR] [--method ...] [--out DIR] [--no-plot]
     ocp sweep FILE [--out DIR] [--no-plot]        (reel lay: the Fig. 10.38 surfaces)
-    ocp simulate FILE [--controller mpc|pid|open-loop] [--solver ipopt|fatrop|sqp]
+    ocp simulate FILE [--controller mpc|pid|open-loop|idle] [--solver ipopt|fatrop|sqp]
                  [--predictor autoregressive|perfect] [--out DIR] [--no-plot]   (A-frame)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
@@ -156,22 +156,22 @@ def cmd_simulate(args):
     if cfg.device != "aframe":
         raise InputError(f"{args.file}: ocp simulate: only the aframe device has a closed loop "
                          f"(this file is {cfg.device})")
-    from .devices import aframe_simulate
+    from .devices import aframe_simulate as device
     try:
-        aframe_simulate.drive_limits(cfg)
-        result, summary = aframe_simulate.simulate(cfg, args.controller, args.solver, args.predictor,
-                                                   progress=not args.no_progress)
+        device.check(cfg)
+        result, summary = device.simulate(cfg, args.controller, args.solver, args.predictor,
+                                          progress=not args.no_progress)
     except (ValueError, KeyError) as err:
         raise InputError(f"{args.file}: {err}") from None
     except (RuntimeError, FloatingPointError) as err:
         raise SolveFailed(f"{args.file}: closed loop failed: {str(err).splitlines()[-1]}; nothing written") from None
     summary.update({"provenance": provenance(args.file), "problem": cfg.model_dump(mode="json")})
-    print(aframe_simulate.format_summary(summary))
-    csv = {"trajectories.csv": aframe_simulate.trajectory_table(result)}
+    print(device.format_summary(summary))
+    csv = {"trajectories.csv": device.trajectory_table(result)}
     if result.solve_times_s.size:
-        csv["solve_times.csv"] = aframe_simulate.solve_time_table(result, cfg.closed_loop.period_s)
+        csv["solve_times.csv"] = device.solve_time_table(result, cfg.closed_loop.period_s)
     write_outputs(args, f"{Path(args.file).stem}_{args.controller}", {"summary.json": summary}, csv,
-                  ("simulate.png", lambda path: aframe_simulate.plot(result, summary, path)))
+                  ("simulate.png", lambda path: device.plot(result, summary, path)))
 
 
 def cmd_solve(args):
@@ -292,9 +292,9 @@ def parser():
     w.add_argument("--out", default=None, help="output folder (default results/<file stem>_sweep)")
     w.add_argument("--no-plot", action="store_true", help="skip sweep.png")
     w.set_defaults(func=cmd_sweep)
-    m = sub.add_parser("simulate", help="closed-loop heave compensation in the file's sea (A-frame)")
+    m = sub.add_parser("simulate", help="a controller in closed loop in the file's sea (A-frame)")
     m.add_argument("file")
-    m.add_argument("--controller", choices=("mpc", "pid", "open-loop"), default="mpc")
+    m.add_argument("--controller", choices=("mpc", "pid", "open-loop", "idle"), default="mpc")
     m.add_argument("--solver", choices=("ipopt", "fatrop", "sqp"), default=None,
                    help="the MPC's NLP solver (default: closed_loop.mpc.solver)")
     m.add_argument("--predictor", choices=("autoregressive", "perfect"), default=None,

@@ -27,6 +27,10 @@ def _format(err: ValidationError) -> str:
     msg = e["msg"].removeprefix("Value error, ")
     if e["type"] == "extra_forbidden":
         msg = "unknown key"
+    # a model validator names its key first ("delay_s: ..."): join it to the path
+    head, sep, rest = msg.partition(": ")
+    if loc and sep and head.replace("_", "").replace(".", "").isalnum() and " " not in head:
+        return f"{loc}.{head}: {rest}"
     return f"{loc}: {msg}" if loc else msg
 
 

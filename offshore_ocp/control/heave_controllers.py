@@ -34,10 +34,12 @@ class OpenLoopDrive:
     name = "open-loop"
 
     def __init__(self, accelerations):
-        self.accelerations = np.asarray(accelerations, dtype=float).reshape(-1)
+        a = np.asarray(accelerations, dtype=float)
+        self.accelerations = a.reshape(a.shape[0], -1)     # one row per period
 
     def step(self, k, measured):
-        return float(self.accelerations[k]) if k < self.accelerations.size else 0.0
+        a = self.accelerations
+        return a[k] if k < a.shape[0] else np.zeros(a.shape[1])
 
 
 class FeedforwardPid:
@@ -81,45 +83,45 @@ class FeedforwardPid:
 
 
 class MpcController:
-    """Receding horizon on the controller's model with predicted pulley motion.
+    """Receding horizon on the controller's model with a predicted vessel or pulley motion.
 
-    ``horizon``: a :class:`~offshore_ocp.control.mpc.RecedingHorizon` on a model fed by
-    :class:`~offshore_ocp.motion.pulley_input.PulleyInput`; ``predictor``: predicts the
-    pulley from sample k - delay on; ``step_model``: Function (x, u, p) -> x over one
-    period (the delay compensation)."""
+    ``horizon``: a :class:`~offshore_ocp.control.mpc.RecedingHorizon` whose stage inputs
+    are the motion; ``predictor.predict(k, n)`` gives the motion from sample k on (two
+    arrays, values and rates), ``inputs_from`` turns them into the horizon's inputs;
+    ``step_model``: Function (x, u, p) -> x over one period (the delay carry-forward);
+    ``limiter(x, u) -> u``: the drive's own limiter, applied to the solver's answer."""
 
     name = "mpc"
 
-    def __init__(self, horizon, predictor, step_model, delay_periods, state_names, limits):
-        from ..motion.pulley_input import interval_inputs
+    def __init__(self, horizon, predictor, step_model, delay_periods, state_names, limiter,
+                 inputs_from):
         self.horizon, self.predictor, self.step_model = horizon, predictor, step_model
         self.delay = int(delay_periods)
         self.state_names = tuple(state_names)
-        self.speed_index = self.state_names.index("drum_speed")   # exact after the carry-forward
+        self.limiter, self.inputs_from = limiter, inputs_from
         self.applied = []
-        self._inputs = interval_inputs
         self.failures = 0
-        self.period, self.speed_max, self.accel_max = limits   # the drive's own limiter
         self.largest_clamp = 0.0
+        nu = horizon.model.nu
+        self._zero = np.zeros(nu)
 
     def step(self, k, m):
         N, d = self.horizon.N, self.delay
         x = np.array([m[n] for n in self.state_names])
         seen = max(k - d, 0)
-        position, velocity = self.predictor.predict(seen, d + N)
-        inputs = self._inputs(position, velocity)            # intervals seen .. seen + d + N - 1
+        values, rates = self.predictor.predict(seen, d + N)
+        inputs = self.inputs_from(values, rates)            # intervals seen .. seen + d + N - 1
         pf = self.horizon.fixed_values
         for j in range(k - seen):                            # carry the delayed state to now
-            u = self.applied[seen + j] if seen + j < len(self.applied) else 0.0
+            u = self.applied[seen + j] if seen + j < len(self.applied) else self._zero
             x = np.asarray(self.step_model(x, u, self._params(pf, inputs[:, j]))).ravel()
         u, info = self.horizon.solve(x, inputs[:, k - seen:k - seen + N])
         if not info["success"]:
             self.failures += 1
-        a = clamp_acceleration(float(u[0]), x[self.speed_index], self.period,
-                               self.speed_max, self.accel_max)
-        self.largest_clamp = max(self.largest_clamp, abs(a - float(u[0])))
-        self.applied.append(a)
-        return a
+        limited = np.asarray(self.limiter(x, u), dtype=float).reshape(-1)
+        self.largest_clamp = max(self.largest_clamp, float(np.abs(limited - u).max()))
+        self.applied.append(limited)
+        return limited
 
     def _params(self, fixed, stage):
         p = np.empty(self.horizon.fixed_index.size + self.horizon.stage_index.size)

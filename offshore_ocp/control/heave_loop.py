@@ -14,7 +14,6 @@ acceleration channels).
 
 Compensation efficiency: 1 - std(load heave) / std(pulley heave) over <settle_s, end>.
 """
-import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,7 +21,7 @@ import numpy as np
 from ..models.aframe import STATE_NAMES, aframe_model
 from ..motion.irregular import point_kinematics
 from ..motion.pulley_input import PulleyInput, interval_inputs
-from .closed_loop import period_step_function
+from .fed_loop import run_fed_loop
 
 
 @dataclass
@@ -93,54 +92,23 @@ def run(scenario, controller, mru=None, progress=False):
     """Simulate ``controller`` (``step(k, measured) -> drum acceleration``) on the plant."""
     mru = MruRecord.of(scenario) if mru is None else mru
     plant = plant_model(scenario)
-    T, S, n, d = scenario.period_s, scenario.substeps, scenario.periods, scenario.delay_periods
-    step = period_step_function(plant, T, S)
-    o = mru.offset
+    n, o = scenario.periods, mru.offset
     inputs = interval_inputs(mru.position[o:o + n + 1], mru.velocity[o:o + n + 1])
-    fixed = np.asarray(plant.param_values[:3], dtype=float)
-    x = np.asarray(plant.x0, dtype=float).copy()
-    X = np.empty((plant.nx, n * S + 1))
-    U = np.empty(n)
-    seen = []
-    names = STATE_NAMES
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=n, desc=f"closed loop ({controller.name})", unit="step", leave=False)
-    start = time.perf_counter()
-    for k in range(n):
-        j = o + k
-        measured = dict(zip(names, x.tolist()))
+
+    def measure(k, x):
+        measured = dict(zip(STATE_NAMES, x.tolist()))
         for kind, record in zip(("", "v", "a"), mru.measured):
-            measured.update({f"pulley_{kind}{axis}": record[j, i] for i, axis in enumerate("xyz")})
-        seen.append(measured)
-        u = float(controller.step(k, seen[max(k - d, 0)]))
-        xf, xs = step(0.0, x, u, np.r_[fixed, inputs[:, k]])
-        X[:, k * S:(k + 1) * S] = np.asarray(xs)
-        U[k] = u
-        x = np.asarray(xf).ravel()
-        if not np.all(np.isfinite(x)):
-            raise FloatingPointError(f"closed loop ({controller.name}) diverged at t = {(k + 1) * T:.6g} s")
-        if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
-    wall = time.perf_counter() - start
-    X[:, -1] = x
-    t = np.arange(n * S + 1) * (T / S)
-    tau = np.tile(np.arange(S) * (T / S), n)
-    tau = np.r_[tau, T]
-    P = np.repeat(np.vstack([np.repeat(fixed.reshape(-1, 1), n, axis=1), inputs]), S, axis=1)
-    P = np.hstack([P, P[:, -1:]])
-    Uf = np.r_[np.repeat(U, S), U[-1]]
-    N = t.size
-    Y = np.asarray(plant.outputs.map(N)(tau.reshape(1, -1), X, Uf.reshape(1, -1), P))
-    y = {name: Y[i] for i, name in enumerate(plant.output_names)}
+            measured.update({f"pulley_{kind}{axis}": record[o + k, i] for i, axis in enumerate("xyz")})
+        return measured
+
+    t, _, U, y, wall = run_fed_loop(plant, plant.param_values[:3], inputs, controller, measure,
+                                    scenario.period_s, scenario.substeps, scenario.delay_periods,
+                                    progress)
     pulley_z = point_kinematics(scenario.motion, t, scenario.plant_params.pulley)[0][:, 2]
     metrics = heave_metrics(scenario, t, y, pulley_z)
     times = np.asarray(getattr(getattr(controller, "horizon", None), "solve_times", []), dtype=float)
-    return HeaveRun(controller.name, t, y, pulley_z, U, metrics, times,
-                    {"wall_time_s": wall, "periods": n, "substeps": S})
+    return HeaveRun(controller.name, t, y, pulley_z, U[:, 0], metrics, times,
+                    {"wall_time_s": wall, "periods": n, "substeps": scenario.substeps})
 
 
 def heave_metrics(scenario, t, y, pulley_z):

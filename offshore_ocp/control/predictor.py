@@ -61,8 +61,8 @@ def prediction_matrix(a, n):
 
 
 class AutoregressivePredictor:
-    """AR(order) per channel (pulley position and velocity, x y z) on the measured record,
-    sampled every ``dt``.
+    """AR(order) per channel on the measured records of values and rates (the pulley's
+    position and velocity, or the vessel's six DOFs and their rates), sampled every ``dt``.
 
     ``position``, ``velocity``: the records the motion reference unit gives, one row per
     controller sample, step k at row k + ``offset`` (the predictor reads only rows up to
@@ -89,7 +89,7 @@ class AutoregressivePredictor:
         lo = max(0, k + 1 - self.window)
         models = []
         for record in self.records:
-            for axis in range(3):
+            for axis in range(record.shape[1]):
                 x = record[lo:k + 1, axis]
                 mean = float(x.mean())
                 if x.std() < self.still or x.size <= 2 * self.order:
@@ -103,11 +103,11 @@ class AutoregressivePredictor:
         k = k + self.offset
         if self._fitted_at is None or k - self._fitted_at >= self.refit_every or n != self._n:
             self._fit(k, n)
-        out = np.empty((2, n + 1, 3))
+        out = np.empty((2, n + 1, self.records[0].shape[1]))
         i = 0
         for c, record in enumerate(self.records):
             past = record[max(0, k + 1 - self.order):k + 1][::-1]     # newest first
-            for axis in range(3):
+            for axis in range(record.shape[1]):
                 mean, M = self._models[i]
                 i += 1
                 out[c, 0, axis] = past[0, axis]

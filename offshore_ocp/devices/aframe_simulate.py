@@ -2,7 +2,7 @@
 plant that differs from its model, in the problem file's sea (``closed_loop`` keys).
 
 Controllers: ``mpc`` (receding horizon, ``closed_loop.mpc``), ``pid`` (feedforward + PID,
-``closed_loop.pid``) and ``open-loop``. The open-loop drive is optimised beforehand with
+``closed_loop.pid``), ``open-loop`` and ``idle`` (the drum at rest). The open-loop drive is optimised beforehand with
 the sea known: a perfect-preview receding horizon run on the *nominal* plant without
 delay or noise (for compensation over minutes this is the full-horizon optimum, which no
 single NLP over 6000 intervals gives in reasonable time); its accelerations are then
@@ -13,16 +13,28 @@ import dataclasses
 import casadi as ca
 import numpy as np
 
-from ..control.heave_controllers import FeedforwardPid, MpcController, OpenLoopDrive
+from ..control.heave_controllers import FeedforwardPid, MpcController, OpenLoopDrive, clamp_acceleration
 from ..control.heave_loop import HeaveScenario, MruRecord, run
 from ..control.mpc import RecedingHorizon, interval_function
 from ..control.predictor import AutoregressivePredictor, PerfectPreview
 from ..models.aframe import STATE_NAMES, aframe_model
-from ..motion.pulley_input import NAMES, PulleyInput
+from ..motion.pulley_input import NAMES, PulleyInput, interval_inputs
 from .aframe import parameters
 from .vessel import vessel_motion
 
-CONTROLLERS = ("mpc", "pid", "open-loop")
+CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
+
+
+class Idle:
+    name = "idle"
+
+    def step(self, k, measured):
+        return 0.0
+
+
+def check(cfg):
+    """The checks ``ocp simulate`` makes before it runs (limits present)."""
+    drive_limits(cfg)
 
 
 def drive_limits(cfg):
@@ -84,9 +96,14 @@ def mpc_controller(cfg, sc, mru, solver=None, predictor=None, horizon=None):
     model = horizon.model
     kind = predictor or cfg.closed_loop.mpc.predictor
     r = parameters(cfg).drum_radius
+    speed = STATE_NAMES.index("drum_speed")      # exact after the carry-forward (drum kinematics)
+
+    def limiter(x, u):
+        return [clamp_acceleration(float(u[0]), x[speed], sc.period_s, sc.speed_max / r, sc.accel_max / r)]
+
     return MpcController(horizon, predictor_for(cfg, mru, kind),
                          interval_function(model, sc.period_s, cfg.closed_loop.mpc.steps_per_interval),
-                         sc.delay_periods, STATE_NAMES, (sc.period_s, sc.speed_max / r, sc.accel_max / r))
+                         sc.delay_periods, STATE_NAMES, limiter, interval_inputs)
 
 
 def pid_controller(cfg, sc):
@@ -118,6 +135,8 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
                  "horizon_intervals": ctrl.horizon.N}
     elif controller == "pid":
         ctrl = pid_controller(cfg, sc)
+    elif controller == "idle":
+        ctrl = Idle()
     else:
         ctrl, planned = open_loop_controller(cfg, sc, mru, solver, progress)
         extra = {"planned_on_nominal_plant": planned.metrics, "solver": solver or cfg.closed_loop.mpc.solver,
@@ -127,16 +146,20 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
                "wall_time_s": result.stats["wall_time_s"], "periods": result.stats["periods"],
                "delay_periods": sc.delay_periods, "plant": dataclasses.asdict(sc.plant_params)}
     if controller == "mpc":
-        h = ctrl.horizon
-        times = np.asarray(h.solve_times) * 1e3
-        its = np.asarray(h.iterations)
-        summary.update({
-            "solve_time_ms": {"median": float(np.median(times)), "p99": float(np.percentile(times, 99)),
+        summary.update(solver_summary(ctrl))
+    return result, summary
+
+
+def solver_summary(ctrl):
+    """Per-step solve times, iterations, failures and options of an MpcController's run."""
+    h = ctrl.horizon
+    times = np.asarray(h.solve_times) * 1e3
+    its = np.asarray(h.iterations)
+    return {"solve_time_ms": {"median": float(np.median(times)), "p99": float(np.percentile(times, 99)),
                               "max": float(times.max()), "mean": float(times.mean())},
             "iterations": {"median": float(np.median(its)), "max": int(its.max())},
             "failed_solves": int(ctrl.failures), "largest_limiter_correction": float(ctrl.largest_clamp),
-            "solver_options": _plain(h.options)})
-    return result, summary
+            "solver_options": _plain(h.options)}
 
 
 def _plain(options):

@@ -32,9 +32,10 @@ def drive_ocp(lay, amplitude_deg, period, horizon, intervals, steps):
     ocp.param_values = lay.parameters(amplitude_deg, period)
     y = ocp.y
     ocp.minimize_least_squares((y["top_tension"] - lay.T0) / 1e5, name="tension_deviation")
-    # the limits as fractions of themselves: IPOPT measures infeasibility in the constraints' units
-    ocp.bound(y["drive_power"] / lay.limits.power, -1.0, 1.0, name="drive_power")
-    ocp.bound(y["structure_force"] / lay.limits.force, -1.0, 1.0, name="structure_force")
+    # (the limits divided by themselves: 69 iterations instead of 56 on the reference sea,
+    # and no help where they bind; IPOPT's own gradient scaling is left to do it)
+    ocp.bound(y["drive_power"], -lay.limits.power, lay.limits.power, name="drive_power")
+    ocp.bound(y["structure_force"], -lay.limits.force, lay.limits.force, name="structure_force")
     return ocp
 
 

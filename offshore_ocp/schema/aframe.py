@@ -3,6 +3,7 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
+from .closed_loop import ClosedLoopBase, MpcConfig
 from .common import (BoxSectionConfig, HarmonicConfig, IpoptConfig, MaterialConfig, ProblemBase,
                      SplineConfig, Strict, Vec3)
 
@@ -94,22 +95,7 @@ class SolverConfig(Strict):
     nelder_mead: NelderMeadConfig = NelderMeadConfig()
 
 
-class PlantMismatchConfig(Strict):
-    """How the simulated plant differs from the controller's model."""
-
-    rope_stiffness_factor: float = Field(0.8, gt=0, le=10, description="plant EA / model EA")
-    load_mass_factor: float = Field(1.1, gt=0, le=10, description="plant mass / model mass")
-
-
-class MruNoiseConfig(Strict):
-    """White noise on the motion reference unit's channels (seeded by the sea state's seed)."""
-
-    position_m: float = Field(0.01, ge=0)
-    velocity_m_s: float = Field(0.01, ge=0)
-    acceleration_m_s2: float = Field(0.02, ge=0)
-
-
-class MpcWeightsConfig(Strict):
+class AFrameMpcWeightsConfig(Strict):
     """Stage cost: sum of (value / scale)^2 at every node; a scale is what one unit of cost is worth."""
 
     load_depth_m: float = Field(0.01, gt=0, description="load depth error scale, m")
@@ -117,19 +103,8 @@ class MpcWeightsConfig(Strict):
     rope_acceleration_m_s2: float = Field(20.0, gt=0, description="rope acceleration scale, m/s^2")
 
 
-class MpcConfig(Strict):
-    horizon_s: float = Field(3.0, gt=0, le=60, description="prediction horizon, s")
-    steps_per_interval: int = Field(2, ge=1, le=20, description="RK4 steps per controller period")
-    solver: Literal["ipopt", "fatrop", "sqp"] = Field(
-        "sqp", description="sqp: CasADi sqpmethod with the qrqp QP solver")
-    predictor: Literal["autoregressive", "perfect"] = "autoregressive"
-    ar_order: int = Field(24, ge=1, le=200, description="AR model order (samples)")
-    ar_window_s: float = Field(120.0, gt=0, description="fit window, s")
-    ar_refit_s: float = Field(10.0, gt=0, description="refit every, s")
-    max_iter: int = Field(50, ge=1, le=1000)
-    tol: float = Field(1e-6, gt=0)
-    jit: bool = Field(False, description="compile the NLP functions (build +25-80 s, solves 1.5-2x faster)")
-    weights: MpcWeightsConfig = MpcWeightsConfig()
+class AFrameMpcConfig(MpcConfig):
+    weights: AFrameMpcWeightsConfig = AFrameMpcWeightsConfig()
 
 
 class PidConfig(Strict):
@@ -141,37 +116,11 @@ class PidConfig(Strict):
     speed_gain: float = Field(10.0, gt=0, description="drum acceleration per speed error, 1/s")
 
 
-class ClosedLoopConfig(Strict):
+class ClosedLoopConfig(ClosedLoopBase):
     """``ocp simulate``: a controller in closed loop with a mismatched plant in the file's sea."""
 
-    duration_s: float = Field(600.0, gt=0, le=36000)
-    period_s: float = Field(0.1, gt=0, le=1, description="controller period (10 Hz)")
-    substeps: int = Field(10, ge=1, le=100, description="plant RK4 steps per controller period")
-    delay_s: float = Field(0.1, ge=0, description="measurement delay, a whole number of periods")
-    history_s: float = Field(120.0, ge=0, description="MRU record before t = 0 (the predictor's first fit)")
-    settle_s: float = Field(20.0, ge=0, description="start-up left out of the efficiency")
-    plant: PlantMismatchConfig = PlantMismatchConfig()
-    mru_noise: MruNoiseConfig = MruNoiseConfig()
-    mpc: MpcConfig = MpcConfig()
+    mpc: AFrameMpcConfig = AFrameMpcConfig()
     pid: PidConfig = PidConfig()
-
-    @model_validator(mode="after")
-    def _whole_periods(self):
-        for key in ("delay_s", "duration_s"):
-            n = getattr(self, key) / self.period_s
-            if abs(n - round(n)) > 1e-6 * max(n, 1):
-                raise ValueError(f"{key}: {getattr(self, key)} s is not a whole number of periods "
-                                 f"(period_s = {self.period_s} s)")
-        n = self.mpc.horizon_s / self.period_s
-        if abs(n - round(n)) > 1e-6 * max(n, 1) or round(n) < 1:
-            raise ValueError(f"mpc.horizon_s: {self.mpc.horizon_s} s is not a whole number of "
-                             f"periods (period_s = {self.period_s} s)")
-        if self.settle_s >= self.duration_s:
-            raise ValueError("settle_s: must be shorter than duration_s")
-        if self.mpc.ar_window_s / self.period_s <= 2 * self.mpc.ar_order:
-            raise ValueError(f"mpc.ar_window_s: {self.mpc.ar_window_s} s holds too few samples "
-                             f"for an AR({self.mpc.ar_order}) fit")
-        return self
 
 
 class AFrameProblem(ProblemBase):
