@@ -21,6 +21,7 @@ import numpy as np
 from ..ocp.interval import rk4_step
 
 SOLVERS = ("ipopt", "fatrop", "sqp")
+HESSIANS = ("exact", "gauss-newton")
 
 
 def interval_function(model, h, steps):
@@ -70,11 +71,13 @@ class RecedingHorizon:
     solver : "ipopt" or "fatrop".
     jit : compile the NLP's functions with the system C compiler (seconds at build time,
         a faster solve).
+    hessian : "exact" or "gauss-newton" (2 J_r^T J_r of the residuals: positive
+        semidefinite, so an SQP's QPs stay convex where the exact Hessian is not).
     """
 
     def __init__(self, model, intervals, interval, residual, stage_inputs, steps=1,
                  state_bounds=None, control_bounds=None, solver="ipopt", max_iter=100,
-                 tol=1e-6, jit=False):
+                 tol=1e-6, jit=False, hessian="exact"):
         if solver not in SOLVERS:
             raise ValueError(f"solver {solver!r}: expected one of {', '.join(SOLVERS)}")
         if int(intervals) < 1 or int(steps) < 1 or not interval > 0:
@@ -89,7 +92,7 @@ class RecedingHorizon:
         self.fixed_index = np.array([i for i in range(len(names)) if i not in self.stage_index], dtype=int)
         self.fixed_values = np.asarray(model.param_values, dtype=float)[self.fixed_index]
         nx, nu, N = model.nx, model.nu, self.N
-        F = interval_function(model, self.h, int(steps))
+        F = self.F = interval_function(model, self.h, int(steps))
         cost = model.function("residual", ca.vec(residual))
 
         X = [ca.MX.sym(f"x{k}", nx) for k in range(N + 1)]
@@ -102,7 +105,8 @@ class RecedingHorizon:
         P[self.stage_index.tolist(), :] = D
         XF = F.map(N)(ca.horzcat(*X[:-1]), ca.horzcat(*U), P)
         R = cost.map(N)(0, ca.horzcat(*X[:-1]), ca.horzcat(*U), P)
-        J = ca.sumsqr(R) + ca.sumsqr(cost(0, X[-1], ca.DM.zeros(nu), P[:, -1]))
+        r = ca.vertcat(ca.vec(R), cost(0, X[-1], ca.DM.zeros(nu), P[:, -1]))
+        J = ca.sumsqr(r)
         g = [X[0] - x_hat]
         w = [X[0]]
         for k in range(N):
@@ -112,6 +116,15 @@ class RecedingHorizon:
                     "g": ca.vertcat(*g)}
         n_g = self.nlp["g"].numel()
         self.options = _solver_options(solver, n_g, max_iter, tol, jit)
+        if hessian not in HESSIANS:
+            raise ValueError(f"hessian {hessian!r}: expected one of {', '.join(HESSIANS)}")
+        self.hessian = hessian
+        if hessian == "gauss-newton":
+            Jr = ca.jacobian(r, self.nlp["x"])
+            sigma, lam = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
+            self.options["hess_lag"] = ca.Function(
+                "nlp_hess_l", [self.nlp["x"], self.nlp["p"], sigma, lam],
+                [ca.triu(sigma * 2 * ca.mtimes(Jr.T, Jr))], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
         opts = dict(self.options)
         if solver == "sqp":
             opts.pop("sqp")
@@ -135,10 +148,20 @@ class RecedingHorizon:
         self.build_time_s = time.perf_counter() - t0
         self.solve_times, self.iterations, self.statuses = [], [], []
 
-    def initial_guess(self, x_hat):
-        """States held at x_hat, controls zero."""
-        nx, nu = self.model.nx, self.model.nu
-        return np.r_[x_hat, np.tile(np.r_[np.zeros(nu), x_hat], self.N)]
+    def initial_guess(self, x_hat, stage_values, fixed_values):
+        """The first solve's start: zero controls and the states they give (a rollout of
+        the model over the horizon with this solve's inputs)."""
+        nu = self.model.nu
+        w, x = [x_hat], x_hat
+        p = np.empty(self.fixed_index.size + self.stage_index.size)
+        p[self.fixed_index] = fixed_values
+        for k in range(self.N):
+            p[self.stage_index] = stage_values[:, k]
+            x = np.asarray(self.F(x, np.zeros(nu), p)).ravel()
+            if not np.all(np.isfinite(x)):
+                x = w[-1]
+            w += [np.zeros(nu), x]
+        return np.concatenate(w)
 
     def _shift(self, w):
         """The previous solution one interval on, its last (u, x) repeated."""
@@ -154,7 +177,7 @@ class RecedingHorizon:
         pf = self.fixed_values if fixed_values is None else np.asarray(fixed_values, dtype=float)
         p = np.r_[x_hat, d.ravel(order="F"), pf]
         if self._w is None:
-            args = {"x0": self.initial_guess(x_hat)}
+            args = {"x0": self.initial_guess(x_hat, d, pf)}
         else:
             args = {"x0": self._shift(self._w), "lam_x0": self._shift(self._lam_w),
                     "lam_g0": np.r_[self._lam_g[self.model.nx:], self._lam_g[-self.model.nx:]]}

@@ -79,7 +79,8 @@ def receding_horizon(cfg, solver=None):
     return RecedingHorizon(model, N, c.period_s, residual, NAMES, steps=m.steps_per_interval,
                            state_bounds={"drum_speed": (-speed / r, speed / r)},
                            control_bounds={"drum_acceleration": (-accel / r, accel / r)},
-                           solver=solver or m.solver, max_iter=m.max_iter, tol=m.tol, jit=m.jit)
+                           solver=solver or m.solver, max_iter=m.max_iter, tol=m.tol, jit=m.jit,
+                           hessian=m.hessian)
 
 
 def predictor_for(cfg, mru, kind):

@@ -19,8 +19,6 @@ class MruNoiseConfig(Strict):
     position_m: float = Field(0.01, ge=0)
     velocity_m_s: float = Field(0.01, ge=0)
     acceleration_m_s2: float = Field(0.02, ge=0)
-    angle_rad: float = Field(0.0005, ge=0, description="roll, pitch, yaw (devices fed the six DOFs)")
-    angle_rate_rad_s: float = Field(0.0005, ge=0)
 
 
 class MpcConfig(Strict):
@@ -32,6 +30,8 @@ class MpcConfig(Strict):
     ar_order: int = Field(24, ge=1, le=200, description="AR model order (samples)")
     ar_window_s: float = Field(120.0, gt=0, description="fit window, s")
     ar_refit_s: float = Field(10.0, gt=0, description="refit every, s")
+    hessian: Literal["exact", "gauss-newton"] = Field(
+        "exact", description="gauss-newton: 2 J^T J of the stage residuals (convex SQP subproblems)")
     max_iter: int = Field(50, ge=1, le=1000)
     tol: float = Field(1e-6, gt=0)
     jit: bool = Field(False, description="compile the NLP functions (build +25-80 s, solves 1.5-2x faster)")

@@ -4,7 +4,6 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
-from .closed_loop import ClosedLoopBase, MpcConfig
 from .common import BoxSectionConfig, IpoptConfig, MaterialConfig, ProblemBase, Strict, Vec3
 
 
@@ -104,27 +103,6 @@ class JibSolverConfig(Strict):
     nelder_mead: JibNelderMeadConfig = JibNelderMeadConfig()
 
 
-class JibMpcWeightsConfig(Strict):
-    """Stage cost: sum of (value / scale)^2 at every node."""
-
-    load_position_m: float = Field(0.01, gt=0, description="load position error scale (each axis), m")
-    rope_paid_out_m: float = Field(1.0, gt=0, description="drum angle x radius scale, m")
-    element_angle_rad: float = Field(1.0, gt=0, description="theta, gamma scale, rad")
-    rope_acceleration_m_s2: float = Field(20.0, gt=0, description="m/s^2")
-    element_acceleration_rad_s2: float = Field(2.0, gt=0, description="rad/s^2")
-
-
-class JibMpcConfig(MpcConfig):
-    steps_per_interval: int = Field(4, ge=1, le=20, description="RK4 steps per controller period")
-    weights: JibMpcWeightsConfig = JibMpcWeightsConfig()
-
-
-class JibClosedLoopConfig(ClosedLoopBase):
-    """``ocp simulate``: the MPC (or the open-loop drive) against a mismatched plant."""
-
-    mpc: JibMpcConfig = JibMpcConfig()
-
-
 class JibCraneProblem(ProblemBase):
     """A problem file with ``device: jib_crane`` (section 10.3)."""
 
@@ -135,7 +113,6 @@ class JibCraneProblem(ProblemBase):
     limits: JibLimitsConfig = JibLimitsConfig()
     solver: JibSolverConfig = JibSolverConfig()
     full_model: Optional[FlexibleJibConfig] = None
-    closed_loop: JibClosedLoopConfig = JibClosedLoopConfig()
 
     @model_validator(mode="after")
     def _load_below_jib(self):
