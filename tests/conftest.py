@@ -11,8 +11,24 @@ PROBLEMS = ROOT / "problems"
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 
-def problem_data(name):
-    return yaml.safe_load((PROBLEMS / name).read_text())
+def problem_data(name, **changes):
+    """A shipped problem file as a dict, with dotted keys changed ("pipeline.segments": 4)."""
+    data = yaml.safe_load((PROBLEMS / name).read_text())
+    for key, value in changes.items():
+        node = data
+        *path, last = key.split(".")
+        for p in path:
+            node = node.setdefault(p, {})
+        node[last] = value
+    return data
+
+
+def run_cli(argv, capsys):
+    """(exit code, stdout, stderr) of ``ocp argv``."""
+    from offshore_ocp.cli import main
+    code = main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
 
 
 @pytest.fixture

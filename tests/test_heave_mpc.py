@@ -1,6 +1,5 @@
 """Closed-loop heave compensation (issue 7): the pulley input, the predictors, the
 receding-horizon problem on three solvers, and the loop against analytic limits."""
-import dataclasses
 
 import casadi as ca
 import numpy as np
@@ -8,7 +7,7 @@ import pytest
 
 from offshore_ocp.config import parse_config
 from offshore_ocp.control.heave_controllers import clamp_acceleration
-from offshore_ocp.control.heave_loop import HeaveScenario, MruRecord, heave_metrics, run
+from offshore_ocp.control.heave_loop import HeaveScenario, MruRecord, heave_metrics
 from offshore_ocp.control.predictor import (AutoregressivePredictor, PerfectPreview, fit_ar,
                                             prediction_matrix)
 from offshore_ocp.devices import aframe_simulate

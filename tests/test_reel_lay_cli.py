@@ -4,29 +4,15 @@ import json
 
 import pytest
 
-from offshore_ocp.cli import main
 
-from conftest import PROBLEMS, problem_data
+from conftest import PROBLEMS, problem_data, run_cli as run
 
 BLOCK_KEYS = {"delta_omega_E_pct", "delta_U_F_kN", "peak_power_kW", "peak_moment_kNm",
               "time_at_limits_s"}
 
 
-def run(argv, capsys):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def reel(**changes):
-    data = problem_data("reel_lay.yaml")
-    for key, value in changes.items():
-        node = data
-        *path, last = key.split(".")
-        for p in path:
-            node = node.setdefault(p, {})
-        node[last] = value
-    return data
+    return problem_data("reel_lay.yaml", **changes)
 
 
 def test_solve_writes_passive_and_active_blocks(tmp_path, capsys):

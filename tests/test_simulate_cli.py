@@ -6,25 +6,11 @@ import pytest
 
 from offshore_ocp.cli import main
 
-from conftest import PROBLEMS, problem_data
-
-
-def run(argv, capsys):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
+from conftest import PROBLEMS, problem_data, run_cli as run
 
 
 def mpc_file(**changes):
-    data = problem_data("aframe_mpc.yaml")
-    data["closed_loop"]["duration_s"] = 30.0
-    for key, value in changes.items():
-        node = data
-        *path, last = key.split(".")
-        for p in path:
-            node = node.setdefault(p, {})
-        node[last] = value
-    return data
+    return problem_data("aframe_mpc.yaml", **{"closed_loop.duration_s": 30.0, **changes})
 
 
 def test_simulate_mpc_writes_summary_times_and_plot(tmp_path, write_problem, capsys):
