@@ -8,9 +8,8 @@ measurements of ``delay`` periods ago and returns the drum acceleration, held wh
 integrates the plant over ``substeps`` fine steps.
 
 The motion reference unit has run before the operation starts (``history_s``), so a
-predictor has data to fit at t = 0; its position channel carries white noise of
-``mru_noise`` (white, seeded; m, m/s and m/s^2 on the position, velocity and
-acceleration channels).
+predictor has data to fit at t = 0; its position, velocity and acceleration channels
+carry white noise of ``mru_noise`` (m, m/s, m/s^2; seeded by the sea's seed).
 
 Compensation efficiency: 1 - std(load heave) / std(pulley heave) over <settle_s, end>.
 """
