@@ -48,7 +48,7 @@ def main():
                                     "load_heave_max_m", "peak_rope_speed_m_s",
                                     "peak_rope_acceleration_m_s2", "limits_violated",
                                     "min_rope_tension_kN", "wall_time_s")}}
-        for k in ("solve_time_ms", "iterations", "failed_solves", "build_time_s",
+        for k in ("solve_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan", "build_time_s",
                   "largest_limiter_correction", "planning_solve_time_s"):
             if k in s:
                 row[k] = s[k]

@@ -183,3 +183,35 @@ def test_the_delay_is_seen_by_the_controller():
     e0 = aframe_simulate.simulate(fast, "pid")[1]["efficiency"]
     e3 = aframe_simulate.simulate(slow, "pid")[1]["efficiency"]
     assert e3 < e0 - 0.01
+
+
+def test_a_failed_solve_follows_the_last_converged_plan():
+    """Stub horizon: the first solve converges with the plan u = 0.1, 0.2, 0.3; the next
+    two fail. The controller applies 0.1, then the plan's 0.2 and 0.3 (one interval on
+    each step), not the failed solves' answers."""
+    from types import SimpleNamespace
+
+    from offshore_ocp.control.heave_controllers import MpcController
+
+    class Stub:
+        N = 3
+        fixed_values = np.zeros(0)
+        fixed_index = np.zeros(0, dtype=int)
+        stage_index = np.zeros(1, dtype=int)
+        model = SimpleNamespace(nu=1)
+        calls = 0
+
+        def solve(self, x, d):
+            self.calls += 1
+            ok = self.calls == 1
+            return np.array([0.1 if ok else 9.0]), {"success": ok}
+
+        def predicted(self):
+            return None, np.array([[0.1, 0.2, 0.3]])
+
+    pred = SimpleNamespace(predict=lambda k, n: (np.zeros((n + 1, 1)), np.zeros((n + 1, 1))))
+    ctrl = MpcController(Stub(), pred, None, 0, ("x",), lambda x, u: u,
+                         lambda v, r: np.zeros((1, v.shape[0] - 1)))
+    applied = [float(ctrl.step(k, {"x": 0.0})[0]) for k in range(3)]
+    assert applied == [0.1, 0.2, 0.3]
+    assert ctrl.failures == 2 and ctrl.fallbacks == 2

@@ -89,7 +89,8 @@ class MpcController:
     are the motion; ``predictor.predict(k, n)`` gives the motion from sample k on (two
     arrays, values and rates), ``inputs_from`` turns them into the horizon's inputs;
     ``step_model``: Function (x, u, p) -> x over one period (the delay carry-forward);
-    ``limiter(x, u) -> u``: the drive's own limiter, applied to the solver's answer."""
+    ``limiter(x, u) -> u``: the drive's own limiter, applied to the solver's answer.
+    A solve that fails is answered by the last converged plan, shifted by the steps since."""
 
     name = "mpc"
 
@@ -101,6 +102,8 @@ class MpcController:
         self.limiter, self.inputs_from = limiter, inputs_from
         self.applied = []
         self.failures = 0
+        self.fallbacks = 0                  # failed solves answered by the last plan
+        self._plan, self._plan_age = None, 0
         self.largest_clamp = 0.0
         nu = horizon.model.nu
         self._zero = np.zeros(nu)
@@ -116,8 +119,15 @@ class MpcController:
             u = self.applied[seen + j] if seen + j < len(self.applied) else self._zero
             x = np.asarray(self.step_model(x, u, self._params(pf, inputs[:, j]))).ravel()
         u, info = self.horizon.solve(x, inputs[:, k - seen:k - seen + N])
-        if not info["success"]:
+        if info["success"]:
+            self._plan, self._plan_age = self.horizon.predicted()[1], 0
+        else:
+            # a failed solve: follow the last converged plan, one interval on, while it lasts
             self.failures += 1
+            if self._plan is not None and self._plan_age + 1 < self._plan.shape[1]:
+                self._plan_age += 1
+                u = self._plan[:, self._plan_age]
+                self.fallbacks += 1
         limited = np.asarray(self.limiter(x, u), dtype=float).reshape(-1)
         self.largest_clamp = max(self.largest_clamp, float(np.abs(limited - u).max()))
         self.applied.append(limited)

@@ -159,7 +159,8 @@ def solver_summary(ctrl):
     return {"solve_time_ms": {"median": float(np.median(times)), "p99": float(np.percentile(times, 99)),
                               "max": float(times.max()), "mean": float(times.mean())},
             "iterations": {"median": float(np.median(its)), "max": int(its.max())},
-            "failed_solves": int(ctrl.failures), "largest_limiter_correction": float(ctrl.largest_clamp),
+            "failed_solves": int(ctrl.failures), "fallbacks_to_last_plan": int(ctrl.fallbacks),
+            "largest_limiter_correction": float(ctrl.largest_clamp),
             "solver_options": _plain(h.options)}
 
 
