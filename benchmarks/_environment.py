@@ -1,6 +1,9 @@
-"""What machine a benchmark ran on: shared by the benchmark scripts."""
+"""What machine a benchmark ran on, and its command line: shared by the benchmark scripts."""
+import argparse
 import os
 import platform
+import shlex
+import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -9,6 +12,20 @@ import numpy as np
 import scipy
 
 import offshore_ocp
+
+
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def arguments(script, doc, quick_help, argv=None):
+    """Parse a benchmark's ``--quick`` and ``--out-dir`` (default benchmarks/results);
+    returns (args, the command line as run, quoted, for the results' provenance)."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help=quick_help)
+    ap.add_argument("--out-dir", default=str(RESULTS))
+    args = ap.parse_args(argv)
+    used = sys.argv[1:] if argv is None else list(argv)
+    return args, " ".join(["python", f"benchmarks/{script}", *map(shlex.quote, used)])
 
 
 def cpu_name():

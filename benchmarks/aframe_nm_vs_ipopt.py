@@ -20,10 +20,8 @@ the script checks that the objective is identical (bit for bit) across repeats.
 Writes ``<out-dir>/aframe_nm_vs_ipopt.md`` and ``.json`` (``--quick``: ``*_quick.*``, a
 smoke check: one repeat, two NM variants with a 2000-evaluation cap, IPOPT once).
 """
-import argparse
 import copy
 import math
-import shlex
 import statistics
 import sys
 import time
@@ -34,7 +32,7 @@ from tqdm import tqdm
 
 from offshore_ocp.config import parse_config
 from offshore_ocp.devices import build_problem, device_of
-from _environment import environment, header_lines, load_average
+from _environment import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEMS = {
@@ -329,13 +327,8 @@ def plan(quick):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true",
-                    help="smoke check: 1 repeat, 2 NM variants, 2000-evaluation cap")
-    ap.add_argument("--out-dir", default=str(Path(__file__).resolve().parent / "results"))
-    args = ap.parse_args(argv)
-    argv_used = sys.argv[1:] if argv is None else list(argv)
-    command = " ".join(["python", "benchmarks/aframe_nm_vs_ipopt.py", *map(shlex.quote, argv_used)])
+    args, command = arguments("aframe_nm_vs_ipopt.py", __doc__,
+                              "smoke check: 1 repeat, 2 NM variants, 2000-evaluation cap", argv)
 
     load_start = load_average()
     if load_start and load_start[0] > 0.5:

@@ -22,11 +22,9 @@ after the first 5 s, without the start transient).
 
 Writes ``<out-dir>/jib_closed_loop.md``, ``.json`` and ``.png`` (``--quick``: ``*_quick.*``).
 """
-import argparse
 import math
 import os
 import platform
-import shlex
 import subprocess
 import sys
 import time
@@ -43,6 +41,9 @@ from offshore_ocp.config import parse_config
 from offshore_ocp.control import Feedforward, JibCraneLoop
 from offshore_ocp.devices import build_problem
 from offshore_ocp.results import write_json
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _environment import arguments, cpu_name  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = "problems/jib_crane_aux.yaml"
@@ -62,7 +63,7 @@ def problem(horizon):
     return build_problem(parse_config(data, source=str(ROOT / PROBLEM)))
 
 
-def provenance(argv, runtime=None):
+def provenance(command, runtime=None):
     try:
         commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
                                 text=True, check=True).stdout.strip()
@@ -70,21 +71,14 @@ def provenance(argv, runtime=None):
                                     text=True).stdout.strip())
     except (OSError, subprocess.CalledProcessError):
         commit, dirty = "unknown", None
-    cpu = platform.processor() or "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    cpu = cpu_name()
     return {"date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
             "machine": f"{platform.platform()}, {cpu}, {os.cpu_count()} CPUs",
             "versions": {"offshore_ocp": offshore_ocp.__version__, "casadi": casadi.__version__,
                          "numpy": np.__version__, "scipy": scipy.__version__,
                          "python": platform.python_version()},
             "git_commit": commit, "git_dirty": dirty,
-            "command": "python " + " ".join(shlex.quote(a) for a in ["benchmarks/jib_closed_loop.py", *argv]),
+            "command": command,
             "runtime_s": runtime}
 
 
@@ -316,11 +310,7 @@ def margins_table(loop):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="no 60 s IPOPT solve; files *_quick.*")
-    ap.add_argument("--out-dir", default=str(ROOT / "benchmarks" / "results"))
-    args = ap.parse_args(argv)
-    argv = sys.argv[1:] if argv is None else list(argv)
+    args, command = arguments("jib_closed_loop.py", __doc__, "no 60 s IPOPT solve; files *_quick.*", argv)
     start = time.perf_counter()
     out_dir = Path(args.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -359,7 +349,7 @@ def main(argv=None):
          f"Jib crane, sea +{100 * (WAVE_SCALE - 1):.0f} % vs the drives' (10.57): load position, "
          f"IK feedforward (10.3.3)")
     runtime = time.perf_counter() - start
-    prov = provenance(argv, runtime)
+    prov = provenance(command, runtime)
     fr = loop.frequencies
     servo = loop.servo_bandwidth
     doc = {

@@ -24,8 +24,6 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # threaded BLAS on this shared 2-core machine:
 os.environ.setdefault("OMP_NUM_THREADS", "1")        # training was ~30x slower under load
 
-import argparse  # noqa: E402
-import shlex  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
@@ -43,7 +41,7 @@ from offshore_ocp.models.reel_surrogate import (KNOWLEDGE_VARIANTS, WEIGHTS, Fea
 from offshore_ocp.results import write_json  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import environment, header_lines, load_average  # noqa: E402
+from _environment import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 AMPLITUDES, PERIODS = (1.0, 2.0, 3.0, 4.0), (6.0, 8.0, 10.0, 12.0)
@@ -216,12 +214,8 @@ def reading(d):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="300 iterations; files *_quick.*; no weights file")
-    ap.add_argument("--out-dir", default=str(ROOT / "benchmarks" / "results"))
-    args = ap.parse_args(argv)
-    argv = sys.argv[1:] if argv is None else list(argv)
-    command = "python benchmarks/reel_surrogate.py" + "".join(" " + shlex.quote(a) for a in argv)
+    args, command = arguments("reel_surrogate.py", __doc__,
+                              "300 iterations; files *_quick.*; no weights file", argv)
     max_iter, repeats = (300, 2) if args.quick else (8000, 5)
     stem = "reel_surrogate_quick" if args.quick else "reel_surrogate"
     load_start, start = load_average(), time.perf_counter()

@@ -25,9 +25,7 @@ costs three 20 s ones), about 10 minutes in all on 2 cores; a run stopped by its
 so. ``--quick``: n = 2 and 4 only, cap 150 evaluations, writes ``table_10_2_quick.*``.
 Writes ``<out-dir>/table_10_2.md`` and ``.json``. Progress bar on stderr only when it is a terminal.
 """
-import argparse
 import json
-import shlex
 import sys
 import time
 from pathlib import Path
@@ -42,7 +40,7 @@ from offshore_ocp.drives.fourier import evaluate_series
 from offshore_ocp.models.jib_crane import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.config import load_config
 from offshore_ocp.devices.vessel import vessel_motion as motion_of_file
-from _environment import environment, header_lines, load_average
+from _environment import arguments, environment, header_lines, load_average
 
 HORIZONS = (20.0, 60.0)
 HARMONICS = (2, 4, 6)
@@ -391,12 +389,7 @@ def markdown(env, data, total_s):
 
 # ---- main -------------------------------------------------------------------------------------
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help=f"smoke run: n = 2, 4 only, cap {QUICK_CAP}")
-    ap.add_argument("--out-dir", default=str(Path(__file__).resolve().parent / "results"))
-    args = ap.parse_args(argv)
-    argv_used = sys.argv[1:] if argv is None else list(argv)
-    command = " ".join(["python", "benchmarks/table_10_2.py", *map(shlex.quote, argv_used)])
+    args, command = arguments("table_10_2.py", __doc__, f"smoke run: n = 2, 4 only, cap {QUICK_CAP}", argv)
     harmonics = QUICK_HARMONICS if args.quick else HARMONICS
 
     load_start = load_average()
