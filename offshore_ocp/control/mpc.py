@@ -19,6 +19,7 @@ import casadi as ca
 import numpy as np
 
 from ..ocp.interval import rk4_step
+from ..ocp.multiple_shooting import gauss_newton_hessian
 
 SOLVERS = ("ipopt", "fatrop", "sqp")
 HESSIANS = ("exact", "gauss-newton")
@@ -42,7 +43,7 @@ JIT = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"]}, "jit
 def _solver_options(solver, n_g, max_iter, tol, jit):
     common = {"expand": True, "print_time": False, **(JIT if jit else {})}
     if solver == "sqp":
-        return {**common, "sqp": {}, "print_header": False, "print_iteration": False,
+        return {**common, "print_header": False, "print_iteration": False,
                 "print_status": False, "max_iter": max_iter, "tol_pr": tol, "tol_du": tol,
                 "qpsol": "qrqp", "qpsol_options": {"print_iter": False, "print_header": False,
                                                    "error_on_fail": False},
@@ -119,16 +120,10 @@ class RecedingHorizon:
         if hessian not in HESSIANS:
             raise ValueError(f"hessian {hessian!r}: expected one of {', '.join(HESSIANS)}")
         self.hessian = hessian
-        if hessian == "gauss-newton":
-            Jr = ca.jacobian(r, self.nlp["x"])
-            sigma, lam = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
-            self.options["hess_lag"] = ca.Function(
-                "nlp_hess_l", [self.nlp["x"], self.nlp["p"], sigma, lam],
-                [ca.triu(sigma * 2 * ca.mtimes(Jr.T, Jr))], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
-        opts = dict(self.options)
-        if solver == "sqp":
-            opts.pop("sqp")
-        self.solver = ca.nlpsol("mpc", "sqpmethod" if solver == "sqp" else solver, self.nlp, opts)
+        if hessian == "gauss-newton":    # the residuals are already summed without a step
+            self.options["hess_lag"] = gauss_newton_hessian(self.nlp["x"], self.nlp["p"], r, ca.MX(0),
+                                                            1.0, n_g)
+        self.solver = ca.nlpsol("mpc", "sqpmethod" if solver == "sqp" else solver, self.nlp, self.options)
 
         xlo, xhi = np.full(nx, -np.inf), np.full(nx, np.inf)
         for n, (lo, hi) in (state_bounds or {}).items():

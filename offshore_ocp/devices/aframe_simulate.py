@@ -161,14 +161,7 @@ def solver_summary(ctrl):
             "iterations": {"median": float(np.median(its)), "max": int(its.max())},
             "failed_solves": int(ctrl.failures), "fallbacks_to_last_plan": int(ctrl.fallbacks),
             "largest_limiter_correction": float(ctrl.largest_clamp),
-            "solver_options": _plain(h.options)}
-
-
-def _plain(options):
-    out = {}
-    for k, v in options.items():
-        out[k] = _plain(v) if isinstance(v, dict) else (v if isinstance(v, (int, float, str, bool)) else str(v))
-    return out
+            "solver_options": h.options}       # write_json makes it JSON (results._plain)
 
 
 def trajectory_table(result):

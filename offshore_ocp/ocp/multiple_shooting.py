@@ -173,7 +173,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
 def gauss_newton_hessian(z, p, R, rest, dt, n_g):
     """hess_lag for nlpsol: sigma (2 dt sum_j J_j^T J_j + Hessian of the non-integral
     objective terms); R holds the residuals at every RK4 step start (the integral
-    int |r|^2 dt read as the rectangle rule)."""
+    int |r|^2 dt read as the rectangle rule; the MPC's sum of squares is dt = 1)."""
     Jr = ca.jacobian(ca.vec(R), z)
     H = 2.0 * dt * ca.mtimes(Jr.T, Jr)
     if ca.depends_on(rest, z):
