@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 
 from offshore_ocp.config import load_config
-from offshore_ocp.control.heave_loop import MruRecord
 from offshore_ocp.devices import aframe_simulate
 from offshore_ocp.results import write_json
 
@@ -38,7 +37,7 @@ def main():
     if args.quick:
         cfg = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": 60.0})})
     sc = aframe_simulate.scenario(cfg)
-    mru = MruRecord.of(sc, margin_s=cfg.closed_loop.mpc.horizon_s + 10.0)
+    mru = aframe_simulate.mru_record(cfg, sc)
     load0, start = load_average(), time.perf_counter()
     rows = []
     for controller, solver, predictor in CASES:

@@ -158,7 +158,6 @@ def cmd_simulate(args):
                          f"(this file is {cfg.device})")
     from .devices import aframe_simulate as device
     try:
-        device.check(cfg)
         result, summary = device.simulate(cfg, args.controller, args.solver, args.predictor,
                                           progress=not args.no_progress)
     except (ValueError, KeyError) as err:

@@ -32,11 +32,6 @@ class Idle:
         return 0.0
 
 
-def check(cfg):
-    """The checks ``ocp simulate`` makes before it runs (limits present)."""
-    drive_limits(cfg)
-
-
 def drive_limits(cfg):
     lim = cfg.limits
     for key in ("rope_speed", "rope_acceleration"):
@@ -92,8 +87,13 @@ def predictor_for(cfg, mru, kind):
                                    refit_every=max(1, int(round(m.ar_refit_s / T))), offset=mru.offset)
 
 
-def mpc_controller(cfg, sc, mru, solver=None, predictor=None, horizon=None):
-    horizon = horizon or receding_horizon(cfg, solver)
+def mru_record(cfg, sc):
+    """The MRU record of the scenario, long enough for the last step's horizon."""
+    return MruRecord.of(sc, margin_s=cfg.closed_loop.mpc.horizon_s + 10.0)
+
+
+def mpc_controller(cfg, sc, mru, solver=None, predictor=None):
+    horizon = receding_horizon(cfg, solver)
     model = horizon.model
     kind = predictor or cfg.closed_loop.mpc.predictor
     r = parameters(cfg).drum_radius
@@ -127,7 +127,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
     if controller not in CONTROLLERS:
         raise ValueError(f"controller {controller!r}: expected one of {', '.join(CONTROLLERS)}")
     sc = scenario(cfg)
-    mru = mru or MruRecord.of(sc, margin_s=cfg.closed_loop.mpc.horizon_s + 10.0)
+    mru = mru or mru_record(cfg, sc)
     extra = {}
     if controller == "mpc":
         ctrl = mpc_controller(cfg, sc, mru, solver, predictor)
