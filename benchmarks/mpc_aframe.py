@@ -1,15 +1,14 @@
 """Benchmark: closed-loop heave compensation of the A-frame on the supply vessel's stern
 (issue 7): MPC (every solver x predictor), feedforward + PID, and the open-loop drive.
 
-    python benchmarks/mpc_aframe.py [--quick]
+    python benchmarks/mpc_aframe.py [--quick] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, head seas (problems/aframe_mpc.yaml), 10 minutes at 10 Hz; plant
 rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late; rope speed <= 2.5 m/s,
 acceleration <= 2 m/s^2. Targets: efficiency >= 95 % with the predictor; per-step solve
 median < 10 ms and 99th percentile < 30 ms; limits never violated.
-Writes benchmarks/results/mpc_aframe.{md,json} (``--quick``: 60 s, *_quick.*).
+Writes <out-dir>/mpc_aframe.{md,json} (``--quick``: 60 s, *_quick.*).
 """
-import argparse
 import sys
 import time
 from pathlib import Path
@@ -19,7 +18,7 @@ from offshore_ocp.devices import aframe_simulate
 from offshore_ocp.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import environment, header_lines, load_average  # noqa: E402
+from _environment import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"
@@ -30,9 +29,7 @@ CASES = [("pid", None, None), ("open-loop", "sqp", None)] + [
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true")
-    args = ap.parse_args()
+    args, command = arguments("mpc_aframe.py", __doc__, "60 s instead of 10 minutes")
     cfg = load_config(PROBLEM)
     if args.quick:
         cfg = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": 60.0})})
@@ -48,7 +45,7 @@ def main():
                                     "peak_rope_acceleration_m_s2", "limits_violated",
                                     "min_rope_tension_kN", "wall_time_s")}}
         for k in ("solve_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan", "build_time_s",
-                  "largest_limiter_correction", "planning_solve_time_s"):
+                  "largest_limiter_correction", "planning_solve_time_s", "hessian"):
             if k in s:
                 row[k] = s[k]
         rows.append(row)
@@ -57,8 +54,9 @@ def main():
               + (f", solve median {t['median']:.2f} ms p99 {t['p99']:.2f} ms" if t else ""),
               file=sys.stderr, flush=True)
     total = time.perf_counter() - start
-    env = environment(" ".join(["python", "benchmarks/mpc_aframe.py"] + sys.argv[1:]), load0, load_average())
-    out = ROOT / "benchmarks/results" / ("mpc_aframe_quick" if args.quick else "mpc_aframe")
+    env = environment(command, load0, load_average())
+    out = Path(args.out_dir) / ("mpc_aframe_quick" if args.quick else "mpc_aframe")
+    out.parent.mkdir(parents=True, exist_ok=True)
     write_json(out.with_suffix(".json"), {"environment": env, "problem": str(PROBLEM.relative_to(ROOT)),
                                           "duration_s": cfg.closed_loop.duration_s,
                                           "closed_loop": cfg.closed_loop.model_dump(mode="json"),
@@ -72,7 +70,7 @@ def main():
         f"{c.delay_s:g} s; MRU noise {c.mru_noise.position_m:g} m / {c.mru_noise.velocity_m_s:g} m/s / "
         f"{c.mru_noise.acceleration_m_s2:g} m/s^2; MPC horizon {c.mpc.horizon_s:g} s, "
         f"{c.mpc.steps_per_interval} RK4 steps per interval; efficiency over t >= {c.settle_s:g} s.", "",
-        "| controller | solver | predictor | efficiency | load heave std [cm] | peak rope speed [m/s] | "
+        "| controller | solver (Hessian) | predictor | efficiency | load heave std [cm] | peak rope speed [m/s] | "
         "peak rope acc. [m/s^2] | limits | solve median [ms] | solve p99 [ms] | max [ms] | iterations (median/max) | failed solves | build [s] |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -80,8 +78,9 @@ def main():
         it = r.get("iterations")
         eff_ok = "" if r["controller"] != "mpc" or r["predictor"] != "autoregressive" else (
             " (met)" if r["efficiency"] >= TARGETS["efficiency"] else " (MISSED)")
+        solver = "-" if not r["solver"] else r["solver"] + (f" ({r['hessian']})" if "hessian" in r else "")
         lines.append(
-            f"| {r['controller']} | {r['solver'] or '-'} | {r['predictor'] or '-'} | "
+            f"| {r['controller']} | {solver} | {r['predictor'] or '-'} | "
             f"{100 * r['efficiency']:.2f} %{eff_ok} | {100 * r['load_heave_std_m']:.2f} | "
             f"{r['peak_rope_speed_m_s']:.2f} | {r['peak_rope_acceleration_m_s2']:.2f} | "
             f"{'VIOLATED' if r['limits_violated'] else 'kept'} | "
@@ -92,7 +91,8 @@ def main():
     lines += ["", "Open loop: the drive planned with the sea known on the nominal plant "
               "(perfect-preview receding horizon, no delay, no noise), replayed without feedback.",
               "Solve times are wall-clock per 10 Hz step of the NLP solver call alone (the "
-              "predictor and the delay carry-forward are outside)."]
+              "predictor and the delay carry-forward are outside). fatrop runs on the exact "
+              "Hessian (its CasADi interface takes no Hessian function)."]
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
 

@@ -5,7 +5,7 @@
     ocp verify FILE [--from DIR] [--method ...] [--out DIR] [--no-plot]
     ocp sweep FILE [--out DIR] [--no-plot]        (reel lay: the Fig. 10.38 surfaces)
     ocp simulate FILE [--controller mpc|pid|open-loop|idle] [--solver ipopt|fatrop|sqp]
-                 [--predictor autoregressive|perfect] [--out DIR] [--no-plot]   (A-frame)
+                 [--predictor autoregressive|perfect] [--out DIR] [--no-plot]   (A-frame, jib crane)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
 naming the key and the reason).
@@ -153,10 +153,13 @@ def cmd_simulate(args):
     from .results import provenance
 
     cfg = _load(args.file)
-    if cfg.device != "aframe":
-        raise InputError(f"{args.file}: ocp simulate: only the aframe device has a closed loop "
-                         f"(this file is {cfg.device})")
-    from .devices import aframe_simulate as device
+    if cfg.device == "aframe":
+        from .devices import aframe_simulate as device
+    elif cfg.device == "jib_crane":
+        from .devices import jib_crane_simulate as device
+    else:
+        raise InputError(f"{args.file}: ocp simulate: the aframe and jib_crane devices have a closed "
+                         f"loop; this file is {cfg.device} (its closed loops run in ocp solve)")
     try:
         result, summary = device.simulate(cfg, args.controller, args.solver, args.predictor,
                                           progress=not args.no_progress)
@@ -291,7 +294,7 @@ def parser():
     w.add_argument("--out", default=None, help="output folder (default results/<file stem>_sweep)")
     w.add_argument("--no-plot", action="store_true", help="skip sweep.png")
     w.set_defaults(func=cmd_sweep)
-    m = sub.add_parser("simulate", help="a controller in closed loop in the file's sea (A-frame)")
+    m = sub.add_parser("simulate", help="a controller in closed loop in the file's sea (A-frame, jib crane)")
     m.add_argument("file")
     m.add_argument("--controller", choices=("mpc", "pid", "open-loop", "idle"), default="mpc")
     m.add_argument("--solver", choices=("ipopt", "fatrop", "sqp"), default=None,

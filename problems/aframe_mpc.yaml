@@ -38,6 +38,7 @@ closed_loop:
     horizon_s: 3.0
     steps_per_interval: 2
     solver: sqp              # ipopt | fatrop | sqp (sqpmethod + qrqp)
+    hessian: gauss-newton    # fatrop always runs on the exact one
     predictor: autoregressive
     ar_order: 24
     ar_window_s: 120.0

@@ -64,9 +64,8 @@ def test_bad_closed_loop_keys_are_one_line_exit_2(tmp_path, write_problem, capsy
 
 
 def test_simulate_other_devices_and_missing_files(tmp_path, capsys):
-    for other in ("reel_lay.yaml", "jib_crane_aux.yaml"):
-        code, _, err = run(["simulate", PROBLEMS / other, "--out", tmp_path / "o"], capsys)
-        assert code == 2 and "only the aframe device" in err
+    code, _, err = run(["simulate", PROBLEMS / "reel_lay.yaml", "--out", tmp_path / "o"], capsys)
+    assert code == 2 and "the aframe and jib_crane devices have a closed loop" in err
     assert not (tmp_path / "o").exists()
     code, _, err = run(["simulate", tmp_path / "nope.yaml"], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1

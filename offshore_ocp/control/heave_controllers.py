@@ -22,12 +22,29 @@ import numpy as np
 from .pid import PID
 
 
-def clamp_acceleration(a, speed, period, speed_max, accel_max):
-    """The acceleration nearest a that keeps |speed + a T| <= speed_max and |a| <= accel_max."""
+def braking_speed(position, speed, period, position_max, accel_max):
+    """The largest speed v1 at the end of the period (accelerations held per period) from
+    which the drive can still stop before ``position_max`` braking at ``accel_max``:
+    position + (speed + v1) T / 2 + v1^2 / (2 A) + v1 T / 2 <= position_max (the last
+    term covers the braking being quantised into periods)."""
+    A, T = accel_max, period
+    room = position_max - position - speed * T / 2
+    return A * (-T + np.sqrt(T * T + 2 * max(room, 0.0) / A)) if room >= 0 else room / T
+
+
+def clamp_acceleration(a, speed, period, speed_max, accel_max, position=None, position_max=None):
+    """The acceleration nearest a that keeps |speed + a T| <= speed_max and |a| <= accel_max
+    (and, given ``position`` and ``position_max``, |position| <= position_max: the speed
+    limit tightened by :func:`braking_speed` on both sides)."""
     a = min(max(a, -accel_max), accel_max)
-    hi = (speed_max - speed) / period
-    lo = (-speed_max - speed) / period
-    return float(min(max(a, max(lo, -accel_max)), min(hi, accel_max)))
+    up = down = speed_max
+    if position is not None and position_max is not None:
+        up = min(up, braking_speed(position, speed, period, position_max, accel_max))
+        down = min(down, braking_speed(-position, -speed, period, position_max, accel_max))
+    hi = (up - speed) / period
+    lo = (-down - speed) / period
+    # the speed (and braking) window first, then the acceleration limit, which always holds
+    return float(min(max(min(max(a, lo), hi), -accel_max), accel_max))
 
 
 class OpenLoopDrive:

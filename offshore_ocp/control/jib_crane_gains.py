@@ -20,7 +20,10 @@ def drive_sensitivities(params, motion):
     """
     t, th, ga = ca.SX.sym("t"), ca.SX.sym("th"), ca.SX.sym("ga")
     rD = point_D(params, motion, t, th, ga)
-    J = np.asarray(ca.Function("J", [t, th, ga], [ca.jacobian(rD, ca.vertcat(th, ga))])(0.0, 0.0, 0.0))
+    inputs = getattr(motion, "symbols", None)        # a DofInput: the vessel at rest
+    args, values = ([t, th, ga], [0.0, 0.0, 0.0]) if inputs is None else \
+        ([t, th, ga, inputs], [0.0, 0.0, 0.0, motion.default_values])
+    J = np.asarray(ca.Function("J", args, [ca.jacobian(rD, ca.vertcat(th, ga))])(*values))
     phi = params.slewing_angle
     e_r = np.array([math.cos(phi), math.sin(phi), 0.0])
     e_t = np.array([-math.sin(phi), math.cos(phi), 0.0])

@@ -37,6 +37,12 @@ def interval_function(model, h, steps):
     return ca.Function("F", [x, u, p], [z], ["x", "u", "p"], ["xf"])
 
 
+def solver_hessian(solver, requested):
+    """The Hessian a solver runs with: the requested one, except fatrop, whose CasADi
+    interface takes no Hessian function and so always uses the exact one."""
+    return "exact" if solver == "fatrop" else requested
+
+
 JIT = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"]}, "jit_cleanup": True}
 
 
@@ -119,6 +125,9 @@ class RecedingHorizon:
         self.options = _solver_options(solver, n_g, max_iter, tol, jit)
         if hessian not in HESSIANS:
             raise ValueError(f"hessian {hessian!r}: expected one of {', '.join(HESSIANS)}")
+        if hessian == "gauss-newton" and solver == "fatrop":
+            raise ValueError("hessian 'gauss-newton': CasADi's fatrop interface takes no Hessian "
+                             "function (hess_lag); use hessian 'exact' with fatrop")
         self.hessian = hessian
         if hessian == "gauss-newton":    # the residuals are already summed without a step
             self.options["hess_lag"] = gauss_newton_hessian(self.nlp["x"], self.nlp["p"], r, ca.MX(0),

@@ -116,3 +116,16 @@ class AutoregressivePredictor:
                 else:
                     out[c, 1:, axis] = mean + M @ (past[:, axis] - mean)
         return out[0], out[1]
+
+
+def predictor_from_config(mpc, period, exact, measured, offset, kind=None):
+    """The predictor a ``closed_loop.mpc`` block asks for (``kind`` overrides its
+    ``predictor``): perfect preview on the ``exact`` (values, rates) record, or the AR model
+    fitted online on the ``measured`` one."""
+    kind = kind or mpc.predictor
+    if kind == "perfect":
+        return PerfectPreview(exact[0], exact[1], offset=offset)
+    T = float(period)
+    return AutoregressivePredictor(measured[0], measured[1], T, order=mpc.ar_order,
+                                   window=int(round(mpc.ar_window_s / T)),
+                                   refit_every=max(1, int(round(mpc.ar_refit_s / T))), offset=offset)

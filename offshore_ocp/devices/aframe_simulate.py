@@ -15,8 +15,8 @@ import numpy as np
 
 from ..control.heave_controllers import FeedforwardPid, MpcController, OpenLoopDrive, clamp_acceleration
 from ..control.heave_loop import HeaveScenario, MruRecord, run
-from ..control.mpc import RecedingHorizon, interval_function
-from ..control.predictor import AutoregressivePredictor, PerfectPreview
+from ..control.mpc import RecedingHorizon, solver_hessian, interval_function
+from ..control.predictor import predictor_from_config
 from ..models.aframe import STATE_NAMES, aframe_model
 from ..motion.pulley_input import NAMES, PulleyInput, interval_inputs
 from .aframe import parameters
@@ -75,16 +75,7 @@ def receding_horizon(cfg, solver=None):
                            state_bounds={"drum_speed": (-speed / r, speed / r)},
                            control_bounds={"drum_acceleration": (-accel / r, accel / r)},
                            solver=solver or m.solver, max_iter=m.max_iter, tol=m.tol, jit=m.jit,
-                           hessian=m.hessian)
-
-
-def predictor_for(cfg, mru, kind):
-    m, T = cfg.closed_loop.mpc, cfg.closed_loop.period_s
-    if kind == "perfect":
-        return PerfectPreview(mru.position, mru.velocity, offset=mru.offset)
-    return AutoregressivePredictor(mru.measured[0], mru.measured[1], T, order=m.ar_order,
-                                   window=int(round(m.ar_window_s / T)),
-                                   refit_every=max(1, int(round(m.ar_refit_s / T))), offset=mru.offset)
+                           hessian=solver_hessian(solver or m.solver, m.hessian))
 
 
 def mru_record(cfg, sc):
@@ -95,15 +86,16 @@ def mru_record(cfg, sc):
 def mpc_controller(cfg, sc, mru, solver=None, predictor=None):
     horizon = receding_horizon(cfg, solver)
     model = horizon.model
-    kind = predictor or cfg.closed_loop.mpc.predictor
     r = parameters(cfg).drum_radius
     speed = STATE_NAMES.index("drum_speed")      # exact after the carry-forward (drum kinematics)
 
     def limiter(x, u):
         return [clamp_acceleration(float(u[0]), x[speed], sc.period_s, sc.speed_max / r, sc.accel_max / r)]
 
-    return MpcController(horizon, predictor_for(cfg, mru, kind),
-                         interval_function(model, sc.period_s, cfg.closed_loop.mpc.steps_per_interval),
+    m = cfg.closed_loop.mpc
+    pred = predictor_from_config(m, sc.period_s, (mru.position, mru.velocity), mru.measured, mru.offset, predictor)
+    return MpcController(horizon, pred,
+                         interval_function(model, sc.period_s, m.steps_per_interval),
                          sc.delay_periods, STATE_NAMES, limiter, interval_inputs)
 
 
@@ -161,7 +153,7 @@ def solver_summary(ctrl):
             "iterations": {"median": float(np.median(its)), "max": int(its.max())},
             "failed_solves": int(ctrl.failures), "fallbacks_to_last_plan": int(ctrl.fallbacks),
             "largest_limiter_correction": float(ctrl.largest_clamp),
-            "solver_options": h.options}       # write_json makes it JSON (results._plain)
+            "hessian": h.hessian, "solver_options": h.options}       # write_json makes it JSON (results._plain)
 
 
 def trajectory_table(result):

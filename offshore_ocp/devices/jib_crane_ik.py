@@ -62,6 +62,8 @@ def ik_functions(params, motion):
     ``residual(t, q) -> (g, J, f, S)``: g the Newton system (f1, f2, g3), J = dg/dq,
     f the document's (f1, f2, f3) and S the static rope tension, q = (alpha, theta, gamma).
     ``rate(t, q) -> dq/dt`` on the solution branch (implicit function theorem, -J^-1 dg/dt).
+    For a motion given as inputs (:class:`~offshore_ocp.motion.dof_input.DofInput`) both
+    take the inputs as a third argument.
     """
     _, r_L0, L0, _, _ = rest_geometry(params, motion)
     t = ca.SX.sym("t")
@@ -77,8 +79,10 @@ def ik_functions(params, motion):
     g = ca.vertcat(span[0], span[1], (S * span[2] - L_DL * weight) / weight)
     f = ca.vertcat(span[0], span[1], span[2] - L_DL * weight / S)
     J = ca.jacobian(g, q)
-    residual = ca.Function("ik_residual", [t, q], [g, J, f, S], ["t", "q"], ["g", "J", "f", "S"])
-    rate = ca.Function("ik_rate", [t, q], [-ca.solve(J, ca.jacobian(g, t))], ["t", "q"], ["qdot"])
+    inputs = getattr(motion, "symbols", None)
+    args, names = ([t, q], ["t", "q"]) if inputs is None else ([t, q, inputs], ["t", "q", "inputs"])
+    residual = ca.Function("ik_residual", args, [g, J, f, S], names, ["g", "J", "f", "S"])
+    rate = ca.Function("ik_rate", args, [-ca.solve(J, ca.jacobian(g, t))], names, ["qdot"])
     return residual, rate, r_L0
 
 

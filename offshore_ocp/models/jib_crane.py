@@ -85,10 +85,16 @@ def point_D(params, motion, t, theta, gamma):
 
 
 def rest_geometry(params, motion):
-    """(r_D(0), r_L0, L_0, c_l, b_l) with the drives at zero and the load hanging at rest."""
+    """(r_D(0), r_L0, L_0, c_l, b_l) with the drives at zero and the load hanging at rest
+    (for a motion given as inputs, ``DofInput``: with the vessel at rest)."""
     t = ca.SX.sym("t")
-    rD = ca.Function("rD", [t], [point_D(params, motion, t, 0.0, 0.0)])
-    r_D0 = np.asarray(rD(0.0)).ravel()
+    inputs = getattr(motion, "symbols", None)
+    if inputs is None:
+        rD = ca.Function("rD", [t], [point_D(params, motion, t, 0.0, 0.0)])
+        r_D0 = np.asarray(rD(0.0)).ravel()
+    else:
+        rD = ca.Function("rD", [t, inputs], [point_D(params, motion, t, 0.0, 0.0)])
+        r_D0 = np.asarray(rD(0.0, motion.default_values)).ravel()
     r_L0 = np.array([r_D0[0], r_D0[1], params.load_depth])
     span = r_D0[2] - params.load_depth
     if span <= 0:
@@ -101,10 +107,13 @@ def rest_geometry(params, motion):
 
 
 def jib_crane_model(params: JibCraneParameters, motion) -> Model:
+    """``motion``: a vessel motion of time, or a :class:`~offshore_ocp.motion.dof_input.DofInput`
+    whose 24 symbols become parameters after the physical ones (t is then local to an interval)."""
     t = ca.SX.sym("t")
     x = ca.vertcat(*[ca.SX.sym(n) for n in STATE_NAMES])
     u = ca.vertcat(*[ca.SX.sym(n) for n in CONTROL_NAMES])
     p = ca.vertcat(*[ca.SX.sym(n) for n in PARAM_NAMES])
+    inputs = getattr(motion, "symbols", None)
     load_mass, rope_EA, rope_damping, drag = p[0], p[1], p[2], p[3]
     r_L, v_L = x[0:3], x[3:6]
     alpha, alpha_rate, theta, theta_rate, gamma, gamma_rate = x[6], x[7], x[8], x[9], x[10], x[11]
@@ -139,12 +148,24 @@ def jib_crane_model(params: JibCraneParameters, motion) -> Model:
     }
     # consistent start: the load at r_L0 moving with the rope's end D, the rope neither
     # stretching nor slackening: v_L = v_D + r_B alpha' e (with the drives idle, v_L = v_D)
-    x0s = ca.SX.sym("x0", len(STATE_NAMES))
-    vL0 = ca.substitute(v_D + r_B * alpha_rate * e, ca.vertcat(t, x), ca.vertcat(0.0, x0s))
-    complete = ca.Function("complete_initial", [x0s], [ca.vertcat(x0s[0:3], vL0, x0s[6:])])
     x0 = np.concatenate([r_L0, np.zeros(9)])
-    model = Model("jib_crane", t, x, u, p, xdot, STATE_NAMES, CONTROL_NAMES, PARAM_NAMES,
-                  [params.load_mass, params.rope_EA, b0, params.drag], outputs, chains=CHAINS,
-                  x0=x0, complete_initial=(complete, ("load_vx", "load_vy", "load_vz")))
-    model.info = {"r_L0": r_L0, "r_D0": r_D0, "L0": L0, "rope_stiffness": c0, "rope_damping": b0}
+    names, values = PARAM_NAMES, [params.load_mass, params.rope_EA, b0, params.drag]
+    start = None
+    if inputs is not None:      # the start is the one of the first interval's inputs
+        p = ca.vertcat(p, inputs)
+        names, values, complete = names + tuple(motion.names), values + list(motion.default_values), None
+        # the load hanging as at rest, translated with D at tau = 0, moving with it (drives idle)
+        idle = ca.vertcat(t, x[6:])
+        D0, vD0 = (ca.substitute(v, idle, ca.DM.zeros(idle.shape[0])) for v in (r_D, v_D))
+        start = ca.Function("start_state", [inputs], [ca.vertcat(ca.DM(r_L0) + D0 - ca.DM(r_D0), vD0,
+                                                                 ca.DM.zeros(6))])
+    else:
+        x0s = ca.SX.sym("x0", len(STATE_NAMES))
+        vL0 = ca.substitute(v_D + r_B * alpha_rate * e, ca.vertcat(t, x), ca.vertcat(0.0, x0s))
+        complete = (ca.Function("complete_initial", [x0s], [ca.vertcat(x0s[0:3], vL0, x0s[6:])]),
+                    ("load_vx", "load_vy", "load_vz"))
+    model = Model("jib_crane", t, x, u, p, xdot, STATE_NAMES, CONTROL_NAMES, names,
+                  values, outputs, chains=CHAINS, x0=x0, complete_initial=complete)
+    model.info = {"r_L0": r_L0, "r_D0": r_D0, "L0": L0, "rope_stiffness": c0, "rope_damping": b0,
+                  "start_state": start}
     return model

@@ -19,6 +19,8 @@ class MruNoiseConfig(Strict):
     position_m: float = Field(0.01, ge=0)
     velocity_m_s: float = Field(0.01, ge=0)
     acceleration_m_s2: float = Field(0.02, ge=0)
+    angle_rad: float = Field(0.0005, ge=0, description="roll, pitch, yaw (devices fed the six DOFs)")
+    angle_rate_rad_s: float = Field(0.0005, ge=0)
 
 
 class MpcConfig(Strict):

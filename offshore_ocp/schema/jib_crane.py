@@ -4,6 +4,7 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
+from .closed_loop import ClosedLoopBase, MpcConfig
 from .common import BoxSectionConfig, IpoptConfig, MaterialConfig, ProblemBase, Strict, Vec3
 
 
@@ -103,6 +104,46 @@ class JibSolverConfig(Strict):
     nelder_mead: JibNelderMeadConfig = JibNelderMeadConfig()
 
 
+class JibMpcWeightsConfig(Strict):
+    """Stage cost: sum of (value / scale)^2 at every node."""
+
+    load_position_m: float = Field(0.01, gt=0, description="load position error scale (each axis), m")
+    rope_paid_out_m: float = Field(1.0, gt=0, description="drum angle x radius scale, m")
+    element_angle_rad: float = Field(1.0, gt=0, description="theta, gamma scale, rad")
+    rope_acceleration_m_s2: float = Field(2.0, gt=0, description="m/s^2")
+    element_acceleration_rad_s2: float = Field(0.2, gt=0, description="rad/s^2")
+
+
+class JibMpcConfig(MpcConfig):
+    horizon_s: float = Field(2.0, gt=0, le=60, description="prediction horizon, s")
+    steps_per_interval: int = Field(1, ge=1, le=20, description="RK4 steps per controller period")
+    weights: JibMpcWeightsConfig = JibMpcWeightsConfig()
+
+
+class JibPidConfig(Strict):
+    """Feedforward (quasi-static IK on the measured deck motion) + PID on the load's position
+    (``--controller pid``). Gains: metres of correction per metre of error (kp), per metre
+    second (ki, 1/s), per metre/second (kd, s)."""
+
+    z_kp: float = Field(1.0, ge=0)
+    z_ki: float = Field(0.2, ge=0)
+    horizontal_kp: float = Field(1.0, ge=0)
+    horizontal_ki: float = Field(0.2, ge=0)
+    horizontal_kd: float = Field(0.0, ge=0)
+    z_filter_rad_s: Optional[float] = Field(None, gt=0, description="low-pass on the z measurement; null: none")
+    servo_bandwidth_rad_s: float = Field(4.0, gt=0, le=30, description="drive position servo")
+
+
+class JibClosedLoopConfig(ClosedLoopBase):
+    """``ocp simulate``: the MPC, the feedforward + PID or the open-loop drive against a
+    mismatched plant."""
+
+    mru_filter_s: Optional[float] = Field(
+        1.0, gt=0, description="complementary filter of the MRU's values with its rates (time constant, s); null: raw")
+    mpc: JibMpcConfig = JibMpcConfig()
+    pid: JibPidConfig = JibPidConfig()
+
+
 class JibCraneProblem(ProblemBase):
     """A problem file with ``device: jib_crane`` (section 10.3)."""
 
@@ -113,6 +154,7 @@ class JibCraneProblem(ProblemBase):
     limits: JibLimitsConfig = JibLimitsConfig()
     solver: JibSolverConfig = JibSolverConfig()
     full_model: Optional[FlexibleJibConfig] = None
+    closed_loop: JibClosedLoopConfig = JibClosedLoopConfig()
 
     @model_validator(mode="after")
     def _load_below_jib(self):

@@ -1,0 +1,118 @@
+"""Benchmark: closed-loop load stabilisation of the jib crane with its auxiliary system on
+the supply vessel in an irregular sea (issue 7, the crane after the A-frame): MPC (every
+solver x predictor), feedforward (quasi-static IK on the measured motion) + PID, the
+open-loop drive and the drives idle.
+
+    python benchmarks/mpc_jib_crane.py [--quick] [--out-dir DIR]
+
+Sea: Hs 2.5 m, Tp 9 s, bow-quartering (problems/jib_crane_mpc.yaml), 10 minutes at 10 Hz;
+plant rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late, MRU noise on
+every DOF. The same targets as the A-frame's, applied to the crane: the RMS load error at
+most 5 % of the idle one (the 95 % of the A-frame's efficiency), per-step solve median
+< 10 ms and 99th percentile < 30 ms, limits never violated. Two extra rows run the MPC and
+the PID with a noise-free MRU (how much of the residual error is measurement noise).
+Writes <out-dir>/mpc_jib_crane.{md,json} (``--quick``: 60 s, *_quick.*).
+"""
+import sys
+import time
+from pathlib import Path
+
+from offshore_ocp.config import load_config
+from offshore_ocp.devices import jib_crane_simulate
+from offshore_ocp.results import write_json
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"
+TARGETS = {"error_ratio_to_idle": 0.05, "median_ms": 10.0, "p99_ms": 30.0}
+CASES = [("pid", None, None, True), ("open-loop", "sqp", None, True)] + [
+    ("mpc", solver, predictor, True) for predictor in ("autoregressive", "perfect")
+    for solver in ("sqp", "fatrop", "ipopt")] + [
+    ("pid", None, None, False), ("mpc", "sqp", "autoregressive", False)]
+
+
+def noise_free(cfg):
+    c = cfg.closed_loop
+    zero = c.mru_noise.model_copy(update={k: 0.0 for k in type(c.mru_noise).model_fields})
+    return cfg.model_copy(update={"closed_loop": c.model_copy(update={"mru_noise": zero})})
+
+
+def main():
+    args, command = arguments("mpc_jib_crane.py", __doc__, "60 s instead of 10 minutes")
+    cfg = load_config(PROBLEM)
+    if args.quick:
+        cfg = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": 60.0})})
+    records = {True: jib_crane_simulate.record(cfg), False: jib_crane_simulate.record(noise_free(cfg))}
+    load0, start = load_average(), time.perf_counter()
+    rows = []
+    for controller, solver, predictor, noisy in CASES:
+        run_cfg = cfg if noisy else noise_free(cfg)
+        _, s = jib_crane_simulate.simulate(run_cfg, controller, solver, predictor, rec=records[noisy])
+        row = {"controller": controller, "solver": solver, "predictor": predictor, "mru_noise": noisy,
+               **{k: s[k] for k in ("rms_load_error_m", "error_ratio_to_idle", "max_load_error_m",
+                                    "peak_rope_speed_m_s", "limits_violated", "min_rope_tension_kN",
+                                    "wall_time_s")},
+               "idle_rms_load_error_m": s["idle"]["rms_load_error_m"]}
+        for k in ("solve_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan", "build_time_s",
+                  "largest_limiter_correction", "hessian"):
+            if k in s:
+                row[k] = s[k]
+        rows.append(row)
+        t = row.get("solve_time_ms")
+        print(f"{controller} {solver or ''} {predictor or ''}{'' if noisy else ' (no MRU noise)'}: "
+              f"ratio to idle {row['error_ratio_to_idle']:.4f}"
+              + (f", solve median {t['median']:.2f} ms p99 {t['p99']:.2f} ms" if t else ""),
+              file=sys.stderr, flush=True)
+    total = time.perf_counter() - start
+    env = environment(command, load0, load_average())
+    out = Path(args.out_dir) / ("mpc_jib_crane_quick" if args.quick else "mpc_jib_crane")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_json(out.with_suffix(".json"), {"environment": env, "problem": str(PROBLEM.relative_to(ROOT)),
+                                          "duration_s": cfg.closed_loop.duration_s,
+                                          "closed_loop": cfg.closed_loop.model_dump(mode="json"),
+                                          "targets": TARGETS, "cases": rows})
+    c, sea = cfg.closed_loop, cfg.vessel.sea_state
+    idle = rows[0]["idle_rms_load_error_m"]
+    lines = [f"# Closed-loop load stabilisation, jib crane with auxiliary system on the supply vessel "
+             f"({c.duration_s:g} s, {1 / c.period_s:g} Hz)", ""]
+    lines += header_lines(env, total) + ["",
+        f"Sea Hs {sea.hs:g} m, Tp {sea.tp:g} s, heading {sea.heading_deg:g} deg (seed {sea.seed}); plant rope "
+        f"stiffness x{c.plant.rope_stiffness_factor:g}, load mass x{c.plant.load_mass_factor:g}; measurement "
+        f"delay {c.delay_s:g} s; MRU noise {c.mru_noise.position_m:g} m, {c.mru_noise.velocity_m_s:g} m/s, "
+        f"{c.mru_noise.angle_rad:g} rad, {c.mru_noise.angle_rate_rad_s:g} rad/s; MPC horizon "
+        f"{c.mpc.horizon_s:g} s, {c.mpc.steps_per_interval} RK4 steps per interval; errors over "
+        f"t >= {c.settle_s:g} s. Drives idle: RMS load error x / y / z / 3D "
+        f"{100 * idle['x']:.2f} / {100 * idle['y']:.2f} / {100 * idle['z']:.2f} / {100 * idle['3d']:.2f} cm.", "",
+        "| controller | solver (Hessian) | predictor | MRU noise | RMS error x / y / z [cm] | 3D [cm] | "
+        "ratio to idle | limits | min tension [kN] | solve median [ms] | p99 [ms] | max [ms] | "
+        "iterations (median/max) | failed solves | build [s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        e, t, it = r["rms_load_error_m"], r.get("solve_time_ms"), r.get("iterations")
+        ok = ""
+        if r["controller"] == "mpc" and r["predictor"] == "autoregressive" and r["mru_noise"]:
+            ok = " (met)" if r["error_ratio_to_idle"] <= TARGETS["error_ratio_to_idle"] else " (MISSED)"
+        solver = "-" if not r["solver"] else r["solver"] + (f" ({r['hessian']})" if "hessian" in r else "")
+        lines.append(
+            f"| {r['controller']} | {solver} | {r['predictor'] or '-'} | {'yes' if r['mru_noise'] else 'no'} | "
+            f"{100 * e['x']:.2f} / {100 * e['y']:.2f} / {100 * e['z']:.2f} | {100 * e['3d']:.2f} | "
+            f"{r['error_ratio_to_idle']:.4f}{ok} | {'VIOLATED' if r['limits_violated'] else 'kept'} | "
+            f"{r['min_rope_tension_kN']:.1f} | "
+            + (f"{t['median']:.2f}{' (met)' if t['median'] < TARGETS['median_ms'] else ' (MISSED)'} | "
+               f"{t['p99']:.2f}{' (met)' if t['p99'] < TARGETS['p99_ms'] else ' (MISSED)'} | {t['max']:.1f} | "
+               f"{it['median']:g}/{it['max']} | {r['failed_solves']} | {r['build_time_s']:.1f} |"
+               if t else "- | - | - | - | - | - |"))
+    lines += ["", "Open loop: the drives planned with the sea known on the nominal plant "
+              "(perfect-preview receding horizon, no delay, no noise), replayed without feedback.",
+              "Solve times are wall-clock per 10 Hz step of the NLP solver call alone (the "
+              "predictor and the delay carry-forward are outside). fatrop runs on the exact "
+              "Hessian (its CasADi interface takes no Hessian function), sqp and IPOPT on the "
+              "Gauss-Newton one."]
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
