@@ -15,9 +15,9 @@ from pathlib import Path
 
 from offshore_ocp.config import load_config
 from offshore_ocp.devices import aframe_simulate
-from offshore_ocp.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _closed_loop import SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -44,23 +44,15 @@ def main():
                                     "load_heave_max_m", "peak_rope_speed_m_s",
                                     "peak_rope_acceleration_m_s2", "limits_violated",
                                     "min_rope_tension_kN", "wall_time_s")}}
-        for k in ("solve_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan", "build_time_s",
-                  "largest_limiter_correction", "planning_solve_time_s", "hessian"):
-            if k in s:
-                row[k] = s[k]
+        row.update(solver_fields(s))
         rows.append(row)
-        t = row.get("solve_time_ms")
         print(f"{controller} {solver or ''} {predictor or ''}: efficiency {100 * row['efficiency']:.2f} %"
-              + (f", solve median {t['median']:.2f} ms p99 {t['p99']:.2f} ms" if t else ""),
+              + solve_time_note(row),
               file=sys.stderr, flush=True)
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
-    out = Path(args.out_dir) / ("mpc_aframe_quick" if args.quick else "mpc_aframe")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    write_json(out.with_suffix(".json"), {"environment": env, "problem": str(PROBLEM.relative_to(ROOT)),
-                                          "duration_s": cfg.closed_loop.duration_s,
-                                          "closed_loop": cfg.closed_loop.model_dump(mode="json"),
-                                          "targets": TARGETS, "cases": rows})
+    out = write_results(args.out_dir, "mpc_aframe" + ("_quick" if args.quick else ""), env,
+                        str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows)
     c = cfg.closed_loop
     lines = [f"# Closed-loop heave compensation, A-frame on the supply vessel's stern "
              f"({c.duration_s:g} s, {1 / c.period_s:g} Hz)", ""]
@@ -71,23 +63,18 @@ def main():
         f"{c.mru_noise.acceleration_m_s2:g} m/s^2; MPC horizon {c.mpc.horizon_s:g} s, "
         f"{c.mpc.steps_per_interval} RK4 steps per interval; efficiency over t >= {c.settle_s:g} s.", "",
         "| controller | solver (Hessian) | predictor | efficiency | load heave std [cm] | peak rope speed [m/s] | "
-        "peak rope acc. [m/s^2] | limits | solve median [ms] | solve p99 [ms] | max [ms] | iterations (median/max) | failed solves | build [s] |",
+        "peak rope acc. [m/s^2] | limits | " + SOLVER_HEADER,
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        t = r.get("solve_time_ms")
-        it = r.get("iterations")
         eff_ok = "" if r["controller"] != "mpc" or r["predictor"] != "autoregressive" else (
             " (met)" if r["efficiency"] >= TARGETS["efficiency"] else " (MISSED)")
-        solver = "-" if not r["solver"] else r["solver"] + (f" ({r['hessian']})" if "hessian" in r else "")
+        solver = solver_cell(r)
         lines.append(
             f"| {r['controller']} | {solver} | {r['predictor'] or '-'} | "
             f"{100 * r['efficiency']:.2f} %{eff_ok} | {100 * r['load_heave_std_m']:.2f} | "
             f"{r['peak_rope_speed_m_s']:.2f} | {r['peak_rope_acceleration_m_s2']:.2f} | "
             f"{'VIOLATED' if r['limits_violated'] else 'kept'} | "
-            + (f"{t['median']:.2f}{' (met)' if t['median'] < TARGETS['median_ms'] else ' (MISSED)'} | "
-               f"{t['p99']:.2f}{' (met)' if t['p99'] < TARGETS['p99_ms'] else ' (MISSED)'} | {t['max']:.1f} | "
-               f"{it['median']:g}/{it['max']} | {r['failed_solves']} | {r['build_time_s']:.1f} |"
-               if t else "- | - | - | - | - | - |"))
+            + solver_cells(r, TARGETS))
     lines += ["", "Open loop: the drive planned with the sea known on the nominal plant "
               "(perfect-preview receding horizon, no delay, no noise), replayed without feedback.",
               "Solve times are wall-clock per 10 Hz step of the NLP solver call alone (the "

@@ -19,9 +19,9 @@ from pathlib import Path
 
 from offshore_ocp.config import load_config
 from offshore_ocp.devices import jib_crane_simulate
-from offshore_ocp.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _closed_loop import SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -55,24 +55,16 @@ def main():
                                     "peak_rope_speed_m_s", "limits_violated", "min_rope_tension_kN",
                                     "wall_time_s")},
                "idle_rms_load_error_m": s["idle"]["rms_load_error_m"]}
-        for k in ("solve_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan", "build_time_s",
-                  "largest_limiter_correction", "hessian"):
-            if k in s:
-                row[k] = s[k]
+        row.update(solver_fields(s))
         rows.append(row)
-        t = row.get("solve_time_ms")
         print(f"{controller} {solver or ''} {predictor or ''}{'' if noisy else ' (no MRU noise)'}: "
               f"ratio to idle {row['error_ratio_to_idle']:.4f}"
-              + (f", solve median {t['median']:.2f} ms p99 {t['p99']:.2f} ms" if t else ""),
+              + solve_time_note(row),
               file=sys.stderr, flush=True)
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
-    out = Path(args.out_dir) / ("mpc_jib_crane_quick" if args.quick else "mpc_jib_crane")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    write_json(out.with_suffix(".json"), {"environment": env, "problem": str(PROBLEM.relative_to(ROOT)),
-                                          "duration_s": cfg.closed_loop.duration_s,
-                                          "closed_loop": cfg.closed_loop.model_dump(mode="json"),
-                                          "targets": TARGETS, "cases": rows})
+    out = write_results(args.out_dir, "mpc_jib_crane" + ("_quick" if args.quick else ""), env,
+                        str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows)
     c, sea = cfg.closed_loop, cfg.vessel.sea_state
     idle = rows[0]["idle_rms_load_error_m"]
     lines = [f"# Closed-loop load stabilisation, jib crane with auxiliary system on the supply vessel "
@@ -86,24 +78,20 @@ def main():
         f"t >= {c.settle_s:g} s. Drives idle: RMS load error x / y / z / 3D "
         f"{100 * idle['x']:.2f} / {100 * idle['y']:.2f} / {100 * idle['z']:.2f} / {100 * idle['3d']:.2f} cm.", "",
         "| controller | solver (Hessian) | predictor | MRU noise | RMS error x / y / z [cm] | 3D [cm] | "
-        "ratio to idle | limits | min tension [kN] | solve median [ms] | p99 [ms] | max [ms] | "
-        "iterations (median/max) | failed solves | build [s] |",
+        "ratio to idle | limits | min tension [kN] | " + SOLVER_HEADER,
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        e, t, it = r["rms_load_error_m"], r.get("solve_time_ms"), r.get("iterations")
+        e = r["rms_load_error_m"]
         ok = ""
         if r["controller"] == "mpc" and r["predictor"] == "autoregressive" and r["mru_noise"]:
             ok = " (met)" if r["error_ratio_to_idle"] <= TARGETS["error_ratio_to_idle"] else " (MISSED)"
-        solver = "-" if not r["solver"] else r["solver"] + (f" ({r['hessian']})" if "hessian" in r else "")
+        solver = solver_cell(r)
         lines.append(
             f"| {r['controller']} | {solver} | {r['predictor'] or '-'} | {'yes' if r['mru_noise'] else 'no'} | "
             f"{100 * e['x']:.2f} / {100 * e['y']:.2f} / {100 * e['z']:.2f} | {100 * e['3d']:.2f} | "
             f"{r['error_ratio_to_idle']:.4f}{ok} | {'VIOLATED' if r['limits_violated'] else 'kept'} | "
             f"{r['min_rope_tension_kN']:.1f} | "
-            + (f"{t['median']:.2f}{' (met)' if t['median'] < TARGETS['median_ms'] else ' (MISSED)'} | "
-               f"{t['p99']:.2f}{' (met)' if t['p99'] < TARGETS['p99_ms'] else ' (MISSED)'} | {t['max']:.1f} | "
-               f"{it['median']:g}/{it['max']} | {r['failed_solves']} | {r['build_time_s']:.1f} |"
-               if t else "- | - | - | - | - | - |"))
+            + solver_cells(r, TARGETS))
     lines += ["", "Open loop: the drives planned with the sea known on the nominal plant "
               "(perfect-preview receding horizon, no delay, no noise), replayed without feedback.",
               "Solve times are wall-clock per 10 Hz step of the NLP solver call alone (the "

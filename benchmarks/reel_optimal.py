@@ -1,15 +1,18 @@
 """Benchmark: the optimal reel-drive moment (multiple shooting + IPOPT) against the
 feedforward PI, on the 10-segment reel-lay model over 50 s (section 10.4 extension).
 
-    python benchmarks/reel_optimal.py [--quick]
+    python benchmarks/reel_optimal.py [--quick] [--continuation F ...] [--out-dir DIR]
 
 Cases: the reference sea (A = 4 deg, T = 8 s, limits not binding for the PI) and the
 short sea (A = 4 deg, T = 6 s, power limit binding). Each: the active closed loop (50 Hz,
 exact knowledge), then IPOPT over the drive moment on a 0.1 s grid (4 RK4 steps per
 interval), started from the closed loop, at most ``--max-iter`` (150) IPOPT iterations,
 with the Hessian ``--hessian`` (gauss-newton, or exact: the Lagrangian's).
+``--continuation F ...``: the short sea is solved through the power limit x F first
+(``solver.continuation``: each stage with ``--hessian``, the last on the exact Hessian).
 Target: under 2 min (build + solve).
-Writes benchmarks/results/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*).
+Writes <out-dir>/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*; with
+``--continuation``: *_continuation.*).
 """
 import argparse
 import sys
@@ -24,7 +27,7 @@ from offshore_ocp.devices.reel_lay_optimal import solve_optimal
 from offshore_ocp.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import environment, header_lines, load_average  # noqa: E402
+from _environment import RESULTS, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_S = 120.0
@@ -32,26 +35,31 @@ KEYS = ("delta_U_F_kN", "tension_rms_deviation_kN", "delta_omega_E_pct", "peak_p
         "peak_moment_kNm", "time_at_limits_s")
 
 
-def config(amplitude, period, horizon, max_iter, hessian):
+def config(amplitude, period, horizon, max_iter, hessian, continuation=None):
     data = yaml.safe_load((ROOT / "problems/reel_lay.yaml").read_text())
     data["horizon_s"] = horizon
     data["vessel_swaying"].update(amplitude_deg=amplitude, period_s=period)
     data["solver"]["method"] = "ipopt"
     data["solver"]["ipopt"] = {"tol": 1e-6, "max_iter": max_iter, "hessian": hessian}
+    if continuation:
+        data["solver"]["continuation"] = {"power_factors": list(continuation)}
     return parse_config(data)
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--max-iter", type=int, default=150, help="IPOPT iteration cap per case")
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="20 s horizon instead of 50 s")
+    ap.add_argument("--max-iter", type=int, default=150, help="IPOPT iteration cap per case (per stage)")
     ap.add_argument("--hessian", choices=("gauss-newton", "exact"), default="gauss-newton")
+    ap.add_argument("--continuation", type=float, nargs="+", default=None, metavar="F",
+                    help="power-limit factors (> 1, decreasing) for the short sea")
+    ap.add_argument("--out-dir", default=str(RESULTS))
     args = ap.parse_args()
     horizon = 20.0 if args.quick else 50.0
     load0, start = load_average(), time.perf_counter()
     rows = []
     for A, T in ((4.0, 8.0), (4.0, 6.0)):
-        cfg = config(A, T, horizon, args.max_iter, args.hessian)
+        cfg = config(A, T, horizon, args.max_iter, args.hessian, args.continuation if T == 6.0 else None)
         ocp = reel_lay.build(cfg, "ipopt")
         runs, _ = reel_lay.run_cases(cfg, ocp.info["lay"])
         opt = solve_optimal(ocp, runs["active"], cfg)
@@ -63,7 +71,8 @@ def main():
                "status": s["status"], "iterations": s["iterations"],
                "build_time_s": s["build_time_s"], "solve_time_s": s["solve_time_s"],
                "total_time_s": s["build_time_s"] + s["solve_time_s"],
-               "max_bound_violation": s["max_bound_violation"], "nlp_variables": s["nlp_variables"]}
+               "max_bound_violation": s["max_bound_violation"], "nlp_variables": s["nlp_variables"],
+               "final_hessian": s["hessian"], "continuation": s["continuation"]}
         rows.append(row)
         print(f"A={A} T={T}: {s['status']} {s['iterations']} it, build {s['build_time_s']:.1f} s, "
               f"solve {s['solve_time_s']:.1f} s; dU_F passive {row['passive']['delta_U_F_kN']:.1f}, "
@@ -71,15 +80,20 @@ def main():
               file=sys.stderr, flush=True)
     total = time.perf_counter() - start
     env = environment(" ".join(["python", "benchmarks/reel_optimal.py"] + sys.argv[1:]), load0, load_average())
-    out = ROOT / "benchmarks/results" / ("reel_optimal_quick" if args.quick else "reel_optimal")
+    name = "reel_optimal" + ("_quick" if args.quick else "") + ("_continuation" if args.continuation else "")
+    out = Path(args.out_dir) / name
+    out.parent.mkdir(parents=True, exist_ok=True)
     write_json(out.with_suffix(".json"), {"environment": env, "horizon_s": horizon, "segments": 10,
                                           "interval_s": 0.1, "steps_per_interval": 4,
-                                          "target_s": TARGET_S, "max_iter": args.max_iter, "hessian": args.hessian, "cases": rows})
+                                          "target_s": TARGET_S, "max_iter": args.max_iter, "hessian": args.hessian,
+                                          "continuation": args.continuation, "cases": rows})
     lines = [f"# Optimal reel-drive moment vs the feedforward PI ({horizon:g} s, 10 segments)", ""]
     lines += header_lines(env, total) + ["",
         "IPOPT over the drive moment (piecewise constant, 0.1 s; 4 RK4 steps per interval; power and "
         "structure-force limits at every step), started from the active closed loop (50 Hz); "
-        f"Hessian: {args.hessian}.", "",
+        f"Hessian: {args.hessian}"
+        + (f"; the short sea through the power limit x {', '.join(f'{f:g}' for f in args.continuation)} "
+           "first, its last stage on the exact Hessian" if args.continuation else "") + ".", "",
         "| sea | case | delta U_F [kN] | RMS tension deviation [kN] | delta omega_E [%] | peak power [kW] | peak moment [kN m] | at limits [s] |",
         "|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -95,6 +109,13 @@ def main():
         lines.append(f"| A = {r['amplitude_deg']:g}, T = {r['period_s']:g} | {r['status']} | {r['iterations']} | "
                      f"{r['build_time_s']:.1f} | {r['solve_time_s']:.1f} | {r['total_time_s']:.1f} | "
                      f"< {TARGET_S:.0f} s: {met} | {r['max_bound_violation']:.1e} |")
+    for r in rows:
+        for g in r["continuation"]:
+            lines.append(f"- A = {r['amplitude_deg']:g}, T = {r['period_s']:g}, stage with the power limit x "
+                         f"{g['power_factor']:g} ({g['power_limit_kW']:.0f} kW, {g['hessian']}): {g['status']}, "
+                         f"{g['iterations']} iterations, {g['build_time_s'] + g['solve_time_s']:.1f} s, "
+                         f"delta U_F {g['delta_U_F_kN']:.1f} kN (included in the totals above; the last "
+                         f"stage on the {r['final_hessian']} Hessian)")
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
 

@@ -150,6 +150,7 @@ def cmd_sweep(args):
 
 
 def cmd_simulate(args):
+    from .devices.simulate_report import solve_time_table
     from .results import provenance
 
     cfg = _load(args.file)
@@ -171,7 +172,7 @@ def cmd_simulate(args):
     print(device.format_summary(summary))
     csv = {"trajectories.csv": device.trajectory_table(result)}
     if result.solve_times_s.size:
-        csv["solve_times.csv"] = device.solve_time_table(result, cfg.closed_loop.period_s)
+        csv["solve_times.csv"] = solve_time_table(result, cfg.closed_loop.period_s)
     write_outputs(args, f"{Path(args.file).stem}_{args.controller}", {"summary.json": summary}, csv,
                   ("simulate.png", lambda path: device.plot(result, summary, path)))
 

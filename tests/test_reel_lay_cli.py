@@ -46,6 +46,31 @@ def test_optimal_drive_on_a_small_model(tmp_path, write_problem, capsys):
     assert opt["peak_power_kW"] <= 670.0 * (1 + 1e-6)
 
 
+def test_optimal_drive_through_a_power_continuation(tmp_path, write_problem, capsys):
+    """solver.continuation: solved with the power limit x2 first, then with the file's limit
+    on the exact Hessian from there; both stages are recorded, the totals add up, and the
+    result keeps the limit everywhere (the end point included)."""
+    path = write_problem(reel(**{"horizon_s": 12.0, "interval_s": 0.2, "pipeline.segments": 4,
+                                 "vessel_swaying.ramp_s": 4.0, "solver.method": "ipopt",
+                                 "solver.continuation": {"power_factors": [2.0]}}))
+    code, out, err = run(["solve", path, "--out", tmp_path / "o", "--no-plot"], capsys)
+    assert code == 0, err
+    opt = json.loads((tmp_path / "o" / "summary.json").read_text())["optimal"]
+    assert opt["success"] and opt["max_bound_violation"] < 1e-6
+    assert opt["hessian"] == "exact"
+    [stage] = opt["continuation"]
+    assert stage["power_factor"] == 2.0 and stage["success"] and stage["power_limit_kW"] == pytest.approx(1340)
+    assert opt["iterations"] > stage["iterations"] and opt["solve_time_s"] > stage["solve_time_s"]
+    assert opt["peak_power_kW"] <= 670.0 * (1 + 1e-6)
+
+
+@pytest.mark.parametrize("factors", [[1.0], [1.2, 1.5], []])
+def test_continuation_factors_are_checked(tmp_path, write_problem, capsys, factors):
+    path = write_problem(reel(**{"solver.continuation": {"power_factors": factors}}))
+    code, _, err = run(["validate", path], capsys)
+    assert code == 2 and "solver.continuation" in err and len(err.strip().splitlines()) == 1
+
+
 def test_sweep_writes_the_four_surfaces(tmp_path, write_problem, capsys):
     path = write_problem(reel(**{"horizon_s": 20.0, "sweep.amplitudes_deg": [1, 4],
                                  "sweep.periods_s": [6, 10]}))

@@ -11,7 +11,6 @@ replayed on the real plant without feedback.
 import dataclasses
 
 import casadi as ca
-import numpy as np
 
 from ..control.heave_controllers import FeedforwardPid, MpcController, OpenLoopDrive, clamp_acceleration
 from ..control.heave_loop import HeaveScenario, MruRecord, run
@@ -20,6 +19,7 @@ from ..control.predictor import predictor_from_config
 from ..models.aframe import STATE_NAMES, aframe_model
 from ..motion.pulley_input import NAMES, PulleyInput, interval_inputs
 from .aframe import parameters
+from .simulate_report import controller_line, solve_time_lines, solver_summary
 from .vessel import vessel_motion
 
 CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
@@ -143,19 +143,6 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
     return result, summary
 
 
-def solver_summary(ctrl):
-    """Per-step solve times, iterations, failures and options of an MpcController's run."""
-    h = ctrl.horizon
-    times = np.asarray(h.solve_times) * 1e3
-    its = np.asarray(h.iterations)
-    return {"solve_time_ms": {"median": float(np.median(times)), "p99": float(np.percentile(times, 99)),
-                              "max": float(times.max()), "mean": float(times.mean())},
-            "iterations": {"median": float(np.median(its)), "max": int(its.max())},
-            "failed_solves": int(ctrl.failures), "fallbacks_to_last_plan": int(ctrl.fallbacks),
-            "largest_limiter_correction": float(ctrl.largest_clamp),
-            "hessian": h.hessian, "solver_options": h.options}       # write_json makes it JSON (results._plain)
-
-
 def trajectory_table(result):
     y = result.y
     return {"t_s": result.t, "load_z_m": y["load_z"], "load_x_m": y["load_x"], "pulley_z_m": result.pulley_z,
@@ -163,24 +150,14 @@ def trajectory_table(result):
             "rope_tension_N": y["rope_tension"], "drum_angle_rad": y["drum_angle"]}
 
 
-def solve_time_table(result, period):
-    n = result.solve_times_s.size
-    return {"t_s": np.arange(n) * period, "solve_time_s": result.solve_times_s}
-
-
 def format_summary(s):
-    lines = [f"controller {s['controller']}" + (f" ({s['solver']}, {s['predictor']} predictor)"
-                                                 if s["controller"] == "mpc" else ""),
+    lines = [controller_line(s),
              f"compensation efficiency {100 * s['efficiency']:.2f} % (load heave std "
              f"{100 * s['load_heave_std_m']:.2f} cm, pulley {100 * s['pulley_heave_std_m']:.1f} cm)",
              f"peak rope speed {s['peak_rope_speed_m_s']:.3g} m/s, acceleration "
              f"{s['peak_rope_acceleration_m_s2']:.3g} m/s^2, limits "
              f"{'VIOLATED' if s['limits_violated'] else 'kept'}"]
-    if "solve_time_ms" in s:
-        t = s["solve_time_ms"]
-        lines.append(f"solve time per step: median {t['median']:.2f} ms, p99 {t['p99']:.2f} ms, "
-                     f"max {t['max']:.1f} ms; {s['failed_solves']} failed solves")
-    return "\n".join(lines)
+    return "\n".join(lines + solve_time_lines(s))
 
 
 def plot(result, summary, path, window_s=60.0):

@@ -33,8 +33,8 @@ from ..control.predictor import predictor_from_config
 from ..models.jib_crane import STATE_NAMES, jib_crane_model
 from ..motion.dof_input import NAMES, DofInput, interval_inputs
 from ..motion.irregular import dof_kinematics
-from .aframe_simulate import solver_summary
 from .jib_crane import parameters
+from .simulate_report import controller_line, solve_time_lines, solver_summary
 from .vessel import vessel_motion
 
 CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
@@ -255,24 +255,14 @@ def trajectory_table(result):
             "theta_rad": y["theta"], "gamma_rad": y["gamma"], "rope_tension_N": y["rope_tension"]}
 
 
-def solve_time_table(result, period):
-    n = result.solve_times_s.size
-    return {"t_s": np.arange(n) * period, "solve_time_s": result.solve_times_s}
-
-
 def format_summary(s):
     e = s["rms_load_error_m"]
-    lines = [f"controller {s['controller']}" + (f" ({s['solver']}, {s['predictor']} predictor)"
-                                                 if s["controller"] == "mpc" else ""),
+    lines = [controller_line(s),
              f"RMS load error x / y / z: {100 * e['x']:.2f} / {100 * e['y']:.2f} / {100 * e['z']:.2f} cm "
              f"(drives idle: {100 * s['idle']['rms_load_error_m']['3d']:.1f} cm in 3D, "
              f"ratio {s.get('error_ratio_to_idle', 1.0):.3f}); limits "
              f"{'VIOLATED' if s['limits_violated'] else 'kept'}"]
-    if "solve_time_ms" in s:
-        t = s["solve_time_ms"]
-        lines.append(f"solve time per step: median {t['median']:.2f} ms, p99 {t['p99']:.2f} ms, "
-                     f"max {t['max']:.1f} ms; {s['failed_solves']} failed solves")
-    return "\n".join(lines)
+    return "\n".join(lines + solve_time_lines(s))
 
 
 def plot(result, summary, path, window_s=60.0):

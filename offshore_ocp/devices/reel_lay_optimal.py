@@ -10,7 +10,17 @@ on the same reel + lumped pipeline model the closed loops run (its converter lim
 the limits are constraints here). Started from the active closed loop's run (its applied
 moment averaged per interval, its states at the nodes), so the optimum is at least as
 good as the feedforward PI where the grid can represent the PI's moment.
+
+Where the power limit binds (A = 4 deg, T = 6 s: the ramp tip moves 2.2 m/s along the
+pipe, four times the lay speed, so the reel reverses), the feasible set |M omega| <= P
+is not convex (near omega = 0 any moment passes) and IPOPT from the PI's run did not
+converge in 150 iterations, with either Hessian. ``solver.continuation`` solves it in
+stages instead: with the power limit loosened (x1.25 converges with Gauss-Newton), then
+from that solution with the file's limit on the exact Hessian, whose constraint
+curvature (the bilinear M omega) Gauss-Newton leaves out.
 """
+import copy
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,22 +75,48 @@ class OptimalDrive:
                 "drive_moment_Nm": np.interp(t, r.t, r.y["drive_moment"])}
 
 
+def with_power_limit(lay, factor):
+    """A shallow copy of the lay with its drive power limit times ``factor``."""
+    looser = copy.copy(lay)
+    looser.limits = dataclasses.replace(lay.limits, power=lay.limits.power * factor)
+    return looser
+
+
 def solve_optimal(ocp, active_run, cfg):
+    """Solve the optimal drive from the active closed loop's run; with
+    ``solver.continuation``, through the looser power limits first (their stages are in
+    the summary's ``continuation``; the times and iterations at the top are the totals)."""
     lay = ocp.info["lay"]
     theta, X = guess_from_run(ocp, active_run)
-    options = {"ipopt.tol": cfg.solver.ipopt.tol, "ipopt.max_iter": cfg.solver.ipopt.max_iter,
-               "ipopt.linear_solver": cfg.solver.ipopt.linear_solver, **WARM_START}
-    result = ocp.solve("ipopt", initial_guess=theta, state_guess=X, threads=cfg.solver.threads,
-                       jit=cfg.solver.jit, options=options,
-                       hessian=cfg.solver.ipopt.hessian)
+    ip, cont = cfg.solver.ipopt, cfg.solver.continuation
+    options = {"ipopt.tol": ip.tol, "ipopt.max_iter": ip.max_iter,
+               "ipopt.linear_solver": ip.linear_solver, **WARM_START}
+    solve = dict(threads=cfg.solver.threads, jit=cfg.solver.jit, options=options)
+    stages = []
+    for factor in (cont.power_factors if cont is not None else ()):
+        sw = cfg.vessel_swaying
+        stage = drive_ocp(with_power_limit(lay, factor), sw.amplitude_deg, sw.period_s, ocp.horizon,
+                          ocp.intervals, ocp.steps)
+        r = stage.solve("ipopt", initial_guess=theta, state_guess=X, hessian=ip.hessian, **solve)
+        stages.append({"power_factor": factor, "power_limit_kW": lay.limits.power * factor / 1e3,
+                       "hessian": ip.hessian, **{k: r.stats[k] for k in
+                                                 ("status", "success", "iterations", "build_time_s", "solve_time_s")},
+                       "delta_U_F_kN": reel_metrics(r.y, lay.omega0, ocp.interval_length / ocp.steps)["delta_U_F_kN"]})
+        theta = r.theta
+        X = np.vstack([r.x[n][::ocp.steps] for n in ocp.x.names])
+    hessian = cont.final_hessian if cont is not None else ip.hessian
+    result = ocp.solve("ipopt", initial_guess=theta, state_guess=X, hessian=hessian, **solve)
     st = result.stats
     dt = ocp.interval_length / ocp.steps
     summary = dict(reel_metrics(result.y, lay.omega0, dt))
     summary.update({"objective": float(result.objective), "status": st["status"],
-                    "success": bool(st["success"]), "iterations": st["iterations"],
-                    "build_time_s": st["build_time_s"], "solve_time_s": st["solve_time_s"],
+                    "success": bool(st["success"]),
+                    "iterations": st["iterations"] + sum(g["iterations"] for g in stages),
+                    "build_time_s": st["build_time_s"] + sum(g["build_time_s"] for g in stages),
+                    "solve_time_s": st["solve_time_s"] + sum(g["solve_time_s"] for g in stages),
                     "max_bound_violation": st["max_violation"], "intervals": ocp.intervals,
-                    "steps_per_interval": ocp.steps, "hessian": cfg.solver.ipopt.hessian,
+                    "steps_per_interval": ocp.steps, "hessian": hessian,
+                    "continuation": stages,
                     "nlp_variables": st["nlp_variables"],
                     "solver_options": st["options"]})
     return OptimalDrive(result, summary, bool(st["success"]))

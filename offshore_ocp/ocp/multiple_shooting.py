@@ -69,7 +69,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     W = ocp.interval_params(theta)
     t0 = ca.DM(ocp.grid[:-1]).T
     XF, Q, G, E, _, _, UE, R = Fmap(X[:, :-1], t0, W, ca.repmat(p, 1, N))
-    _, _, _, terminal, path = ocp.functions()
+    _, path_f, _, terminal, path = ocp.functions()
 
     J = ca.sum2(Q) + terminal(ocp.horizon, X[:, -1], UE[:, -1], p)
     for j, (_, _, weight) in enumerate(ocp.peaks):
@@ -98,6 +98,8 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
         hi = np.array([b.upper for b in path])
         steps = G.shape[1]
         add(G, np.tile(lo, steps), np.tile(hi, steps))
+        # and at the end (the intervals' G holds every RK4 step's start, not the final time)
+        add(path_f(ocp.horizon, X[:, -1], UE[:, -1], p), lo, hi)
     if ocp.peaks:
         n_e = E.shape[1]
         add(ca.repmat(s, 1, n_e) - E, 0.0, np.inf)

@@ -105,11 +105,28 @@ class SweepConfig(Strict):
         return self
 
 
+class ContinuationConfig(Strict):
+    """The optimal drive by continuation in the power limit: solved first with the limit
+    times each factor (in order, each from the previous solution, the file's Hessian), then
+    with the file's limit and ``final_hessian``. For seas where the power limit binds."""
+
+    power_factors: List[float] = Field(min_length=1, description="each > 1, decreasing")
+    final_hessian: Literal["exact", "gauss-newton"] = "exact"
+
+    @model_validator(mode="after")
+    def _factors(self):
+        f = self.power_factors
+        if any(v <= 1 for v in f) or any(a <= b for a, b in zip(f, f[1:])):
+            raise ValueError("power_factors: each must be > 1, in decreasing order")
+        return self
+
+
 class ReelSolverConfig(Strict):
     method: Literal["pid", "ipopt"] = Field("pid", description="pid: closed loops only; ipopt: also the optimal drive")
     threads: int = Field(2, ge=1, le=64)
     jit: bool = False
     ipopt: IpoptConfig = IpoptConfig(tol=1e-6, max_iter=200)
+    continuation: Optional[ContinuationConfig] = Field(None, description="null: one solve with the file's limits")
 
 
 class ReelLayProblem(ProblemBase):
