@@ -21,7 +21,7 @@ from offshore_ocp.config import load_config
 from offshore_ocp.devices import jib_crane_simulate
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _closed_loop import SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
+from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -92,12 +92,7 @@ def main():
             f"{r['error_ratio_to_idle']:.4f}{ok} | {'VIOLATED' if r['limits_violated'] else 'kept'} | "
             f"{r['min_rope_tension_kN']:.1f} | "
             + solver_cells(r, TARGETS))
-    lines += ["", "Open loop: the drives planned with the sea known on the nominal plant "
-              "(perfect-preview receding horizon, no delay, no noise), replayed without feedback.",
-              "Solve times are wall-clock per 10 Hz step of the NLP solver call alone (the "
-              "predictor and the delay carry-forward are outside). fatrop runs on the exact "
-              "Hessian (its CasADi interface takes no Hessian function), sqp and IPOPT on the "
-              "Gauss-Newton one."]
+    lines += [""] + NOTES
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
 

@@ -11,13 +11,13 @@ the limits are constraints here). Started from the active closed loop's run (its
 moment averaged per interval, its states at the nodes), so the optimum is at least as
 good as the feedforward PI where the grid can represent the PI's moment.
 
-Where the power limit binds (A = 4 deg, T = 6 s: the ramp tip moves 2.2 m/s along the
-pipe, four times the lay speed, so the reel reverses), the feasible set |M omega| <= P
-is not convex (near omega = 0 any moment passes) and IPOPT from the PI's run did not
-converge in 150 iterations, with either Hessian. ``solver.continuation`` solves it in
-stages instead: with the power limit loosened (x1.25 converges with Gauss-Newton), then
-from that solution with the file's limit on the exact Hessian, whose constraint
-curvature (the bilinear M omega) Gauss-Newton leaves out.
+Where the power limit binds (A = 4 deg, T = 6 s: the reel speed swings by 7x its mean,
+so the reel reverses), the feasible set |M omega| <= P is not convex (near omega = 0 any
+moment passes) and IPOPT from the PI's run did not converge in 150 iterations, with
+either Hessian. ``solver.continuation`` solves it in stages instead: with the power limit
+loosened, then from that solution with the file's limit on the exact Hessian, whose
+constraint curvature (the bilinear M omega) Gauss-Newton leaves out. Measured: on a 20 s
+horizon (x1.25) it converges; on 50 s neither stage converged in 150 iterations.
 """
 import copy
 import dataclasses
