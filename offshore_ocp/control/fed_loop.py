@@ -18,14 +18,16 @@ import numpy as np
 from .closed_loop import period_step_function
 
 
-def run_fed_loop(plant, fixed, inputs, controller, measure, period, substeps, delay_periods,
+def run_fed_loop(plant, inputs, controller, measure, period, substeps, delay_periods,
                  progress=False, x0=None):
     """Returns (t, X, U per period (n x nu), outputs dict on the fine grid, wall time);
-    the plant starts from ``x0`` (default ``plant.x0``)."""
+    ``inputs`` (n_inputs x n) are the plant's last parameters, the others keep their
+    values; the plant starts from ``x0`` (default ``plant.x0``)."""
     T, S = float(period), int(substeps)
     n = inputs.shape[1]
     step = period_step_function(plant, T, S)
-    fixed = np.asarray(fixed, dtype=float)
+    values = np.asarray(plant.param_values, dtype=float)
+    fixed = values[:values.size - inputs.shape[0]]
     x = np.asarray(plant.x0 if x0 is None else x0, dtype=float).ravel().copy()
     X = np.empty((plant.nx, n * S + 1))
     U = np.empty((n, plant.nu))

@@ -47,6 +47,18 @@ def clamp_acceleration(a, speed, period, speed_max, accel_max, position=None, po
     return float(min(max(min(max(a, lo), hi), -accel_max), accel_max))
 
 
+class Idle:
+    """The drives at rest (zero accelerations): the reference the others are measured by."""
+
+    name = "idle"
+
+    def __init__(self, n_controls=1):
+        self.zero = np.zeros(int(n_controls))
+
+    def step(self, k, measured):
+        return self.zero
+
+
 class OpenLoopDrive:
     name = "open-loop"
 
@@ -134,7 +146,7 @@ class MpcController:
         pf = self.horizon.fixed_values
         for j in range(k - seen):                            # carry the delayed state to now
             u = self.applied[seen + j] if seen + j < len(self.applied) else self._zero
-            x = np.asarray(self.step_model(x, u, self._params(pf, inputs[:, j]))).ravel()
+            x = np.asarray(self.step_model(x, u, self.horizon.model_params(pf, inputs[:, j]))).ravel()
         u, info = self.horizon.solve(x, inputs[:, k - seen:k - seen + N])
         if info["success"]:
             self._plan, self._plan_age = self.horizon.predicted()[1], 0
@@ -149,9 +161,3 @@ class MpcController:
         self.largest_clamp = max(self.largest_clamp, float(np.abs(limited - u).max()))
         self.applied.append(limited)
         return limited
-
-    def _params(self, fixed, stage):
-        p = np.empty(self.horizon.fixed_index.size + self.horizon.stage_index.size)
-        p[self.horizon.fixed_index] = fixed
-        p[self.horizon.stage_index] = stage
-        return p

@@ -100,7 +100,7 @@ def run(scenario, controller, mru=None, progress=False):
             measured.update({f"pulley_{kind}{axis}": record[o + k, i] for i, axis in enumerate("xyz")})
         return measured
 
-    t, _, U, y, wall = run_fed_loop(plant, plant.param_values[:3], inputs, controller, measure,
+    t, _, U, y, wall = run_fed_loop(plant, inputs, controller, measure,
                                     scenario.period_s, scenario.substeps, scenario.delay_periods,
                                     progress)
     pulley_z = point_kinematics(scenario.motion, t, scenario.plant_params.pulley)[0][:, 2]

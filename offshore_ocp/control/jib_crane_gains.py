@@ -7,6 +7,7 @@ import casadi as ca
 import numpy as np
 
 from ..models.jib_crane import point_D
+from ..motion.pulley_input import motion_inputs
 
 
 # ---- geometry: sensitivities and frequencies ----------------------------------------------
@@ -20,10 +21,9 @@ def drive_sensitivities(params, motion):
     """
     t, th, ga = ca.SX.sym("t"), ca.SX.sym("th"), ca.SX.sym("ga")
     rD = point_D(params, motion, t, th, ga)
-    inputs = getattr(motion, "symbols", None)        # a DofInput: the vessel at rest
-    args, values = ([t, th, ga], [0.0, 0.0, 0.0]) if inputs is None else \
-        ([t, th, ga, inputs], [0.0, 0.0, 0.0, motion.default_values])
-    J = np.asarray(ca.Function("J", args, [ca.jacobian(rD, ca.vertcat(th, ga))])(*values))
+    symbols, at_rest = motion_inputs(motion)         # a DofInput: the vessel at rest
+    J = np.asarray(ca.Function("J", [t, th, ga, *symbols],
+                               [ca.jacobian(rD, ca.vertcat(th, ga))])(0.0, 0.0, 0.0, *at_rest))
     phi = params.slewing_angle
     e_r = np.array([math.cos(phi), math.sin(phi), 0.0])
     e_t = np.array([-math.sin(phi), math.cos(phi), 0.0])

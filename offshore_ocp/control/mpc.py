@@ -157,15 +157,19 @@ class RecedingHorizon:
         the model over the horizon with this solve's inputs)."""
         nu = self.model.nu
         w, x = [x_hat], x_hat
-        p = np.empty(self.fixed_index.size + self.stage_index.size)
-        p[self.fixed_index] = fixed_values
         for k in range(self.N):
-            p[self.stage_index] = stage_values[:, k]
-            x = np.asarray(self.F(x, np.zeros(nu), p)).ravel()
+            x = np.asarray(self.F(x, np.zeros(nu), self.model_params(fixed_values, stage_values[:, k]))).ravel()
             if not np.all(np.isfinite(x)):
                 x = w[-1]
             w += [np.zeros(nu), x]
         return np.concatenate(w)
+
+    def model_params(self, fixed_values, stage_values):
+        """The model's whole parameter vector from its fixed values and one interval's inputs."""
+        p = np.empty(self.fixed_index.size + self.stage_index.size)
+        p[self.fixed_index] = fixed_values
+        p[self.stage_index] = stage_values
+        return p
 
     def _shift(self, w):
         """The previous solution one interval on, its last (u, x) repeated."""

@@ -12,7 +12,7 @@ import dataclasses
 
 import casadi as ca
 
-from ..control.heave_controllers import FeedforwardPid, MpcController, OpenLoopDrive, clamp_acceleration
+from ..control.heave_controllers import Idle, FeedforwardPid, MpcController, OpenLoopDrive, clamp_acceleration
 from ..control.heave_loop import HeaveScenario, MruRecord, run
 from ..control.mpc import RecedingHorizon, solver_hessian, interval_function
 from ..control.predictor import predictor_from_config
@@ -23,13 +23,6 @@ from .simulate_report import controller_line, solve_time_lines, solver_summary
 from .vessel import vessel_motion
 
 CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
-
-
-class Idle:
-    name = "idle"
-
-    def step(self, k, measured):
-        return 0.0
 
 
 def drive_limits(cfg):

@@ -43,6 +43,7 @@ from scipy.interpolate import CubicSpline as _ScipyCubicSpline
 
 from ..drives.fourier import fourier_series, harmonic_parameters, sample_times
 from ..models.jib_crane import point_D, rest_geometry
+from ..motion.pulley_input import motion_inputs
 from ..ocp.controls import HarmonicDrive, PiecewiseConstant
 
 DRIVE_ANGLES = ("drum_angle", "theta", "gamma")
@@ -79,8 +80,8 @@ def ik_functions(params, motion):
     g = ca.vertcat(span[0], span[1], (S * span[2] - L_DL * weight) / weight)
     f = ca.vertcat(span[0], span[1], span[2] - L_DL * weight / S)
     J = ca.jacobian(g, q)
-    inputs = getattr(motion, "symbols", None)
-    args, names = ([t, q], ["t", "q"]) if inputs is None else ([t, q, inputs], ["t", "q", "inputs"])
+    symbols, _ = motion_inputs(motion)
+    args, names = [t, q, *symbols], ["t", "q"] + ["inputs"] * len(symbols)
     residual = ca.Function("ik_residual", args, [g, J, f, S], names, ["g", "J", "f", "S"])
     rate = ca.Function("ik_rate", args, [-ca.solve(J, ca.jacobian(g, t))], names, ["qdot"])
     return residual, rate, r_L0

@@ -26,7 +26,7 @@ from ..control.fed_loop import run_fed_loop
 from ..control.jib_crane_drives import drive_limits as jib_drive_limits
 from ..control.jib_crane_feedforward import IkFeedforwardPid
 from ..control.jib_crane_gains import LoopGains
-from ..control.heave_controllers import MpcController, OpenLoopDrive, clamp_acceleration
+from ..control.heave_controllers import Idle, MpcController, OpenLoopDrive, clamp_acceleration
 from ..control.mpc import RecedingHorizon, interval_function, solver_hessian
 from ..control.mru_filter import complementary_filter
 from ..control.predictor import predictor_from_config
@@ -163,13 +163,6 @@ def pid_controller(cfg, rec, params):
                             gains, g.z_filter_rad_s, g.servo_bandwidth_rad_s)
 
 
-class Idle:
-    name = "idle"
-
-    def step(self, k, measured):
-        return np.zeros(3)
-
-
 def run(cfg, plant, rec, controller, delay, progress=False):
     c = cfg.closed_loop
     n, o = int(round(c.duration_s / c.period_s)), rec.offset
@@ -179,7 +172,7 @@ def run(cfg, plant, rec, controller, delay, progress=False):
         return dict(zip(STATE_NAMES, x.tolist()))
 
     x0 = np.asarray(plant.info["start_state"](inputs[:, 0])).ravel()
-    t, _, U, y, wall = run_fed_loop(plant, plant.param_values[:4], inputs, controller, measure,
+    t, _, U, y, wall = run_fed_loop(plant, inputs, controller, measure,
                                     c.period_s, c.substeps, delay, progress, x0)
     return t, U, y, wall
 
@@ -216,11 +209,12 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
     drive_limits(cfg, parameters(cfg))          # before anything runs
     rec = rec or record(cfg)
     model, plant, nominal, plant_params = models(cfg)
-    t, _, y_idle, _ = run(cfg, plant, rec, Idle(), delay)
+    idle_run = run(cfg, plant, rec, Idle(plant.nu), delay)
+    t, _, y_idle, _ = idle_run
     idle = metrics(cfg, plant, t, y_idle)
     extra = {}
     if controller == "idle":
-        ctrl = Idle()
+        ctrl = None                             # the reference run is the result
     elif controller == "pid":
         ctrl = pid_controller(cfg, rec, nominal)
         extra = {"gains": {a: ctrl.gains[a].as_dict() for a in ("z", "radial", "tangential")},
@@ -236,7 +230,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
         ctrl = OpenLoopDrive(U_plan)
         extra = {"planned_on_nominal_plant": metrics(cfg, model, t, y_plan, idle),
                  "solver": solver or c.mpc.solver}
-    t, U, y, wall = run(cfg, plant, rec, ctrl, delay, progress)
+    t, U, y, wall = idle_run if ctrl is None else run(cfg, plant, rec, ctrl, delay, progress)
     times = np.asarray(ctrl.horizon.solve_times if controller == "mpc" else [], dtype=float)
     result = JibRun(t, y, y_idle, times)
     summary = {"controller": controller, **extra, **metrics(cfg, plant, t, y, idle),

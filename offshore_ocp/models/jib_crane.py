@@ -31,6 +31,7 @@ import casadi as ca
 import numpy as np
 
 from ..motion import deck_rotation
+from ..motion.pulley_input import motion_inputs
 from .model import Model
 
 GRAVITY = 9.81
@@ -88,13 +89,9 @@ def rest_geometry(params, motion):
     """(r_D(0), r_L0, L_0, c_l, b_l) with the drives at zero and the load hanging at rest
     (for a motion given as inputs, ``DofInput``: with the vessel at rest)."""
     t = ca.SX.sym("t")
-    inputs = getattr(motion, "symbols", None)
-    if inputs is None:
-        rD = ca.Function("rD", [t], [point_D(params, motion, t, 0.0, 0.0)])
-        r_D0 = np.asarray(rD(0.0)).ravel()
-    else:
-        rD = ca.Function("rD", [t, inputs], [point_D(params, motion, t, 0.0, 0.0)])
-        r_D0 = np.asarray(rD(0.0, motion.default_values)).ravel()
+    symbols, at_rest = motion_inputs(motion)
+    rD = ca.Function("rD", [t, *symbols], [point_D(params, motion, t, 0.0, 0.0)])
+    r_D0 = np.asarray(rD(0.0, *at_rest)).ravel()
     r_L0 = np.array([r_D0[0], r_D0[1], params.load_depth])
     span = r_D0[2] - params.load_depth
     if span <= 0:

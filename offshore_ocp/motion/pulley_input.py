@@ -75,3 +75,11 @@ def interval_inputs(position, velocity):
     if r.shape != v.shape or r.ndim != 2 or r.shape[1] != 3 or r.shape[0] < 2:
         raise ValueError("position and velocity must both be (N + 1) x 3 with N >= 1")
     return np.vstack([r[:-1].T, v[:-1].T, r[1:].T, v[1:].T])
+
+
+def motion_inputs(motion):
+    """([symbols], [values at rest]) of a motion given as inputs (:class:`PulleyInput`,
+    ``DofInput``), or ([], []) for a motion of time: appended to a Function's arguments
+    and to its call, the same code serves both."""
+    symbols = getattr(motion, "symbols", None)
+    return ([], []) if symbols is None else ([symbols], [motion.default_values])
