@@ -10,7 +10,10 @@ interval), started from the closed loop, at most ``--max-iter`` (150) IPOPT iter
 with the Hessian ``--hessian`` (gauss-newton, or exact: the Lagrangian's).
 ``--continuation F ...``: the short sea is solved through the power limit x F first
 (``solver.continuation``: each stage with ``--hessian``, the last on the exact Hessian).
-Target: under 2 min (build + solve).
+The short sea is solved on the model with the seabed contact smoothed over ``--smoothing``
+(2 cm; ``solver.contact_smoothing_m``) with the path limits' curvature in the Gauss-Newton
+Hessian (``path_curvature``), and its moment replayed on the plant; the reference sea on
+the plant's own contact. Target: under 2 min (build + solve).
 Writes <out-dir>/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*; with
 ``--continuation``: *_continuation.*).
 """
@@ -35,12 +38,15 @@ KEYS = ("delta_U_F_kN", "tension_rms_deviation_kN", "delta_omega_E_pct", "peak_p
         "peak_moment_kNm", "time_at_limits_s")
 
 
-def config(amplitude, period, horizon, max_iter, hessian, continuation=None):
+def config(amplitude, period, horizon, max_iter, hessian, continuation=None, smoothing=None,
+           curvature=False):
     data = yaml.safe_load((ROOT / "problems/reel_lay.yaml").read_text())
     data["horizon_s"] = horizon
     data["vessel_swaying"].update(amplitude_deg=amplitude, period_s=period)
     data["solver"]["method"] = "ipopt"
-    data["solver"]["ipopt"] = {"tol": 1e-6, "max_iter": max_iter, "hessian": hessian}
+    data["solver"]["ipopt"] = {"tol": 1e-6, "max_iter": max_iter, "hessian": hessian,
+                               "path_curvature": bool(curvature and hessian == "gauss-newton")}
+    data["solver"]["contact_smoothing_m"] = smoothing
     if continuation:
         data["solver"]["continuation"] = {"power_factors": list(continuation)}
     return parse_config(data)
@@ -53,13 +59,17 @@ def main():
     ap.add_argument("--hessian", choices=("gauss-newton", "exact"), default="gauss-newton")
     ap.add_argument("--continuation", type=float, nargs="+", default=None, metavar="F",
                     help="power-limit factors (> 1, decreasing) for the short sea")
+    ap.add_argument("--smoothing", type=float, default=0.02, metavar="M",
+                    help="the short sea's model contact smoothing [m] (0: the plant's own)")
     ap.add_argument("--out-dir", default=str(RESULTS))
     args = ap.parse_args()
     horizon = 20.0 if args.quick else 50.0
     load0, start = load_average(), time.perf_counter()
     rows = []
     for A, T in ((4.0, 8.0), (4.0, 6.0)):
-        cfg = config(A, T, horizon, args.max_iter, args.hessian, args.continuation if T == 6.0 else None)
+        short = T == 6.0
+        cfg = config(A, T, horizon, args.max_iter, args.hessian, args.continuation if short else None,
+                     (args.smoothing or None) if short else None, curvature=short)
         ocp = reel_lay.build(cfg, "ipopt")
         runs, _ = reel_lay.run_cases(cfg, ocp.info["lay"])
         opt = solve_optimal(ocp, runs["active"], cfg)
@@ -68,6 +78,9 @@ def main():
                "passive": {k: runs["passive"].metrics[k] for k in KEYS},
                "active_pi": {k: runs["active"].metrics[k] for k in KEYS},
                "optimal": {k: s[k] for k in KEYS},
+               "optimal_model": {k: s["optimisation_model"][k] for k in KEYS},
+               "contact_smoothing_m": s["optimisation_model"]["contact_smoothing_m"],
+               "path_curvature": cfg.solver.ipopt.path_curvature,
                "status": s["status"], "iterations": s["iterations"],
                "build_time_s": s["build_time_s"], "solve_time_s": s["solve_time_s"],
                "total_time_s": s["build_time_s"] + s["solve_time_s"],
@@ -93,11 +106,17 @@ def main():
         "structure-force limits at every step), started from the active closed loop (50 Hz); "
         f"Hessian: {args.hessian}"
         + (f"; the short sea through the power limit x {', '.join(f'{f:g}' for f in args.continuation)} "
-           "first, its last stage on the exact Hessian" if args.continuation else "") + ".", "",
+           "first, its last stage on the exact Hessian" if args.continuation else "") + ".",
+        "`optimal_model`: the optimum on the optimisation model; `optimal`: its moment replayed "
+        "open loop on the plant (converter limiter on, the plant the passive and PI rows ran on). "
+        "Model contact smoothing: " + ", ".join(
+            f"T = {r['period_s']:g} s: {r['contact_smoothing_m'] * 100:g} cm" for r in rows)
+        + " (the plant's: 0.1 cm); path-limit curvature in the Hessian: "
+        + ", ".join(f"T = {r['period_s']:g} s: {'yes' if r['path_curvature'] else 'no'}" for r in rows) + ".", "",
         "| sea | case | delta U_F [kN] | RMS tension deviation [kN] | delta omega_E [%] | peak power [kW] | peak moment [kN m] | at limits [s] |",
         "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        for case in ("passive", "active_pi", "optimal"):
+        for case in ("passive", "active_pi", "optimal_model", "optimal"):
             m = r[case]
             lines.append(f"| A = {r['amplitude_deg']:g} deg, T = {r['period_s']:g} s | {case} | "
                          f"{m['delta_U_F_kN']:.1f} | {m['tension_rms_deviation_kN']:.1f} | {m['delta_omega_E_pct']:.0f} | "

@@ -61,6 +61,7 @@ def solver_options(cfg, method, progress):
                               "ipopt.max_iter": cfg.solver.ipopt.max_iter,
                               "ipopt.linear_solver": cfg.solver.ipopt.linear_solver}
         options["hessian"] = cfg.solver.ipopt.hessian
+        options["path_curvature"] = cfg.solver.ipopt.path_curvature
     return options
 
 

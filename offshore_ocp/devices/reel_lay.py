@@ -6,6 +6,8 @@ horizon, and with ``solver.method: ipopt`` also the optimal drive moment
 (:mod:`.reel_lay_optimal`). Its summary holds one block per case with (10.73), (10.74),
 the drive's peak power and moment and the time at the limits.
 """
+import dataclasses
+
 import numpy as np
 
 from ..control.reel_drive import ControllerKnowledge, SpeedGains
@@ -18,8 +20,9 @@ CASES = ("passive", "active", "velocity")
 METHODS = ("pid", "ipopt")
 
 
-def lay_from_config(cfg):
-    """The :class:`~offshore_ocp.models.reel.ReelLay` a validated file describes."""
+def lay_from_config(cfg, contact_smoothing=None):
+    """The :class:`~offshore_ocp.models.reel.ReelLay` a validated file describes;
+    ``contact_smoothing`` [m] replaces the seabed contact's (the optimal drive's model)."""
     p, sb, pl, r = cfg.pipe, cfg.seabed, cfg.pipeline, cfg.reel
     pipe = PipeProperties(outer_diameter=p.outer_diameter, wall=p.wall, youngs_modulus=p.youngs_modulus,
                           steel_density=p.steel_density, extra_mass_per_length=p.extra_mass_per_length,
@@ -27,6 +30,8 @@ def lay_from_config(cfg):
                           damping_ratio=p.damping_ratio)
     seabed = SeabedProperties(depth=sb.depth, stiffness=sb.stiffness, damping=sb.damping,
                               friction=sb.friction)
+    if contact_smoothing is not None:
+        seabed = dataclasses.replace(seabed, smoothing=float(contact_smoothing))
     config, _ = nominal_config(pl.segments, top_tension=pl.top_tension_kN * 1e3,
                                lying_length=pl.lying_length, top_z=-pl.tip_depth,
                                pipe=pipe, seabed=seabed)
@@ -54,13 +59,19 @@ def knowledge_from_config(cfg):
 
 
 def build(cfg, method):
-    """The optimal-drive Ocp (built, not solved); it carries the lay in ``ocp.info``."""
+    """The optimal-drive Ocp (built, not solved). It is posed on the lay with the smoothed
+    seabed contact (``solver.contact_smoothing_m``, ``ocp.info["model_lay"]``; the plant
+    itself when that is null); the plant the closed loops run and the drive is replayed
+    on is ``ocp.info["lay"]``."""
     from .reel_lay_optimal import drive_ocp
     lay = lay_from_config(cfg)
+    smoothing = cfg.solver.contact_smoothing_m
+    model_lay = lay if smoothing is None else lay_from_config(cfg, smoothing)
     sw = cfg.vessel_swaying
-    ocp = drive_ocp(lay, sw.amplitude_deg, sw.period_s, cfg.horizon_s, cfg.intervals,
+    ocp = drive_ocp(model_lay, sw.amplitude_deg, sw.period_s, cfg.horizon_s, cfg.intervals,
                     cfg.steps_per_interval)
-    ocp.info.update({"device": "reel_lay", "lay": lay, "config": cfg, "name": cfg.name})
+    ocp.info.update({"device": "reel_lay", "lay": lay, "model_lay": model_lay, "config": cfg,
+                     "name": cfg.name})
     return ocp
 
 

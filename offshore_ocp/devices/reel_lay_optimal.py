@@ -6,18 +6,24 @@ constant on the shooting grid) that keeps the pipe tension nearest its nominal v
     min  int_0^T ((U_F - U_F0) / 100 kN)^2 dt
     s.t. |M_drive omega| <= P_max,  |M_brake(omega) + M_drive| / r_R <= F_max  (every RK4 step)
 
-on the same reel + lumped pipeline model the closed loops run (its converter limiter off:
-the limits are constraints here). Started from the active closed loop's run (its applied
-moment averaged per interval, its states at the nodes), so the optimum is at least as
-good as the feedforward PI where the grid can represent the PI's moment.
+on the reel + lumped pipeline model the closed loops run (its converter limiter off:
+the limits are constraints here), started from the active closed loop's run (its
+applied moment averaged per interval, its states at the nodes).
 
-Where the power limit binds (A = 4 deg, T = 6 s: the reel speed swings by 7x its mean,
-so the reel reverses), the feasible set |M omega| <= P is not convex (near omega = 0 any
-moment passes) and IPOPT from the PI's run did not converge in 150 iterations, with
-either Hessian. ``solver.continuation`` solves it in stages instead: with the power limit
-loosened, then from that solution with the file's limit on the exact Hessian, whose
-constraint curvature (the bilinear M omega) Gauss-Newton leaves out. Measured: on a 20 s
-horizon (x1.25) it converges; on 50 s neither stage converged in 150 iterations.
+The optimisation model and the plant differ in one place, the seabed contact. The
+plant's contact switches on over 1 mm of penetration, and the touchdown node lifts off
+and lands every wave (up to 36 cm where the power limit binds). To a Newton method that
+is a kink in the dynamics: IPOPT never converged there (300 iterations on 20 s, with
+either Hessian, from warm or cold starts, with moment-rate regularisation). With the
+contact smoothed over ``solver.contact_smoothing_m`` (2 cm) it converges in 36-48
+iterations (0.01 m: 68 iterations). The optimal moment is then replayed open loop on the
+plant, with the converter's limiter on, and the summary's figures are the replay's;
+the model's own are under ``optimisation_model``. This is the document's scheme of
+section 10.2 (optimise on a simplified model, verify on the full one).
+
+``solver.continuation`` solves in stages: first with the power limit loosened, then from
+that solution with the file's limit (on the exact Hessian by default). It was needed
+before the contact was smoothed and is kept for harder limits.
 """
 import copy
 import dataclasses
@@ -25,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..control.reel_loop import stable_substeps
 from ..control.reel_metrics import reel_metrics
 from ..ocp import Ocp
 
@@ -36,9 +43,10 @@ WARM_START = {"ipopt.mu_init": 1e-4, "ipopt.warm_start_init_point": "yes",
               "ipopt.warm_start_bound_push": 1e-6, "ipopt.warm_start_mult_bound_push": 1e-6}
 
 
-def drive_ocp(lay, amplitude_deg, period, horizon, intervals, steps):
-    """The Ocp above for the sea (A, T) (not solved)."""
-    ocp = Ocp(lay.casadi_model(limiter=False, moment_unit=MOMENT_UNIT), horizon, intervals, steps)
+def drive_ocp(lay, amplitude_deg, period, horizon, intervals, steps, limiter=False):
+    """The Ocp above for the sea (A, T) (not solved); ``limiter``: the converter's limits
+    applied to the moment (for a replay) besides being constraints."""
+    ocp = Ocp(lay.casadi_model(limiter=limiter, moment_unit=MOMENT_UNIT), horizon, intervals, steps)
     ocp.param_values = lay.parameters(amplitude_deg, period)
     y = ocp.y
     ocp.minimize_least_squares((y["top_tension"] - lay.T0) / 1e5, name="tension_deviation")
@@ -64,12 +72,15 @@ def guess_from_run(ocp, run):
 
 @dataclass
 class OptimalDrive:
+    """``result``: the solution on the optimisation model; ``replay``: its moment run on
+    the plant (what the summary's figures and :meth:`on_grid` show)."""
     result: object
+    replay: object
     summary: dict
     success: bool
 
     def on_grid(self, t):
-        r = self.result
+        r = self.replay
         return {"tension_N": np.interp(t, r.t, r.y["top_tension"]),
                 "reel_speed_rad_s": np.interp(t, r.t, r.y["reel_speed"]),
                 "drive_moment_Nm": np.interp(t, r.t, r.y["drive_moment"])}
@@ -82,16 +93,36 @@ def with_power_limit(lay, factor):
     return looser
 
 
+def replay_on_plant(plant, ocp, theta):
+    """The piecewise-constant moment ``theta`` (MN m per interval) run open loop on the
+    plant lay from its own steady state, through the converter's limiter, with RK4 steps
+    as fine as the closed loops' (``stable_substeps``). Returns (run, metrics)."""
+    A, T = ocp.param_values[1], ocp.param_values[2]
+    steps = max(ocp.steps, stable_substeps(plant, ocp.interval_length))
+    plant_ocp = drive_ocp(plant, A, T, ocp.horizon, ocp.intervals, steps, limiter=True)
+    run = plant_ocp.simulate(theta)
+    return run, reel_metrics(run.y, plant.omega0, ocp.interval_length / steps)
+
+
 def solve_optimal(ocp, active_run, cfg):
     """Solve the optimal drive from the active closed loop's run; with
     ``solver.continuation``, through the looser power limits first (their stages are in
-    the summary's ``continuation``; the times and iterations at the top are the totals)."""
-    lay = ocp.info["lay"]
+    the summary's ``continuation``; the times and iterations at the top are the totals).
+    The figures are the replay's on the plant (``ocp.info["lay"]``), the optimisation
+    model's own under ``optimisation_model``."""
+    lay = ocp.info.get("model_lay", ocp.info["lay"])
+    plant = ocp.info["lay"]
     theta, X = guess_from_run(ocp, active_run)
+    if lay is not plant:
+        # the plant's states do not fit the smoothed model's start (its static state
+        # differs, on coarse chains by decimetres at the touchdown node): the model's own
+        # run of the PI's moment starts the states instead
+        X = None
     ip, cont = cfg.solver.ipopt, cfg.solver.continuation
     options = {"ipopt.tol": ip.tol, "ipopt.max_iter": ip.max_iter,
                "ipopt.linear_solver": ip.linear_solver, **WARM_START}
-    solve = dict(threads=cfg.solver.threads, jit=cfg.solver.jit, options=options)
+    solve = dict(threads=cfg.solver.threads, jit=cfg.solver.jit, options=options,
+                 path_curvature=ip.path_curvature)
     stages = []
     for factor in (cont.power_factors if cont is not None else ()):
         sw = cfg.vessel_swaying
@@ -108,7 +139,14 @@ def solve_optimal(ocp, active_run, cfg):
     result = ocp.solve("ipopt", initial_guess=theta, state_guess=X, hessian=hessian, **solve)
     st = result.stats
     dt = ocp.interval_length / ocp.steps
-    summary = dict(reel_metrics(result.y, lay.omega0, dt))
+    replay, summary = replay_on_plant(plant, ocp, result.theta)
+    summary["optimisation_model"] = {
+        "contact_smoothing_m": lay.pipe.cfg.seabed.smoothing,
+        **reel_metrics(result.y, lay.omega0, dt),
+        "max_bound_violation": st["max_violation"]}
+    summary["plant"] = {"contact_smoothing_m": plant.pipe.cfg.seabed.smoothing, "limiter": True,
+                        "rk4_steps_per_interval": int(round(ocp.interval_length / (replay.t[1] - replay.t[0]))),
+                        "max_bound_violation": replay.stats["max_violation"]}
     summary.update({"objective": float(result.objective), "status": st["status"],
                     "success": bool(st["success"]),
                     "iterations": st["iterations"] + sum(g["iterations"] for g in stages),
@@ -119,4 +157,4 @@ def solve_optimal(ocp, active_run, cfg):
                     "continuation": stages,
                     "nlp_variables": st["nlp_variables"],
                     "solver_options": st["options"]})
-    return OptimalDrive(result, summary, bool(st["success"]))
+    return OptimalDrive(result, replay, summary, bool(st["success"]))

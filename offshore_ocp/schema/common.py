@@ -122,6 +122,16 @@ class IpoptConfig(Strict):
     hessian: Literal["exact", "gauss-newton"] = Field(
         "exact", description="gauss-newton: 2 J^T J of least-squares objectives (cheaper per "
                              "iteration; the reel-lay optimal drive uses it)")
+    path_curvature: bool = Field(
+        False, description="gauss-newton only: add the path limits' own curvature in (x, u) "
+                           "(fewer iterations where a nonlinear limit binds)")
+
+    @model_validator(mode="after")
+    def _curvature_with_gauss_newton(self):
+        if self.path_curvature and self.hessian != "gauss-newton":
+            raise ValueError("path_curvature: only with hessian gauss-newton (the exact Hessian "
+                             "has the curvature already)")
+        return self
 
 
 

@@ -127,6 +127,9 @@ class ReelSolverConfig(Strict):
     jit: bool = False
     ipopt: IpoptConfig = IpoptConfig(tol=1e-6, max_iter=200)
     continuation: Optional[ContinuationConfig] = Field(None, description="null: one solve with the file's limits")
+    contact_smoothing_m: Optional[float] = Field(None, gt=0, le=0.5, description=(
+        "seabed contact smoothing of the optimal drive's model, m; null: the plant's own "
+        "(1 mm). Otherwise the drive is found on the smoothed model and replayed on the plant"))
 
 
 class ReelLayProblem(ProblemBase):
