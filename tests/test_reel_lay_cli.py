@@ -64,6 +64,33 @@ def test_optimal_drive_through_a_power_continuation(tmp_path, write_problem, cap
     assert opt["peak_power_kW"] <= 670.0 * (1 + 1e-6)
 
 
+def test_optimal_drive_on_a_smoothed_contact_is_replayed_on_the_plant(tmp_path, write_problem, capsys):
+    """solver.contact_smoothing_m: the drive is found on a model whose seabed contact is
+    smoothed over 2 cm and replayed open loop on the plant (1 mm): the summary's figures
+    are the replay's, still far below the PI's, with the model's own beside them."""
+    path = write_problem(reel(**{"horizon_s": 12.0, "interval_s": 0.2, "pipeline.segments": 4,
+                                 "vessel_swaying.ramp_s": 4.0, "solver.method": "ipopt",
+                                 "solver.contact_smoothing_m": 0.02}))
+    code, out, err = run(["solve", path, "--out", tmp_path / "o", "--no-plot"], capsys)
+    assert code == 0, err
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    opt = s["optimal"]
+    assert opt["success"]
+    assert opt["optimisation_model"]["contact_smoothing_m"] == 0.02
+    assert opt["plant"]["contact_smoothing_m"] == 0.001 and opt["plant"]["limiter"]
+    # the model's optimum and its replay differ (the contact), both well below the PI
+    assert opt["delta_U_F_kN"] != opt["optimisation_model"]["delta_U_F_kN"]
+    for block in (opt, opt["optimisation_model"]):
+        assert block["tension_rms_deviation_kN"] < 0.3 * s["active"]["tension_rms_deviation_kN"]
+    assert opt["peak_power_kW"] <= 670.0 * (1 + 1e-6)
+
+
+def test_path_curvature_needs_gauss_newton(tmp_path, write_problem, capsys):
+    path = write_problem(reel(**{"solver.ipopt": {"hessian": "exact", "path_curvature": True}}))
+    code, _, err = run(["validate", path], capsys)
+    assert code == 2 and "path_curvature" in err and len(err.strip().splitlines()) == 1
+
+
 @pytest.mark.parametrize("factors", [[1.0], [1.2, 1.5], []])
 def test_continuation_factors_are_checked(tmp_path, write_problem, capsys, factors):
     path = write_problem(reel(**{"solver.continuation": {"power_factors": factors}}))
