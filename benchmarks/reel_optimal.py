@@ -11,9 +11,9 @@ with the Hessian ``--hessian`` (gauss-newton, or exact: the Lagrangian's).
 ``--continuation F ...``: the short sea is solved through the power limit x F first
 (``solver.continuation``: each stage with ``--hessian``, the last on the exact Hessian).
 The short sea is solved on the model with the seabed contact smoothed over ``--smoothing``
-(2 cm; ``solver.contact_smoothing_m``) with the path limits' curvature in the Gauss-Newton
-Hessian (``path_curvature``), and its moment replayed on the plant; the reference sea on
-the plant's own contact. Target: under 2 min (build + solve).
+(2 cm; ``solver.contact_smoothing_m``; with ``--path-curvature`` also the path limits'
+curvature in the Gauss-Newton Hessian) and its moment replayed on the plant; the
+reference sea on the plant's own contact. Target: under 2 min (build + solve).
 Writes <out-dir>/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*; with
 ``--continuation``: *_continuation.*).
 """
@@ -61,6 +61,8 @@ def main():
                     help="power-limit factors (> 1, decreasing) for the short sea")
     ap.add_argument("--smoothing", type=float, default=0.02, metavar="M",
                     help="the short sea's model contact smoothing [m] (0: the plant's own)")
+    ap.add_argument("--path-curvature", action="store_true",
+                    help="the short sea with the path limits' curvature in the Gauss-Newton Hessian")
     ap.add_argument("--out-dir", default=str(RESULTS))
     args = ap.parse_args()
     horizon = 20.0 if args.quick else 50.0
@@ -69,7 +71,8 @@ def main():
     for A, T in ((4.0, 8.0), (4.0, 6.0)):
         short = T == 6.0
         cfg = config(A, T, horizon, args.max_iter, args.hessian, args.continuation if short else None,
-                     (args.smoothing or None) if short else None, curvature=short)
+                     (args.smoothing or None) if short else None,
+                     curvature=short and args.path_curvature)
         ocp = reel_lay.build(cfg, "ipopt")
         runs, _ = reel_lay.run_cases(cfg, ocp.info["lay"])
         opt = solve_optimal(ocp, runs["active"], cfg)

@@ -124,7 +124,7 @@ class IpoptConfig(Strict):
                              "iteration; the reel-lay optimal drive uses it)")
     path_curvature: bool = Field(
         False, description="gauss-newton only: add the path limits' own curvature in (x, u) "
-                           "(fewer iterations where a nonlinear limit binds)")
+                           "(about 25 % more time per iteration)")
 
     @model_validator(mode="after")
     def _curvature_with_gauss_newton(self):
