@@ -138,3 +138,11 @@ def test_sweep_and_pid_are_reel_only(tmp_path, capsys):
     assert code == 2 and "--method pid" in err
     code, _, err = run(["solve", PROBLEMS / "reel_lay.yaml", "--method", "nelder-mead"], capsys)
     assert code == 2 and "reel_lay takes one of pid, ipopt" in err
+
+
+def test_a_partial_ipopt_block_keeps_the_reel_defaults():
+    """A file naming only some IPOPT keys keeps the reel's defaults for the rest (tol 1e-6,
+    200 iterations, Gauss-Newton): not the generic 1e-8 / 1000 of the other devices."""
+    from offshore_ocp.config import parse_config
+    ip = parse_config(reel(**{"solver.ipopt": {"path_curvature": True}})).solver.ipopt
+    assert (ip.tol, ip.max_iter, ip.hessian, ip.path_curvature) == (1e-6, 200, "gauss-newton", True)

@@ -160,9 +160,9 @@ def plot(cfg, runs, optimal, path):
             ax[2].plot(run.t, run.y["drive_moment"] / 1e3, color=colour, lw=1, label=label)
     if optimal is not None:
         grid = optimal.on_grid(runs["active"].t)
-        ax[0].plot(runs["active"].t, grid["reel_speed_rad_s"], "k--", lw=1, label="optimal drive (IPOPT)")
-        ax[1].plot(runs["active"].t, grid["tension_N"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT)")
-        ax[2].plot(runs["active"].t, grid["drive_moment_Nm"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT)")
+        ax[0].plot(runs["active"].t, grid["reel_speed_rad_s"], "k--", lw=1, label="optimal drive (IPOPT, replayed on the plant)")
+        ax[1].plot(runs["active"].t, grid["tension_N"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT, replayed on the plant)")
+        ax[2].plot(runs["active"].t, grid["drive_moment_Nm"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT, replayed on the plant)")
     ax[0].set_ylabel("reel speed omega_E [rad/s]")
     ax[1].set_ylabel("axial force U_F [kN]")
     ax[2].set_ylabel("drive moment [kN m]")

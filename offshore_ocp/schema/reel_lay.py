@@ -121,11 +121,21 @@ class ContinuationConfig(Strict):
         return self
 
 
+class ReelIpoptConfig(IpoptConfig):
+    """The optimal drive's IPOPT settings; the defaults are the benchmark's (a file's
+    ``ipopt:`` block that names only some keys keeps these for the rest)."""
+
+    tol: float = Field(1e-6, gt=0)
+    max_iter: int = Field(200, ge=1)
+    hessian: Literal["exact", "gauss-newton"] = Field(
+        "gauss-newton", description="the objective is least squares; exact: about 400 s on the reference sea")
+
+
 class ReelSolverConfig(Strict):
     method: Literal["pid", "ipopt"] = Field("pid", description="pid: closed loops only; ipopt: also the optimal drive")
     threads: int = Field(2, ge=1, le=64)
     jit: bool = False
-    ipopt: IpoptConfig = IpoptConfig(tol=1e-6, max_iter=200)
+    ipopt: ReelIpoptConfig = ReelIpoptConfig()
     continuation: Optional[ContinuationConfig] = Field(None, description="null: one solve with the file's limits")
     contact_smoothing_m: Optional[float] = Field(None, gt=0, le=0.5, description=(
         "seabed contact smoothing of the optimal drive's model, m; null: the plant's own "
