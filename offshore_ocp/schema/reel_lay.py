@@ -128,7 +128,7 @@ class ReelIpoptConfig(IpoptConfig):
     tol: float = Field(1e-6, gt=0)
     max_iter: int = Field(200, ge=1)
     hessian: Literal["exact", "gauss-newton"] = Field(
-        "gauss-newton", description="the objective is least squares; exact: about 400 s on the reference sea")
+        "gauss-newton", description="the objective is least squares; exact: about 230 s on the reference sea")
 
 
 class ReelSolverConfig(Strict):
