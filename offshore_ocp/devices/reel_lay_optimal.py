@@ -93,15 +93,15 @@ def with_power_limit(lay, factor):
     return looser
 
 
-def replay_on_plant(plant, ocp, theta):
+def replay_on_plant(plant, ocp, theta, amplitude_deg, period):
     """The piecewise-constant moment ``theta`` (MN m per interval) run open loop on the
-    plant lay from its own steady state, through the converter's limiter, with RK4 steps
-    as fine as the closed loops' (``stable_substeps``). Returns (run, metrics)."""
-    A, T = ocp.param_values[1], ocp.param_values[2]
+    plant lay in the sea (A, T) from its own steady state, through the converter's
+    limiter, with RK4 steps as fine as the closed loops' (``stable_substeps``).
+    Returns (run, metrics, RK4 steps per interval)."""
     steps = max(ocp.steps, stable_substeps(plant, ocp.interval_length))
-    plant_ocp = drive_ocp(plant, A, T, ocp.horizon, ocp.intervals, steps, limiter=True)
+    plant_ocp = drive_ocp(plant, amplitude_deg, period, ocp.horizon, ocp.intervals, steps, limiter=True)
     run = plant_ocp.simulate(theta)
-    return run, reel_metrics(run.y, plant.omega0, ocp.interval_length / steps)
+    return run, reel_metrics(run.y, plant.omega0, ocp.interval_length / steps), steps
 
 
 def solve_optimal(ocp, active_run, cfg):
@@ -118,34 +118,33 @@ def solve_optimal(ocp, active_run, cfg):
         # differs, on coarse chains by decimetres at the touchdown node): the model's own
         # run of the PI's moment starts the states instead
         X = None
-    ip, cont = cfg.solver.ipopt, cfg.solver.continuation
+    ip, cont, sw = cfg.solver.ipopt, cfg.solver.continuation, cfg.vessel_swaying
+    dt = ocp.interval_length / ocp.steps
     options = {"ipopt.tol": ip.tol, "ipopt.max_iter": ip.max_iter,
                "ipopt.linear_solver": ip.linear_solver, **WARM_START}
     solve = dict(threads=cfg.solver.threads, jit=cfg.solver.jit, options=options,
                  path_curvature=ip.path_curvature)
     stages = []
     for factor in (cont.power_factors if cont is not None else ()):
-        sw = cfg.vessel_swaying
         stage = drive_ocp(with_power_limit(lay, factor), sw.amplitude_deg, sw.period_s, ocp.horizon,
                           ocp.intervals, ocp.steps)
         r = stage.solve("ipopt", initial_guess=theta, state_guess=X, hessian=ip.hessian, **solve)
         stages.append({"power_factor": factor, "power_limit_kW": lay.limits.power * factor / 1e3,
                        "hessian": ip.hessian, **{k: r.stats[k] for k in
                                                  ("status", "success", "iterations", "build_time_s", "solve_time_s")},
-                       "delta_U_F_kN": reel_metrics(r.y, lay.omega0, ocp.interval_length / ocp.steps)["delta_U_F_kN"]})
+                       "delta_U_F_kN": reel_metrics(r.y, lay.omega0, dt)["delta_U_F_kN"]})
         theta = r.theta
         X = np.vstack([r.x[n][::ocp.steps] for n in ocp.x.names])
     hessian = cont.final_hessian if cont is not None else ip.hessian
     result = ocp.solve("ipopt", initial_guess=theta, state_guess=X, hessian=hessian, **solve)
     st = result.stats
-    dt = ocp.interval_length / ocp.steps
-    replay, summary = replay_on_plant(plant, ocp, result.theta)
+    replay, summary, replay_steps = replay_on_plant(plant, ocp, result.theta, sw.amplitude_deg, sw.period_s)
     summary["optimisation_model"] = {
         "contact_smoothing_m": lay.pipe.cfg.seabed.smoothing,
         **reel_metrics(result.y, lay.omega0, dt),
         "max_bound_violation": st["max_violation"]}
     summary["plant"] = {"contact_smoothing_m": plant.pipe.cfg.seabed.smoothing, "limiter": True,
-                        "rk4_steps_per_interval": int(round(ocp.interval_length / (replay.t[1] - replay.t[0]))),
+                        "rk4_steps_per_interval": replay_steps,
                         "max_bound_violation": replay.stats["max_violation"]}
     summary.update({"objective": float(result.objective), "status": st["status"],
                     "success": bool(st["success"]),

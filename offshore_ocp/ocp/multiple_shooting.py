@@ -91,8 +91,9 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     fixed0 = np.asarray(ca.Function("x0c", [theta, X], [x0_expr])(0, 0)).ravel()
 
     def constraints(XF, G, E, UE):
-        """g and its bounds from the intervals' outputs (the real ones, or placeholders)."""
-        g, lbg, ubg = [], [], []
+        """g, its bounds and where its named blocks start, from the intervals' outputs
+        (the real ones, or placeholders)."""
+        g, lbg, ubg, offsets = [], [], [], {}
 
         def add(expr, lo, hi, name=None):
             if name:
@@ -118,10 +119,9 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
             n_e = E.shape[1]
             add(ca.repmat(s, 1, n_e) - E, 0.0, np.inf)
             add(ca.repmat(s, 1, n_e) + E, 0.0, np.inf)
-        return ca.vertcat(*g), np.concatenate(lbg), np.concatenate(ubg)
+        return ca.vertcat(*g), np.concatenate(lbg), np.concatenate(ubg), offsets
 
-    offsets = {}
-    g, lbg, ubg = constraints(XF, G, E, UE)
+    g, lbg, ubg, offsets = constraints(XF, G, E, UE)
 
     # variable bounds and the initial guess (the idle-drum simulation)
     (xlo, xhi), (ulo, uhi), _ = ocp.variable_bounds()
@@ -163,12 +163,13 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
         opts.setdefault("jac_fg", ca.Function("nlp_jac_fg", [z, p], [J, ca.gradient(J, z), g, jac_g],
                                               ["x", "p"], ["f", "grad_f_x", "g", "jac_g_x"]))
     if hessian == "gauss-newton":
-        step_times = (ocp.grid[:-1, None] + np.arange(ocp.steps) * ocp.interval_length / ocp.steps).ravel()
-        curvature = path_constraint_curvature(path_f, z, p, offsets, [
-            (step_times, XS, US, "path"), ([ocp.horizon], X[:, -1], UE[:, -1], "path_end")]) \
-            if path_curvature else None
-        opts["hess_lag"] = gauss_newton_hessian(z, p, R, J - ca.sum2(Q), ocp.interval_length / ocp.steps,
-                                                g.numel(), curvature)
+        dt = ocp.interval_length / ocp.steps
+        curvature = None
+        if path_curvature:
+            step_times = (ocp.grid[:-1, None] + np.arange(ocp.steps) * dt).ravel()
+            curvature = path_constraint_curvature(path_f, z, p, offsets, [
+                (step_times, XS, US, "path"), ([ocp.horizon], X[:, -1], UE[:, -1], "path_end")])
+        opts["hess_lag"] = gauss_newton_hessian(z, p, R, J - ca.sum2(Q), dt, g.numel(), curvature)
     nlpsol = ca.nlpsol("ms", solver, nlp, opts)
     build_time = time.perf_counter() - t_build
 
