@@ -17,12 +17,15 @@ import offshore_ocp
 RESULTS = Path(__file__).resolve().parent / "results"
 
 
-def arguments(script, doc, quick_help, argv=None):
-    """Parse a benchmark's ``--quick`` and ``--out-dir`` (default benchmarks/results);
-    returns (args, the command line as run, quoted, for the results' provenance)."""
+def arguments(script, doc, quick_help, argv=None, extra=None):
+    """Parse a benchmark's ``--quick`` and ``--out-dir`` (default benchmarks/results), and
+    the options ``extra(parser)`` adds; returns (args, the command line as run, quoted,
+    for the results' provenance)."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help=quick_help)
     ap.add_argument("--out-dir", default=str(RESULTS))
+    if extra is not None:
+        extra(ap)
     args = ap.parse_args(argv)
     used = sys.argv[1:] if argv is None else list(argv)
     return args, " ".join(["python", f"benchmarks/{script}", *map(shlex.quote, used)])

@@ -17,7 +17,6 @@ reference sea on the plant's own contact. Target: under 2 min (build + solve).
 Writes <out-dir>/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*; with
 ``--continuation``: *_continuation.*).
 """
-import argparse
 import sys
 import time
 from pathlib import Path
@@ -30,7 +29,7 @@ from offshore_ocp.devices.reel_lay_optimal import solve_optimal
 from offshore_ocp.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import RESULTS, environment, header_lines, load_average  # noqa: E402
+from _environment import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_S = 120.0
@@ -52,9 +51,7 @@ def config(amplitude, period, horizon, max_iter, hessian, continuation=None, smo
     return parse_config(data)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="20 s horizon instead of 50 s")
+def options(ap):
     ap.add_argument("--max-iter", type=int, default=150, help="IPOPT iteration cap per case (per stage)")
     ap.add_argument("--hessian", choices=("gauss-newton", "exact"), default="gauss-newton")
     ap.add_argument("--continuation", type=float, nargs="+", default=None, metavar="F",
@@ -63,8 +60,10 @@ def main():
                     help="the short sea's model contact smoothing [m] (0: the plant's own)")
     ap.add_argument("--path-curvature", action="store_true",
                     help="the short sea with the path limits' curvature in the Gauss-Newton Hessian")
-    ap.add_argument("--out-dir", default=str(RESULTS))
-    args = ap.parse_args()
+
+
+def main():
+    args, command = arguments("reel_optimal.py", __doc__, "20 s horizon instead of 50 s", extra=options)
     horizon = 20.0 if args.quick else 50.0
     load0, start = load_average(), time.perf_counter()
     rows = []
@@ -95,7 +94,7 @@ def main():
               f"PI {row['active_pi']['delta_U_F_kN']:.1f}, optimal {row['optimal']['delta_U_F_kN']:.1f} kN",
               file=sys.stderr, flush=True)
     total = time.perf_counter() - start
-    env = environment(" ".join(["python", "benchmarks/reel_optimal.py"] + sys.argv[1:]), load0, load_average())
+    env = environment(command, load0, load_average())
     name = "reel_optimal" + ("_quick" if args.quick else "") + ("_continuation" if args.continuation else "")
     out = Path(args.out_dir) / name
     out.parent.mkdir(parents=True, exist_ok=True)
