@@ -3,7 +3,7 @@ figures copied from a summary, the solver and solve-time cells of their tables, 
 results' JSON."""
 from pathlib import Path
 
-from offshore_ocp.results import write_json
+from offshore_ocp.io.results import write_json
 
 SOLVER_KEYS = ("solve_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan", "build_time_s",
                "largest_limiter_correction", "planning_solve_time_s", "hessian")

@@ -13,7 +13,6 @@ import scipy
 
 import offshore_ocp
 
-
 RESULTS = Path(__file__).resolve().parent / "results"
 
 

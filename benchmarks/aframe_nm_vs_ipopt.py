@@ -28,11 +28,11 @@ import time
 from pathlib import Path
 
 import yaml
+from _environment import arguments, environment, header_lines, load_average
 from tqdm import tqdm
 
-from offshore_ocp.config import parse_config
 from offshore_ocp.devices import build_problem, device_of
-from _environment import arguments, environment, header_lines, load_average
+from offshore_ocp.io.config import parse_config
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEMS = {
@@ -377,7 +377,7 @@ def main(argv=None):
     payload = {"environment": env, "settings": settings, "total_runtime_s": total_s,
                "results": rows_by_problem,
                "targets": [{"target": n, "met": m, "details": b} for n, m, b in checks]}
-    from offshore_ocp.results import write_json  # numpy- and inf-safe JSON
+    from offshore_ocp.io.results import write_json  # numpy- and inf-safe JSON
     write_json(out_dir / f"{stem}.json", payload)
 
     print()

@@ -34,15 +34,15 @@ import scipy
 import yaml
 
 import offshore_ocp
-from offshore_ocp.config import parse_config
 from offshore_ocp.devices import build_problem
-from offshore_ocp.devices.jib_crane_ik import simulate_ik
-from offshore_ocp.models.jib_crane import JibCraneParameters
+from offshore_ocp.devices.jib_crane.full_model import FlexibleJibCrane
+from offshore_ocp.devices.jib_crane.full_model_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
+from offshore_ocp.devices.jib_crane.ik import simulate_ik
+from offshore_ocp.devices.jib_crane.model import JibCraneParameters
+from offshore_ocp.devices.jib_crane.replay import drive_errors, drives_from_result, residuals
+from offshore_ocp.io.config import parse_config
+from offshore_ocp.io.results import write_json
 from offshore_ocp.motion import VesselMotion
-from offshore_ocp.results import write_json
-from offshore_ocp.rfem.flexible_jib_crane import FlexibleJibCrane
-from offshore_ocp.rfem.flexible_jib_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
-from offshore_ocp.rfem.flexible_jib_replay import drive_errors, drives_from_result, residuals
 from offshore_ocp.rfem.section import Material
 
 ROOT = Path(__file__).resolve().parent.parent

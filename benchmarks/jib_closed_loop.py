@@ -14,7 +14,7 @@ position r_L0 (the scaled sea moves it by ~1e-4 m). Feedforward sources:
 
 Cases: drives idle; feedforward only (open loop); feedforward + P; feedforward + PID
 (anti-windup by back-calculation), with the gain rules of
-``offshore_ocp.control.jib_crane_loop.rule_gains``; plus the PID with a 50 ms measurement
+``offshore_ocp.devices.jib_crane.loop.rule_gains``; plus the PID with a 50 ms measurement
 delay (IK feedforward) and, for reference, the feedforward on the sea it was computed for.
 Metrics over <0, 20 s> and <0, 60 s>: RMS and peak load-position error in x, y, z, the goal
 (10.59) int |r_L - r_L0|^2 dt, and the dynamic coefficient eta (10.58) min/max (also
@@ -37,10 +37,11 @@ import scipy
 import yaml
 
 import offshore_ocp
-from offshore_ocp.config import parse_config
-from offshore_ocp.control import Feedforward, JibCraneLoop
 from offshore_ocp.devices import build_problem
-from offshore_ocp.results import write_json
+from offshore_ocp.devices.jib_crane.drives import Feedforward
+from offshore_ocp.devices.jib_crane.loop import JibCraneLoop
+from offshore_ocp.io.config import parse_config
+from offshore_ocp.io.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _environment import arguments, cpu_name  # noqa: E402
@@ -323,7 +324,7 @@ def main(argv=None):
     nominal_loop = JibCraneLoop.from_ocp(ocp20)
     delay_loop = JibCraneLoop.from_ocp(ocp20, wave_scale=WAVE_SCALE, delay=DELAY)
 
-    from offshore_ocp.devices.jib_crane_ik import IkDrives
+    from offshore_ocp.devices.jib_crane.ik import IkDrives
     feedforwards, solve_info = {}, {}
     t0 = time.perf_counter()
     ik = IkDrives.solve(params, motion, 60.0)

@@ -29,11 +29,12 @@ import yaml
 from tqdm import tqdm
 
 import offshore_ocp
-from offshore_ocp.config import parse_config
-from offshore_ocp.control import Feedforward, JibCraneLoop
 from offshore_ocp.devices import build_problem
-from offshore_ocp.devices.jib_crane import solve, summary
-from offshore_ocp.devices.jib_crane_ik import ik_drives
+from offshore_ocp.devices.jib_crane.drives import Feedforward
+from offshore_ocp.devices.jib_crane.ik import ik_drives
+from offshore_ocp.devices.jib_crane.loop import JibCraneLoop
+from offshore_ocp.devices.jib_crane.problem import solve, summary
+from offshore_ocp.io.config import parse_config
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_GOAL, TARGET_TIME_S = 1e-6, 30.0
@@ -85,7 +86,7 @@ def servo_run(ocp, feedforward, horizon):
 
 
 def fourier_feedforward(ocp, ik, harmonics=4):
-    from offshore_ocp.devices.jib_crane_ik import fourier_fits
+    from offshore_ocp.devices.jib_crane.ik import fourier_fits
     fits = fourier_fits(ocp.info["parameters"], ocp.info["motion"], harmonics)
     from offshore_ocp.drives import PseudoHarmonic
     ph = PseudoHarmonic(harmonics)

@@ -13,8 +13,8 @@ import sys
 import time
 from pathlib import Path
 
-from offshore_ocp.config import load_config
-from offshore_ocp.devices import aframe_simulate
+from offshore_ocp.devices.aframe import simulate as aframe_simulate
+from offshore_ocp.io.config import load_config
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402

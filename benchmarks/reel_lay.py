@@ -21,12 +21,13 @@ from pathlib import Path
 
 import yaml
 
-from offshore_ocp.config import parse_config
-from offshore_ocp.control.reel_drive import ControllerKnowledge
-from offshore_ocp.control.reel_loop import ReelLoop
-from offshore_ocp.devices import reel_lay
-from offshore_ocp.models.reel import DriveLimits, ReelLay, ReelProperties
-from offshore_ocp.results import write_json
+from offshore_ocp.devices.reel_lay import problem as reel_lay
+from offshore_ocp.devices.reel_lay.drive import ControllerKnowledge
+from offshore_ocp.devices.reel_lay.loop import ReelLoop
+from offshore_ocp.devices.reel_lay.reel import DriveLimits, ReelLay, ReelProperties
+from offshore_ocp.devices.reel_lay.sweep import sweep
+from offshore_ocp.io.config import parse_config
+from offshore_ocp.io.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _environment import environment, header_lines, load_average  # noqa: E402
@@ -58,7 +59,7 @@ def main():
     times, table = [], None
     for _ in range(1 if args.quick else 5):
         t0 = time.perf_counter()
-        table, _ = reel_lay.sweep(cfg)
+        table, _ = sweep(cfg)
         times.append(time.perf_counter() - t0)
     out["sweep"] = {"times_s": times, "median_s": statistics.median(times), "target_s": SWEEP_TARGET_S,
                     "table": table}

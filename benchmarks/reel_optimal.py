@@ -23,10 +23,10 @@ from pathlib import Path
 
 import yaml
 
-from offshore_ocp.config import parse_config
-from offshore_ocp.devices import reel_lay
-from offshore_ocp.devices.reel_lay_optimal import solve_optimal
-from offshore_ocp.results import write_json
+from offshore_ocp.devices.reel_lay import problem as reel_lay
+from offshore_ocp.devices.reel_lay.optimal import solve_optimal
+from offshore_ocp.io.config import parse_config
+from offshore_ocp.io.results import write_json
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402

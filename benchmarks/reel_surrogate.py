@@ -16,7 +16,7 @@
    held-out cases against the lumped model: tension, reel speed, excess pay-out.
 
 Writes benchmarks/results/reel_surrogate.{md,json} and the weights
-offshore_ocp/data/reel_surrogate.npz (``--quick``: 300 iterations, files ``*_quick.*``,
+offshore_ocp/devices/reel_lay/reel_surrogate.npz (``--quick``: 300 iterations, files ``*_quick.*``,
 weights not written).
 """
 import os
@@ -32,13 +32,20 @@ from pathlib import Path  # noqa: E402
 import casadi as ca  # noqa: E402
 import numpy as np  # noqa: E402
 
-from offshore_ocp.control.reel_loop import ReelLoop  # noqa: E402
-from offshore_ocp.control.reel_metrics import reel_metrics  # noqa: E402
-from offshore_ocp.models.reel import ReelLay, ReelProperties  # noqa: E402
-from offshore_ocp.models.reel_surrogate import (KNOWLEDGE_VARIANTS, WEIGHTS, FeatureSpec,  # noqa: E402
-                                                ReelSurrogate, lumped_runs, run_features,
-                                                tension_data, train_mlp)
-from offshore_ocp.results import write_json  # noqa: E402
+from offshore_ocp.devices.reel_lay.loop import ReelLoop  # noqa: E402
+from offshore_ocp.devices.reel_lay.metrics import reel_metrics  # noqa: E402
+from offshore_ocp.devices.reel_lay.reel import ReelLay, ReelProperties  # noqa: E402
+from offshore_ocp.devices.reel_lay.surrogate import (  # noqa: E402
+    KNOWLEDGE_VARIANTS,
+    WEIGHTS,
+    FeatureSpec,
+    ReelSurrogate,
+    lumped_runs,
+    run_features,
+    tension_data,
+    train_mlp,
+)
+from offshore_ocp.io.results import write_json  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402

@@ -27,9 +27,9 @@ import yaml
 from tqdm import tqdm
 
 import offshore_ocp
-from offshore_ocp.config import parse_config
-from offshore_ocp.devices.aframe import vessel_motion
-from offshore_ocp.rfem.aframe import full_aframe_from_config
+from offshore_ocp.devices.aframe.full_model import full_aframe_from_config
+from offshore_ocp.devices.aframe.problem import vessel_motion
+from offshore_ocp.io.config import parse_config
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_S = 20.0

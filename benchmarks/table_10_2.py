@@ -2,7 +2,7 @@
 
     python benchmarks/table_10_2.py [--quick] [--out-dir DIR]
 
-The jib crane with the auxiliary system (offshore_ocp.models.jib_crane, reference data
+The jib crane with the auxiliary system (offshore_ocp.devices.jib_crane.model, reference data
 of section 10.3.3) on the deck motion (10.57), for stabilisation times 20 s and 60 s
 (400 / 1200 shooting intervals of 0.05 s, 2 RK4 steps each):
 
@@ -32,15 +32,15 @@ from pathlib import Path
 
 import casadi
 import numpy as np
+from _environment import arguments, environment, header_lines, load_average
 from tqdm import tqdm
 
 from offshore_ocp import Ocp
-from offshore_ocp.devices.jib_crane_ik import DRIVE_ANGLES, IkDrives, fourier_fits, set_harmonic_drives
+from offshore_ocp.devices.jib_crane.ik import DRIVE_ANGLES, IkDrives, fourier_fits, set_harmonic_drives
+from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.drives.fourier import evaluate_series
-from offshore_ocp.models.jib_crane import JibCraneParameters, jib_crane_model, point_D
-from offshore_ocp.config import load_config
-from offshore_ocp.devices.vessel import vessel_motion as motion_of_file
-from _environment import arguments, environment, header_lines, load_average
+from offshore_ocp.io.config import load_config
+from offshore_ocp.motion.vessel import vessel_motion as motion_of_file
 
 HORIZONS = (20.0, 60.0)
 HARMONICS = (2, 4, 6)
@@ -310,7 +310,7 @@ def markdown(env, data, total_s):
         "",
         *header_lines(env, total_s),
         "",
-        "Model: `offshore_ocp.models.jib_crane` with its reference parameters (jib 14 m at 50 deg, L_D = 5 m, "
+        "Model: `offshore_ocp.devices.jib_crane.model` with its reference parameters (jib 14 m at 50 deg, L_D = 5 m, "
         "10 t at z = -20 m, EA 1e8 N, 5 % rope damping, horizontal drag 1.6e4 N s/m), deck motion (10.57), "
         "the model's start state. "
         f"Goal (10.59) by RK4 quadrature, {int(INTERVAL * 1000)} ms intervals with {STEPS} steps "

@@ -2,7 +2,7 @@
 __version__ = "0.1.0"
 
 from .models import Model
-from .ocp import Ocp, Result, SplineDrive, HarmonicDrive, PiecewiseConstant
+from .ocp import HarmonicDrive, Ocp, PiecewiseConstant, Result, SplineDrive
 
 __all__ = ["Model", "Ocp", "Result", "SplineDrive", "HarmonicDrive", "PiecewiseConstant",
            "load_problem", "__version__"]
@@ -10,6 +10,6 @@ __all__ = ["Model", "Ocp", "Result", "SplineDrive", "HarmonicDrive", "PiecewiseC
 
 def load_problem(path):
     """The problem a YAML file describes, as an :class:`Ocp` ready to solve or extend."""
-    from .config import load_config
     from .devices import build_problem
+    from .io.config import load_config
     return build_problem(load_config(path), source=str(path))

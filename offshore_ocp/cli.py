@@ -26,7 +26,7 @@ class SolveFailed(Exception):
 
 
 def _load(path):
-    from .config import ConfigError, load_config
+    from .io.config import ConfigError, load_config
     try:
         return load_config(path)
     except ConfigError as err:
@@ -71,8 +71,8 @@ def solve_file(path, method=None, progress=True):
     cfg = _load(path)
     method = method or cfg.solver.method
     device = device_of(cfg)
-    if method == "ik" and not hasattr(device, "solve"):
-        raise InputError(f"{path}: --method ik: only the jib crane has a quasi-static IK method")
+    if method not in device.methods:
+        raise InputError(f"{path}: --method {method}: {cfg.device} takes one of {', '.join(device.methods)}")
     ocp = _build(cfg, path, method)
     bar = None
     if method == "nelder-mead" and progress:
@@ -81,10 +81,7 @@ def solve_file(path, method=None, progress=True):
                    disable=not sys.stderr.isatty(), leave=False)
     options = solver_options(cfg, method, bar)
     try:
-        if hasattr(device, "solve"):
-            result = device.solve(cfg, ocp, method, options)
-        else:
-            result = ocp.solve(method=method, **options)
+        result = device.problem.solve(cfg, ocp, method, options)
     except RuntimeError as err:
         raise SolveFailed(f"{path}: solver {method} failed: {str(err).splitlines()[-1]}") from None
     finally:
@@ -96,20 +93,21 @@ def solve_file(path, method=None, progress=True):
 
 def cmd_report(args, cfg, device):
     """``ocp solve`` for devices whose main job is a set of runs, not one OCP (reel lay)."""
-    from .results import provenance
+    from .io.results import provenance
 
     method = args.method or cfg.solver.method
-    if method not in device.METHODS:
+    if method not in device.methods:
         raise InputError(f"{args.file}: --method {method}: {cfg.device} takes one of "
-                         f"{', '.join(device.METHODS)}")
+                         f"{', '.join(device.methods)}")
+    problem = device.problem
     ocp = _build(cfg, args.file, method)        # the same checks as ocp validate
     try:
-        summary, table, plotter, success = device.report(cfg, ocp, method)
+        summary, table, plotter, success = problem.report(cfg, ocp, method)
     except RuntimeError as err:
         raise SolveFailed(f"{args.file}: solver {method} failed: {str(err).splitlines()[-1]}") from None
     summary.update({"method": method, "provenance": provenance(args.file),
                     "problem": cfg.model_dump(mode="json")})
-    print(device.format_summary(summary))
+    print(problem.format_summary(summary))
     if not success:
         raise SolveFailed(f"{args.file}: solver {method} failed with status "
                           f"{summary['optimal']['status']}; nothing written")
@@ -119,7 +117,7 @@ def cmd_report(args, cfg, device):
 
 def write_outputs(args, default_name, json_files, csv_files, plot):
     """Write the files into ``--out`` (default results/<default_name>) atomically."""
-    from .results import AtomicOutput, write_csv, write_json
+    from .io.results import AtomicOutput, write_csv, write_json
 
     out = Path(args.out) if args.out else Path("results") / default_name
     with AtomicOutput(out) as tmp:
@@ -132,36 +130,36 @@ def write_outputs(args, default_name, json_files, csv_files, plot):
     print(f"wrote {out}/")
 
 
+def _device_offering(cfg, path, verb, what):
+    """The file's device, which must offer ``verb``."""
+    from .devices import device_of, offering
+    device = device_of(cfg)
+    if not device.offers(verb):
+        raise InputError(f"{path}: ocp {verb}: {cfg.device} has no {what}; the devices with one: "
+                         f"{', '.join(offering(verb))}")
+    return device
+
+
 def cmd_sweep(args):
-    from .devices import device_of
-    from .results import provenance
+    from .io.results import provenance
 
     cfg = _load(args.file)
-    device = device_of(cfg)
-    if not hasattr(device, "sweep"):
-        raise InputError(f"{args.file}: ocp sweep: only the reel_lay device has a sweep "
-                         f"(this file is {cfg.device})")
+    sweeper = _device_offering(cfg, args.file, "sweep", "sweep").module("sweep")
     ocp = _build(cfg, args.file, cfg.solver.method)
-    table, plotter = device.sweep(cfg, ocp.info["lay"])
+    table, plotter = sweeper.sweep(cfg, ocp.info["lay"])
     table["provenance"] = provenance(args.file)
     table["problem"] = cfg.model_dump(mode="json")
-    print(device.format_sweep(table))
+    print(sweeper.format_sweep(table))
     write_outputs(args, Path(args.file).stem + "_sweep", {"sweep.json": table}, {},
                   ("sweep.png", plotter))
 
 
 def cmd_simulate(args):
-    from .devices.simulate_report import solve_time_table
-    from .results import provenance
+    from .control.report import solve_time_table
+    from .io.results import provenance
 
     cfg = _load(args.file)
-    if cfg.device == "aframe":
-        from .devices import aframe_simulate as device
-    elif cfg.device == "jib_crane":
-        from .devices import jib_crane_simulate as device
-    else:
-        raise InputError(f"{args.file}: ocp simulate: the aframe and jib_crane devices have a closed "
-                         f"loop; this file is {cfg.device} (its closed loops run in ocp solve)")
+    device = _device_offering(cfg, args.file, "simulate", "closed loop in a sea").module("simulate")
     try:
         result, summary = device.simulate(cfg, args.controller, args.solver, args.predictor,
                                           progress=not args.no_progress)
@@ -180,16 +178,13 @@ def cmd_simulate(args):
 
 def cmd_solve(args):
     from .devices import device_of
-    from .results import AtomicOutput, provenance, write_csv, write_json
+    from .io.results import AtomicOutput, provenance, write_csv, write_json
 
     cfg = _load(args.file)
-    if hasattr(device_of(cfg), "report"):
+    if device_of(cfg).solve_kind == "runs":
         return cmd_report(args, cfg, device_of(cfg))
-    if args.method == "pid":
-        raise InputError(f"{args.file}: --method pid: only the reel_lay device runs closed loops "
-                         f"as its solve")
     cfg, ocp, result, idle = solve_file(args.file, args.method)
-    device = device_of(cfg)
+    device = device_of(cfg).problem
     st = result.stats
     summary = {
         **device.summary(ocp, result, idle),
@@ -217,10 +212,11 @@ def cmd_solve(args):
 
 
 def cmd_verify(args):
-    from .devices import device_of
-    from .results import AtomicOutput, provenance, read_csv, write_json
+    from .io.results import AtomicOutput, provenance, read_csv, write_json
 
     cfg = _load(args.file)
+    device = _device_offering(cfg, args.file, "verify", "full model")
+    verifier = device.module("verify")
     if cfg.full_model is None:
         raise InputError(f"{args.file}: full_model: required by ocp verify (the full model's data)")
     if args.source:
@@ -231,7 +227,7 @@ def cmd_verify(args):
             traj = read_csv(path)
         except (ValueError, IndexError):
             raise InputError(f"{path}: not a trajectories.csv written by ocp solve") from None
-        missing = set(device_of(cfg).VERIFY_COLUMNS) - set(traj)
+        missing = set(verifier.COLUMNS) - set(traj)
         if missing:
             raise InputError(f"{path}: missing columns {sorted(missing)}")
         horizon, source = float(traj["t_s"][-1]), str(path)
@@ -240,9 +236,8 @@ def cmd_verify(args):
         if not result.success:
             raise SolveFailed(f"{args.file}: solver failed with status {result.stats.get('status')}; "
                               "nothing written")
-        traj = device_of(cfg).trajectory_table(ocp, result, idle)
+        traj = device.problem.trajectory_table(ocp, result, idle)
         horizon, source = ocp.horizon, "solved now"
-    verifier = device_of(cfg).verifier()
     report, plot_data = verifier.verify(cfg, traj, horizon)
     report["drive_from"] = source
     report["provenance"] = provenance(args.file)

@@ -1,24 +1,27 @@
-"""Scenario builders: a validated problem file -> an :class:`~offshore_ocp.Ocp` and its report.
+"""The device registry: one line per device package.
 
-Each device module gives ``build(cfg, method) -> Ocp``, ``summary(ocp, result, idle)``,
-``trajectory_table(ocp, result, idle)``, ``plot(ocp, result, idle, path)`` and
-``format_summary(summary)``; optionally ``solve(cfg, ocp, method, options)`` when a
-method needs more than ``ocp.solve`` (the jib crane's IK warm start, say). A device whose
-main job is a set of runs rather than one OCP (the reel lay's passive and active closed
-loops) gives ``report(cfg, ocp, method) -> (summary, table, plot, success)`` and its
-``METHODS`` instead, and may give ``sweep(cfg)`` for ``ocp sweep``.
+``io/config.py`` picks a problem file's schema here and ``cli.py`` the verbs a device
+offers; neither names a device. A new device is a package with a ``DEVICE`` and a line here.
 """
-from . import aframe, jib_crane, reel_lay
+from .aframe import DEVICE as _AFRAME
+from .base import Device
+from .jib_crane import DEVICE as _JIB_CRANE
+from .reel_lay import DEVICE as _REEL_LAY
 
-DEVICES = {"aframe": aframe, "jib_crane": jib_crane, "reel_lay": reel_lay}
+REGISTRY: dict[str, Device] = {d.name: d for d in (_AFRAME, _JIB_CRANE, _REEL_LAY)}
 
 
-def device_of(cfg):
-    return DEVICES[cfg.device]
+def device_of(cfg) -> Device:
+    return REGISTRY[cfg.device]
+
+
+def offering(verb: str) -> list[str]:
+    """The names of the devices that offer ``verb``."""
+    return [name for name, d in REGISTRY.items() if d.offers(verb)]
 
 
 def build_problem(cfg, source=None, method=None):
     """The Ocp a problem file describes (for ``method``; default the file's own)."""
-    ocp = device_of(cfg).build(cfg, method or cfg.solver.method)
+    ocp = device_of(cfg).problem.build(cfg, method or cfg.solver.method)
     ocp.info["source"] = source
     return ocp

@@ -41,7 +41,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import cumulative_trapezoid, trapezoid as _trapezoid
+from scipy.integrate import cumulative_trapezoid
+from scipy.integrate import trapezoid as _trapezoid
 
 from . import spectrum as _sp
 from .harmonic import DOF_NAMES, HarmonicSeries, VesselMotion

@@ -1,6 +1,6 @@
 """Schema pieces shared by every device: units, vessel motion, drives, solver options."""
 import math
-from typing import List, Literal, Optional, Tuple
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
@@ -9,18 +9,18 @@ class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
-Vec3 = Tuple[float, float, float]
+Vec3 = tuple[float, float, float]
 
 
 class Harmonic(Strict):
     """One term a sin(omega t + phase) of a pseudo-harmonic series (10.43)."""
 
-    amplitude: Optional[float] = Field(None, description="m for translations, rad for angles")
-    amplitude_deg: Optional[float] = Field(None, description="deg, angles only")
-    period_s: Optional[float] = Field(None, gt=0)
-    omega_rad_s: Optional[float] = Field(None, gt=0)
-    phase: Optional[float] = Field(None, description="rad")
-    phase_deg: Optional[float] = None
+    amplitude: float | None = Field(None, description="m for translations, rad for angles")
+    amplitude_deg: float | None = Field(None, description="deg, angles only")
+    period_s: float | None = Field(None, gt=0)
+    omega_rad_s: float | None = Field(None, gt=0)
+    phase: float | None = Field(None, description="rad")
+    phase_deg: float | None = None
 
     @model_validator(mode="after")
     def _one_of_each(self):
@@ -48,12 +48,12 @@ class Harmonic(Strict):
 class VesselMotionConfig(Strict):
     """Pseudo-harmonic deck motion, eq. (10.40)/(10.43): a list of terms per DOF."""
 
-    surge: List[Harmonic] = []
-    sway: List[Harmonic] = []
-    heave: List[Harmonic] = []
-    roll: List[Harmonic] = []
-    pitch: List[Harmonic] = []
-    yaw: List[Harmonic] = []
+    surge: list[Harmonic] = []
+    sway: list[Harmonic] = []
+    heave: list[Harmonic] = []
+    roll: list[Harmonic] = []
+    pitch: list[Harmonic] = []
+    yaw: list[Harmonic] = []
 
     @model_validator(mode="after")
     def _degrees_only_for_angles(self):
@@ -70,12 +70,12 @@ class SeaStateConfig(Strict):
     tp: float = Field(ge=2, le=30, description="peak period, s")
     heading_deg: float = Field(180.0, description="MSS convention: 0 following, 90 waves to starboard, 180 head sea")
     seed: int = Field(ge=0, description="random phases; the same seed gives the same sea")
-    gamma: Optional[float] = Field(None, ge=1, le=7, description="peak enhancement; null: DNV's Tp/sqrt(Hs) rule")
+    gamma: float | None = Field(None, ge=1, le=7, description="peak enhancement; null: DNV's Tp/sqrt(Hs) rule")
     n_components: int = Field(200, ge=200, le=2000)
-    spreading_s: Optional[float] = Field(None, gt=0, le=100, description="cos-2s exponent; null: long-crested")
-    rao_file: Optional[str] = Field(None, description="RAO CSV (relative to the problem file); null: the shipped supply vessel")
+    spreading_s: float | None = Field(None, gt=0, le=100, description="cos-2s exponent; null: long-crested")
+    rao_file: str | None = Field(None, description="RAO CSV (relative to the problem file); null: the shipped supply vessel")
     rao_axes: Literal["mss", "fwd-port-up"] = "mss"
-    omega_range_rad_s: Optional[Tuple[float, float]] = Field(None, description="null: [0.5, 4] x 2 pi / tp")
+    omega_range_rad_s: tuple[float, float] | None = Field(None, description="null: [0.5, 4] x 2 pi / tp")
     discretisation: Literal["perturbed", "equal_energy"] = "perturbed"
     min_amplitude: float = Field(0.0, ge=0, description="drop components smaller than this, m or rad")
 
@@ -91,7 +91,7 @@ class VesselConfig(Strict):
     """Vessel motion: pseudo-harmonic series per DOF (10.40), or an irregular sea state."""
 
     motion: VesselMotionConfig = VesselMotionConfig()
-    sea_state: Optional[SeaStateConfig] = None
+    sea_state: SeaStateConfig | None = None
 
     @model_validator(mode="after")
     def _one_source(self):

@@ -1,0 +1,1 @@
+"""Statistics of runs: what a marine engineer reads off a time series."""

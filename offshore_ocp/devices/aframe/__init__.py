@@ -1,0 +1,8 @@
+"""A-frame heave compensation (section 10.2): the simplified model optimised, the full
+RFEM model verified, MPC and PID in closed loop in an irregular sea."""
+from ..base import Device
+from .schema import AFrameProblem
+
+DEVICE = Device(name="aframe", schema=AFrameProblem, package=__name__,
+                methods=("ipopt", "sqpmethod", "nelder-mead"),
+                verbs=frozenset({"verify", "simulate"}))

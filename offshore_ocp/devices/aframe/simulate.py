@@ -1,0 +1,178 @@
+"""``ocp simulate`` for the A-frame: a heave-compensation controller in closed loop with a
+plant that differs from its model, in the problem file's sea (``closed_loop`` keys).
+
+Controllers: ``mpc`` (receding horizon, ``closed_loop.mpc``), ``pid`` (feedforward + PID,
+``closed_loop.pid``), ``open-loop`` and ``idle`` (the drum at rest). The open-loop drive is optimised beforehand with
+the sea known: a perfect-preview receding horizon run on the *nominal* plant without
+delay or noise (for compensation over minutes this is the full-horizon optimum, which no
+single NLP over 6000 intervals gives in reasonable time); its accelerations are then
+replayed on the real plant without feedback.
+"""
+import dataclasses
+
+import casadi as ca
+
+from ...control.heave_controllers import FeedforwardPid, Idle, MpcController, OpenLoopDrive, clamp_acceleration
+from ...control.mpc import RecedingHorizon, interval_function, solver_hessian
+from ...control.predictor import predictor_from_config
+from ...control.report import controller_line, solve_time_lines, solver_summary
+from ...motion.pulley_input import NAMES, PulleyInput, interval_inputs
+from ...motion.vessel import vessel_motion
+from .loop import HeaveScenario, MruRecord, run
+from .model import STATE_NAMES, aframe_model
+from .problem import parameters
+
+CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
+
+
+def drive_limits(cfg):
+    lim = cfg.limits
+    for key in ("rope_speed", "rope_acceleration"):
+        if getattr(lim, key) is None:
+            raise ValueError(f"limits.{key}: ocp simulate needs the drive limit (null switches it off)")
+    return lim.rope_speed, lim.rope_acceleration
+
+
+def scenario(cfg):
+    c = cfg.closed_loop
+    nominal = parameters(cfg)
+    plant = dataclasses.replace(nominal, rope_EA=nominal.rope_EA * c.plant.rope_stiffness_factor,
+                                load_mass=nominal.load_mass * c.plant.load_mass_factor)
+    speed, accel = drive_limits(cfg)
+    sea = cfg.vessel.sea_state
+    noise = c.mru_noise
+    return HeaveScenario(
+        motion=vessel_motion(cfg), plant_params=plant, duration_s=c.duration_s, period_s=c.period_s,
+        substeps=c.substeps, delay_periods=int(round(c.delay_s / c.period_s)), history_s=c.history_s,
+        mru_noise=(noise.position_m, noise.velocity_m_s, noise.acceleration_m_s2),
+        seed=sea.seed if sea is not None else 0, settle_s=c.settle_s, speed_max=speed, accel_max=accel)
+
+
+def controller_model(cfg):
+    params = parameters(cfg)
+    return aframe_model(params, PulleyInput(params.pulley, cfg.closed_loop.period_s)), params
+
+
+def receding_horizon(cfg, solver=None):
+    """The MPC's horizon problem on the nominal model (``solver`` overrides the file's)."""
+    c, m = cfg.closed_loop, cfg.closed_loop.mpc
+    model, params = controller_model(cfg)
+    y, w = model.y, m.weights
+    residual = ca.vertcat((y["load_z"] - cfg.target_depth) / w.load_depth_m,
+                          y["drum_angle"] * params.drum_radius / w.rope_paid_out_m,
+                          y["rope_acceleration"] / w.rope_acceleration_m_s2)
+    speed, accel = drive_limits(cfg)
+    r = params.drum_radius
+    N = int(round(m.horizon_s / c.period_s))
+    return RecedingHorizon(model, N, c.period_s, residual, NAMES, steps=m.steps_per_interval,
+                           state_bounds={"drum_speed": (-speed / r, speed / r)},
+                           control_bounds={"drum_acceleration": (-accel / r, accel / r)},
+                           solver=solver or m.solver, max_iter=m.max_iter, tol=m.tol, jit=m.jit,
+                           hessian=solver_hessian(solver or m.solver, m.hessian))
+
+
+def mru_record(cfg, sc):
+    """The MRU record of the scenario, long enough for the last step's horizon."""
+    return MruRecord.of(sc, margin_s=cfg.closed_loop.mpc.horizon_s + 10.0)
+
+
+def mpc_controller(cfg, sc, mru, solver=None, predictor=None):
+    horizon = receding_horizon(cfg, solver)
+    model = horizon.model
+    r = parameters(cfg).drum_radius
+    speed = STATE_NAMES.index("drum_speed")      # exact after the carry-forward (drum kinematics)
+
+    def limiter(x, u):
+        return [clamp_acceleration(float(u[0]), x[speed], sc.period_s, sc.speed_max / r, sc.accel_max / r)]
+
+    m = cfg.closed_loop.mpc
+    pred = predictor_from_config(m, sc.period_s, (mru.position, mru.velocity), mru.measured, mru.offset, predictor)
+    return MpcController(horizon, pred,
+                         interval_function(model, sc.period_s, m.steps_per_interval),
+                         sc.delay_periods, STATE_NAMES, limiter, interval_inputs)
+
+
+def pid_controller(cfg, sc):
+    p = cfg.closed_loop.pid
+    return FeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
+                          sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd, speed_gain=p.speed_gain)
+
+
+def open_loop_controller(cfg, sc, mru, solver=None, progress=False):
+    """The drive optimised beforehand (module docstring), and the run that made it."""
+    nominal = dataclasses.replace(sc, plant_params=parameters(cfg), delay_periods=0)
+    exact = dataclasses.replace(mru, measured=(mru.position, mru.velocity, mru.acceleration))
+    planner = mpc_controller(cfg, nominal, exact, solver=solver, predictor="perfect")
+    planned = run(nominal, planner, exact, progress=progress)
+    return OpenLoopDrive(planned.drum_acceleration), planned
+
+
+def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, mru=None):
+    """(run, summary) of one closed-loop simulation."""
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller {controller!r}: expected one of {', '.join(CONTROLLERS)}")
+    sc = scenario(cfg)
+    mru = mru or mru_record(cfg, sc)
+    extra = {}
+    if controller == "mpc":
+        ctrl = mpc_controller(cfg, sc, mru, solver, predictor)
+        extra = {"solver": ctrl.horizon.solver_name, "predictor": predictor or cfg.closed_loop.mpc.predictor,
+                 "build_time_s": ctrl.horizon.build_time_s,
+                 "horizon_intervals": ctrl.horizon.N}
+    elif controller == "pid":
+        ctrl = pid_controller(cfg, sc)
+    elif controller == "idle":
+        ctrl = Idle()
+    else:
+        ctrl, planned = open_loop_controller(cfg, sc, mru, solver, progress)
+        extra = {"planned_on_nominal_plant": planned.metrics, "solver": solver or cfg.closed_loop.mpc.solver,
+                 "planning_solve_time_s": float(planned.solve_times_s.sum())}
+    result = run(sc, ctrl, mru, progress=progress)
+    summary = {"controller": controller, **extra, **result.metrics,
+               "wall_time_s": result.stats["wall_time_s"], "periods": result.stats["periods"],
+               "delay_periods": sc.delay_periods, "plant": dataclasses.asdict(sc.plant_params)}
+    if controller == "mpc":
+        summary.update(solver_summary(ctrl))
+    return result, summary
+
+
+def trajectory_table(result):
+    y = result.y
+    return {"t_s": result.t, "load_z_m": y["load_z"], "load_x_m": y["load_x"], "pulley_z_m": result.pulley_z,
+            "rope_speed_m_s": y["rope_speed"], "rope_acceleration_m_s2": y["rope_acceleration"],
+            "rope_tension_N": y["rope_tension"], "drum_angle_rad": y["drum_angle"]}
+
+
+def format_summary(s):
+    lines = [controller_line(s),
+             f"compensation efficiency {100 * s['efficiency']:.2f} % (load heave std "
+             f"{100 * s['load_heave_std_m']:.2f} cm, pulley {100 * s['pulley_heave_std_m']:.1f} cm)",
+             f"peak rope speed {s['peak_rope_speed_m_s']:.3g} m/s, acceleration "
+             f"{s['peak_rope_acceleration_m_s2']:.3g} m/s^2, limits "
+             f"{'VIOLATED' if s['limits_violated'] else 'kept'}"]
+    return "\n".join(lines + solve_time_lines(s))
+
+
+def plot(result, summary, path, window_s=60.0):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = result.t
+    late = t >= max(summary["settle_s"], t[-1] - window_s)
+    fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    y = result.y
+    ax[0].plot(t[late], result.pulley_z[late] - result.pulley_z.mean(), color="0.6", label="pulley heave")
+    ax[0].plot(t[late], y["load_z"][late] - y["load_z"][late].mean(), color="C0", label="load heave")
+    ax[0].set_ylabel("heave about the mean [m]")
+    ax[0].legend(loc="upper right")
+    ax[0].set_title(f"{summary['controller']}: compensation efficiency {100 * summary['efficiency']:.1f} %")
+    ax[1].plot(t[late], y["rope_speed"][late], label="rope speed [m/s]")
+    ax[1].plot(t[late], y["rope_acceleration"][late], label="rope acceleration [m/s^2]")
+    ax[1].legend(loc="upper right", fontsize=8)
+    ax[2].plot(t[late], y["rope_tension"][late] / 1e3, color="C3")
+    ax[2].set_ylabel("rope tension [kN]")
+    ax[2].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

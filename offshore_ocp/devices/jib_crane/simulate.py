@@ -1,0 +1,281 @@
+"""``ocp simulate`` for the jib crane: the MPC holding the load still in three directions
+with its three drives (drum, theta, gamma) against a plant that differs from its model,
+in the file's sea (``closed_loop`` keys; the same loop as the A-frame's).
+
+The controller's model and the plant are the jib crane of ``models/jib_crane.py`` fed the
+vessel's six DOFs per period (``motion/dof_input.py``), the plant from the exact motion,
+the controller from a predictor (AR on the six DOFs and their rates, or perfect preview)
+on the MRU record, delayed, noisy and filtered. Controllers: ``mpc``, ``pid`` (the
+quasi-static IK on the measured deck motion as feedforward + one PID per loop axis,
+``control/jib_crane_feedforward.py``), ``open-loop`` (planned with the sea known on the
+nominal plant, replayed without feedback, as for the A-frame) and ``idle`` (drives at
+rest, the reference). Every command passes the drives' limiter (rates, accelerations and
+the element's angle). The document's own feedback loop (10.3.5), with its drive functions
+known beforehand, runs on its own plant in ``benchmarks/jib_closed_loop.py``.
+
+Metric: the RMS of the load's deviation from its rest position, per axis and in 3D, over
+<settle_s, end>, and its ratio to the idle run's.
+"""
+import dataclasses
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ...control.fed_loop import run_fed_loop
+from ...control.heave_controllers import Idle, MpcController, OpenLoopDrive, clamp_acceleration
+from ...control.mpc import RecedingHorizon, interval_function, solver_hessian
+from ...control.mru_filter import complementary_filter
+from ...control.predictor import predictor_from_config
+from ...control.report import controller_line, solve_time_lines, solver_summary
+from ...motion.dof_input import NAMES, DofInput, interval_inputs
+from ...motion.irregular import dof_kinematics
+from ...motion.vessel import vessel_motion
+from .drives import drive_limits as jib_drive_limits
+from .feedforward import IkFeedforwardPid
+from .gains import LoopGains
+from .model import STATE_NAMES, jib_crane_model
+from .problem import parameters
+
+CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
+DRIVES = (("drum_acceleration", "drum_speed"), ("theta_acceleration", "theta_rate"),
+          ("gamma_acceleration", "gamma_rate"))
+
+
+@dataclass
+class JibRun:
+    t: np.ndarray
+    y: dict
+    idle_y: dict
+    solve_times_s: np.ndarray
+
+
+@dataclass
+class DofRecord:
+    """The six DOFs at the controller samples from -history: exact (values, rates) and as
+    the controllers see them (``measured``: the MRU's noisy channels, the values through the
+    complementary filter of ``closed_loop.mru_filter_s``)."""
+
+    t: np.ndarray
+    values: np.ndarray
+    rates: np.ndarray
+    measured: tuple
+    offset: int
+
+
+def drive_limits(cfg, params):
+    """[(rate, acceleration)] per drive (drum, theta, gamma) in the drives' own units
+    (rad/s, rad/s^2) and the element's angle limit (rad); all must be given."""
+    missing = [k for k in ("rope_speed", "rope_acceleration", "element_angle_deg", "element_rate_deg_s",
+                           "element_acceleration_deg_s2") if getattr(cfg.limits, k) is None]
+    if missing:
+        raise ValueError(f"limits.{missing[0]}: ocp simulate needs the drive limit (null switches it off)")
+    lim = jib_drive_limits(cfg, params)
+    return ([(lim[a].rate, lim[a].acceleration) for a in ("drum_angle", "theta", "gamma")],
+            lim["theta"].angle)
+
+
+def record(cfg, margin_s=None):
+    c = cfg.closed_loop
+    T = c.period_s
+    n_hist = int(round(c.history_s / T))
+    margin = c.mpc.horizon_s + 10.0 if margin_s is None else margin_s
+    n = n_hist + int(round(c.duration_s / T)) + int(round(margin / T)) + 1
+    t = (np.arange(n) - n_hist) * T
+    q, qd, _ = dof_kinematics(vessel_motion(cfg), t)
+    values, rates = q.T, qd.T
+    noise = c.mru_noise
+    scale_v = np.r_[[noise.position_m] * 3, [noise.angle_rad] * 3]
+    scale_r = np.r_[[noise.velocity_m_s] * 3, [noise.angle_rate_rad_s] * 3]
+    sea = cfg.vessel.sea_state
+    rng = np.random.default_rng(sea.seed if sea is not None else 0)
+    measured = (values + rng.normal(0.0, 1.0, values.shape) * scale_v,
+                rates + rng.normal(0.0, 1.0, rates.shape) * scale_r)
+    if c.mru_filter_s is not None:      # the values the controllers see: fused with the rates
+        measured = (complementary_filter(measured[0], measured[1], T, c.mru_filter_s), measured[1])
+    return DofRecord(t, values, rates, measured, n_hist)
+
+
+def models(cfg):
+    """(controller model, plant model, nominal parameters, plant parameters)."""
+    c = cfg.closed_loop
+    nominal = parameters(cfg)
+    plant = dataclasses.replace(nominal, rope_EA=nominal.rope_EA * c.plant.rope_stiffness_factor,
+                                load_mass=nominal.load_mass * c.plant.load_mass_factor)
+    return (jib_crane_model(nominal, DofInput(c.period_s)), jib_crane_model(plant, DofInput(c.period_s)),
+            nominal, plant)
+
+
+def receding_horizon(cfg, model, params, solver=None, hessian=None):
+    c, m = cfg.closed_loop, cfg.closed_loop.mpc
+    w, y = m.weights, model.y
+    r_L0 = model.info["r_L0"]
+    residual = ca.vertcat(
+        (y["load_x"] - r_L0[0]) / w.load_position_m, (y["load_y"] - r_L0[1]) / w.load_position_m,
+        (y["load_z"] - r_L0[2]) / w.load_position_m,
+        y["drum_angle"] * params.drum_radius / w.rope_paid_out_m,
+        y["theta"] / w.element_angle_rad, y["gamma"] / w.element_angle_rad,
+        y["drum_acceleration"] * params.drum_radius / w.rope_acceleration_m_s2,
+        y["theta_acceleration"] / w.element_acceleration_rad_s2,
+        y["gamma_acceleration"] / w.element_acceleration_rad_s2)
+    limits, angle = drive_limits(cfg, params)
+    states = {rate: (-lim[0], lim[0]) for (_, rate), lim in zip(DRIVES, limits)}
+    states.update({"theta": (-angle, angle), "gamma": (-angle, angle)})
+    controls = {acc: (-lim[1], lim[1]) for (acc, _), lim in zip(DRIVES, limits)}
+    N = int(round(m.horizon_s / c.period_s))
+    solver = solver or m.solver
+    hessian = hessian or solver_hessian(solver, m.hessian)      # recorded in the summary
+    return RecedingHorizon(model, N, c.period_s, residual, NAMES, steps=m.steps_per_interval,
+                           state_bounds=states, control_bounds=controls, solver=solver,
+                           max_iter=m.max_iter, tol=m.tol, jit=m.jit, hessian=hessian)
+
+
+def limiter_for(cfg, params):
+    """The drives' own limiter: rate and acceleration limits, and theta, gamma kept within
+    the element's angle limit by braking in time."""
+    limits, angle = drive_limits(cfg, params)
+    rate_index = [STATE_NAMES.index(rate) for _, rate in DRIVES]
+    angle_index = [None, STATE_NAMES.index("theta"), STATE_NAMES.index("gamma")]
+    T = cfg.closed_loop.period_s
+
+    def limiter(x, u):
+        return [clamp_acceleration(float(u[i]), x[j], T, lim[0], lim[1],
+                                   None if a is None else x[a], None if a is None else angle)
+                for i, (j, a, lim) in enumerate(zip(rate_index, angle_index, limits))]
+    return limiter
+
+
+def mpc_controller(cfg, rec, model, params, solver=None, predictor=None, delay=None):
+    m, c = cfg.closed_loop.mpc, cfg.closed_loop
+    horizon = receding_horizon(cfg, model, params, solver)
+    pred = predictor_from_config(m, c.period_s, (rec.values, rec.rates), rec.measured, rec.offset, predictor)
+    d = int(round(c.delay_s / c.period_s)) if delay is None else delay
+    return MpcController(horizon, pred, interval_function(model, c.period_s, m.steps_per_interval), d,
+                         STATE_NAMES, limiter_for(cfg, params), interval_inputs)
+
+
+def pid_controller(cfg, rec, params):
+    c, g = cfg.closed_loop, cfg.closed_loop.pid
+    gains = {"z": LoopGains(g.z_kp, g.z_ki), "radial": LoopGains(g.horizontal_kp, g.horizontal_ki, g.horizontal_kd),
+             "tangential": LoopGains(g.horizontal_kp, g.horizontal_ki, g.horizontal_kd)}
+    return IkFeedforwardPid(params, DofInput(c.period_s), rec.measured, rec.offset, c.period_s,
+                            int(round(c.delay_s / c.period_s)), limiter_for(cfg, params), STATE_NAMES,
+                            gains, g.z_filter_rad_s, g.servo_bandwidth_rad_s)
+
+
+def run(cfg, plant, rec, controller, delay, progress=False):
+    c = cfg.closed_loop
+    n, o = int(round(c.duration_s / c.period_s)), rec.offset
+    inputs = interval_inputs(rec.values[o:o + n + 1], rec.rates[o:o + n + 1])
+
+    def measure(k, x):
+        return dict(zip(STATE_NAMES, x.tolist()))
+
+    x0 = np.asarray(plant.info["start_state"](inputs[:, 0])).ravel()
+    t, _, U, y, wall = run_fed_loop(plant, inputs, controller, measure,
+                                    c.period_s, c.substeps, delay, progress, x0)
+    return t, U, y, wall
+
+
+def metrics(cfg, plant, t, y, idle=None):
+    late = t >= cfg.closed_loop.settle_s - 1e-9
+    r_L0 = plant.info["r_L0"]
+    dev = np.vstack([y["load_x"], y["load_y"], y["load_z"]])[:, late] - r_L0.reshape(3, 1)
+    rms = np.sqrt((dev**2).mean(axis=1))
+    out = {"rms_load_error_m": {"x": float(rms[0]), "y": float(rms[1]), "z": float(rms[2]),
+                                "3d": float(np.sqrt((rms**2).sum()))},
+           "max_load_error_m": float(np.linalg.norm(dev, axis=0).max()),
+           "min_rope_tension_kN": float(y["rope_tension_raw"].min() / 1e3),
+           "settle_s": cfg.closed_loop.settle_s}
+    params = parameters(cfg)
+    limits, angle = drive_limits(cfg, params)
+    tol = 1e-9
+    violated = False
+    for (acc, rate), lim in zip(DRIVES, limits):
+        violated |= bool(np.abs(y[rate]).max() > lim[0] * (1 + tol) or np.abs(y[acc]).max() > lim[1] * (1 + tol))
+    violated |= bool(max(np.abs(y["theta"]).max(), np.abs(y["gamma"]).max()) > angle * (1 + tol))
+    out["limits_violated"] = violated
+    out["peak_rope_speed_m_s"] = float(np.abs(y["rope_speed"]).max())
+    if idle is not None:
+        out["error_ratio_to_idle"] = out["rms_load_error_m"]["3d"] / idle["rms_load_error_m"]["3d"]
+    return out
+
+
+def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, rec=None):
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller {controller!r}: the jib crane takes one of {', '.join(CONTROLLERS)}")
+    c = cfg.closed_loop
+    delay = int(round(c.delay_s / c.period_s))
+    drive_limits(cfg, parameters(cfg))          # before anything runs
+    rec = rec or record(cfg)
+    model, plant, nominal, plant_params = models(cfg)
+    idle_run = run(cfg, plant, rec, Idle(plant.nu), delay)
+    t, _, y_idle, _ = idle_run
+    idle = metrics(cfg, plant, t, y_idle)
+    extra = {}
+    if controller == "idle":
+        ctrl = None                             # the reference run is the result
+    elif controller == "pid":
+        ctrl = pid_controller(cfg, rec, nominal)
+        extra = {"gains": {a: ctrl.gains[a].as_dict() for a in ("z", "radial", "tangential")},
+                 "servo_bandwidth_rad_s": ctrl.ws}
+    elif controller == "mpc":
+        ctrl = mpc_controller(cfg, rec, model, nominal, solver, predictor)
+        extra = {"solver": ctrl.horizon.solver_name, "predictor": predictor or c.mpc.predictor,
+                 "build_time_s": ctrl.horizon.build_time_s, "horizon_intervals": ctrl.horizon.N}
+    else:
+        exact = dataclasses.replace(rec, measured=(rec.values, rec.rates))
+        planner = mpc_controller(cfg, exact, model, nominal, solver, "perfect", delay=0)
+        _, U_plan, y_plan, _ = run(cfg, model, exact, planner, 0, progress)
+        ctrl = OpenLoopDrive(U_plan)
+        extra = {"planned_on_nominal_plant": metrics(cfg, model, t, y_plan, idle),
+                 "solver": solver or c.mpc.solver}
+    t, U, y, wall = idle_run if ctrl is None else run(cfg, plant, rec, ctrl, delay, progress)
+    times = np.asarray(ctrl.horizon.solve_times if controller == "mpc" else [], dtype=float)
+    result = JibRun(t, y, y_idle, times)
+    summary = {"controller": controller, **extra, **metrics(cfg, plant, t, y, idle),
+               "idle": idle, "wall_time_s": wall, "periods": U.shape[0], "delay_periods": delay,
+               "plant": dataclasses.asdict(plant_params)}
+    if controller == "mpc":
+        summary.update(solver_summary(ctrl))
+    return result, summary
+
+
+def trajectory_table(result):
+    y, t, idle = result.y, result.t, result.idle_y
+    return {"t_s": t, "load_x_m": y["load_x"], "load_y_m": y["load_y"], "load_z_m": y["load_z"],
+            "idle_load_x_m": idle["load_x"], "idle_load_y_m": idle["load_y"],
+            "idle_load_z_m": idle["load_z"], "drum_angle_rad": y["drum_angle"],
+            "theta_rad": y["theta"], "gamma_rad": y["gamma"], "rope_tension_N": y["rope_tension"]}
+
+
+def format_summary(s):
+    e = s["rms_load_error_m"]
+    lines = [controller_line(s),
+             f"RMS load error x / y / z: {100 * e['x']:.2f} / {100 * e['y']:.2f} / {100 * e['z']:.2f} cm "
+             f"(drives idle: {100 * s['idle']['rms_load_error_m']['3d']:.1f} cm in 3D, "
+             f"ratio {s.get('error_ratio_to_idle', 1.0):.3f}); limits "
+             f"{'VIOLATED' if s['limits_violated'] else 'kept'}"]
+    return "\n".join(lines + solve_time_lines(s))
+
+
+def plot(result, summary, path, window_s=60.0):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t, y, idle = result.t, result.y, result.idle_y
+    late = t >= max(summary["settle_s"], t[-1] - window_s)
+    fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    for i, axis in enumerate("xyz"):
+        key = f"load_{axis}"
+        ax[i].plot(t[late], idle[key][late] - idle[key][late].mean(), color="0.6", label="drives idle")
+        ax[i].plot(t[late], y[key][late] - y[key][late].mean(), color=f"C{i}", label=summary["controller"])
+        ax[i].set_ylabel(f"load {axis} about the mean [m]")
+        ax[i].legend(loc="upper right", fontsize=8)
+    ax[0].set_title(f"jib crane, {summary['controller']}: RMS load error ratio to idle "
+                    f"{summary.get('error_ratio_to_idle', 1.0):.3f}")
+    ax[2].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
