@@ -9,33 +9,43 @@ from .common import Strict
 class PlantMismatchConfig(Strict):
     """How the simulated plant differs from the controller's model."""
 
-    rope_stiffness_factor: float = Field(0.8, gt=0, le=10, description="plant EA / model EA")
-    load_mass_factor: float = Field(1.1, gt=0, le=10, description="plant mass / model mass")
+    rope_stiffness_factor: float = Field(0.8, gt=0, le=10, description="plant rope EA / model rope EA, -")
+    load_mass_factor: float = Field(1.1, gt=0, le=10, description="plant load mass / model load mass, -")
 
 
 class MruNoiseConfig(Strict):
     """White noise on the motion reference unit's channels (seeded by the sea state's seed)."""
 
-    position_m: float = Field(0.01, ge=0)
-    velocity_m_s: float = Field(0.01, ge=0)
-    acceleration_m_s2: float = Field(0.02, ge=0)
-    angle_rad: float = Field(0.0005, ge=0, description="roll, pitch, yaw (devices fed the six DOFs)")
-    angle_rate_rad_s: float = Field(0.0005, ge=0)
+    position_m: float = Field(0.01, ge=0, description="standard deviation of the position noise, m")
+    velocity_m_s: float = Field(0.01, ge=0, description="standard deviation of the velocity noise, m/s")
+    acceleration_m_s2: float = Field(0.02, ge=0, description="standard deviation of the acceleration noise, m/s^2")
+    angle_rad: float = Field(0.0005, ge=0, description="standard deviation of the roll, pitch and yaw noise "
+                                                       "(devices fed the six DOFs), rad")
+    angle_rate_rad_s: float = Field(0.0005, ge=0, description="standard deviation of the angle rates' noise "
+                                                              "(devices fed the six DOFs), rad/s")
 
 
 class MpcConfig(Strict):
-    horizon_s: float = Field(3.0, gt=0, le=60, description="prediction horizon, s")
-    steps_per_interval: int = Field(2, ge=1, le=20, description="RK4 steps per controller period")
+    """The model predictive controller: multiple shooting over a receding horizon, one
+    interval per controller period, the vessel motion from a predictor."""
+
+    horizon_s: float = Field(3.0, gt=0, le=60, description="prediction horizon, a whole number of controller "
+                                                          "periods, s")
+    steps_per_interval: int = Field(2, ge=1, le=20, description="RK4 steps per controller period, -")
     solver: Literal["ipopt", "fatrop", "sqp"] = Field(
-        "sqp", description="sqp: CasADi sqpmethod with the qrqp QP solver")
-    predictor: Literal["autoregressive", "perfect"] = "autoregressive"
-    ar_order: int = Field(24, ge=1, le=200, description="AR model order (samples)")
-    ar_window_s: float = Field(120.0, gt=0, description="fit window, s")
-    ar_refit_s: float = Field(10.0, gt=0, description="refit every, s")
+        "sqp", description="NLP solver: ipopt, fatrop (structure-exploiting interior point) or sqp (CasADi "
+                           "sqpmethod with the qrqp QP solver)")
+    predictor: Literal["autoregressive", "perfect"] = Field(
+        "autoregressive", description="the motion over the horizon: autoregressive (an AR model per MRU channel, "
+                                      "fitted to the measured record) or perfect (the true future, an upper bound)")
+    ar_order: int = Field(24, ge=1, le=200, description="AR model order, samples")
+    ar_window_s: float = Field(120.0, gt=0, description="length of the record the AR model is fitted to, s")
+    ar_refit_s: float = Field(10.0, gt=0, description="time between AR refits, s")
     hessian: Literal["exact", "gauss-newton"] = Field(
-        "exact", description="gauss-newton: 2 J^T J of the stage residuals (convex SQP subproblems)")
-    max_iter: int = Field(50, ge=1, le=1000)
-    tol: float = Field(1e-6, gt=0)
+        "exact", description="exact, or gauss-newton: 2 J^T J of the stage residuals (convex SQP subproblems); "
+                             "fatrop always runs on the exact one")
+    max_iter: int = Field(50, ge=1, le=1000, description="iteration limit per solve, -")
+    tol: float = Field(1e-6, gt=0, lt=1, description="the solver's convergence tolerance, -")
     jit: bool = Field(False, description="compile the NLP functions (build +25-80 s, solves 1.5-2x faster)")
 
 
@@ -43,15 +53,16 @@ class ClosedLoopBase(Strict):
     """The loop's timing, the plant's mismatch and the MRU; a device adds its ``mpc``
     (with its cost weights) and its other controllers."""
 
-    duration_s: float = Field(600.0, gt=0, le=36000)
-    period_s: float = Field(0.1, gt=0, le=1, description="controller period (10 Hz)")
-    substeps: int = Field(10, ge=1, le=100, description="plant RK4 steps per controller period")
-    delay_s: float = Field(0.1, ge=0, description="measurement delay, a whole number of periods")
-    history_s: float = Field(120.0, ge=0, description="MRU record before t = 0 (the predictor's first fit)")
-    settle_s: float = Field(20.0, ge=0, description="start-up left out of the efficiency")
-    plant: PlantMismatchConfig = PlantMismatchConfig()
-    mru_noise: MruNoiseConfig = MruNoiseConfig()
-    mpc: MpcConfig = MpcConfig()
+    duration_s: float = Field(600.0, gt=0, le=36000, description="simulated time, a whole number of periods, s")
+    period_s: float = Field(0.1, gt=0, le=1, description="controller period (0.1 s: 10 Hz), s")
+    substeps: int = Field(10, ge=1, le=100, description="plant RK4 steps per controller period, -")
+    delay_s: float = Field(0.1, ge=0, description="measurement delay, a whole number of periods, s")
+    history_s: float = Field(120.0, ge=0, description="MRU record before t = 0 (the predictor's first fit), s")
+    settle_s: float = Field(20.0, ge=0, description="start-up left out of the efficiency and the errors, s")
+    plant: PlantMismatchConfig = Field(PlantMismatchConfig(), description="how the plant differs from the "
+                                                                          "controller's model")
+    mru_noise: MruNoiseConfig = Field(MruNoiseConfig(), description="noise on the motion reference unit")
+    mpc: MpcConfig = Field(MpcConfig(), description="the model predictive controller")
 
     @model_validator(mode="after")
     def _whole_periods(self):

@@ -6,6 +6,8 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 
 class Strict(BaseModel):
+    """Base of every block of a problem file: unknown keys are refused, values are immutable."""
+
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
@@ -15,12 +17,15 @@ Vec3 = tuple[float, float, float]
 class Harmonic(Strict):
     """One term a sin(omega t + phase) of a pseudo-harmonic series (10.43)."""
 
-    amplitude: float | None = Field(None, description="m for translations, rad for angles")
-    amplitude_deg: float | None = Field(None, description="deg, angles only")
-    period_s: float | None = Field(None, gt=0)
-    omega_rad_s: float | None = Field(None, gt=0)
-    phase: float | None = Field(None, description="rad")
-    phase_deg: float | None = None
+    amplitude: float | None = Field(
+        None, description="amplitude a (of a translation or an angle), m or rad; null: amplitude_deg instead")
+    amplitude_deg: float | None = Field(
+        None, ge=-90, le=90, description="amplitude a of an angle (roll, pitch, yaw only), deg; "
+                                         "null: amplitude instead")
+    period_s: float | None = Field(None, gt=0, description="period 2 pi / omega, s; null: omega_rad_s instead")
+    omega_rad_s: float | None = Field(None, gt=0, description="angular frequency omega, rad/s; null: period_s instead")
+    phase: float | None = Field(None, description="phase, rad; null: phase_deg, or 0 if that is null too")
+    phase_deg: float | None = Field(None, description="phase, deg; null: phase, or 0 if that is null too")
 
     @model_validator(mode="after")
     def _one_of_each(self):
@@ -48,12 +53,12 @@ class Harmonic(Strict):
 class VesselMotionConfig(Strict):
     """Pseudo-harmonic deck motion, eq. (10.40)/(10.43): a list of terms per DOF."""
 
-    surge: list[Harmonic] = []
-    sway: list[Harmonic] = []
-    heave: list[Harmonic] = []
-    roll: list[Harmonic] = []
-    pitch: list[Harmonic] = []
-    yaw: list[Harmonic] = []
+    surge: list[Harmonic] = Field([], description="terms of the surge x_c (x aft), amplitudes in m")
+    sway: list[Harmonic] = Field([], description="terms of the sway y_c, amplitudes in m")
+    heave: list[Harmonic] = Field([], description="terms of the heave z_c (z up), amplitudes in m")
+    roll: list[Harmonic] = Field([], description="terms of the roll angle, amplitudes in rad or deg")
+    pitch: list[Harmonic] = Field([], description="terms of the pitch angle, amplitudes in rad or deg")
+    yaw: list[Harmonic] = Field([], description="terms of the yaw angle, amplitudes in rad or deg")
 
     @model_validator(mode="after")
     def _degrees_only_for_angles(self):
@@ -66,18 +71,30 @@ class VesselMotionConfig(Strict):
 class SeaStateConfig(Strict):
     """An irregular sea (JONSWAP, DNV-RP-C205) acting on the vessel through its RAOs."""
 
-    hs: float = Field(gt=0, le=20, description="significant wave height, m")
-    tp: float = Field(ge=2, le=30, description="peak period, s")
-    heading_deg: float = Field(180.0, description="MSS convention: 0 following, 90 waves to starboard, 180 head sea")
-    seed: int = Field(ge=0, description="random phases; the same seed gives the same sea")
-    gamma: float | None = Field(None, ge=1, le=7, description="peak enhancement; null: DNV's Tp/sqrt(Hs) rule")
-    n_components: int = Field(200, ge=200, le=2000)
-    spreading_s: float | None = Field(None, gt=0, le=100, description="cos-2s exponent; null: long-crested")
-    rao_file: str | None = Field(None, description="RAO CSV (relative to the problem file); null: the shipped supply vessel")
-    rao_axes: Literal["mss", "fwd-port-up"] = "mss"
-    omega_range_rad_s: tuple[float, float] | None = Field(None, description="null: [0.5, 4] x 2 pi / tp")
-    discretisation: Literal["perturbed", "equal_energy"] = "perturbed"
-    min_amplitude: float = Field(0.0, ge=0, description="drop components smaller than this, m or rad")
+    hs: float = Field(gt=0, le=20, description="significant wave height Hs, m")
+    tp: float = Field(ge=2, le=30, description="spectral peak period Tp, s")
+    heading_deg: float = Field(180.0, ge=-360, le=360, description="wave direction relative to the vessel, deg "
+                                                                  "(MSS convention: 0 following, 90 waves "
+                                                                  "travelling to starboard, 180 head sea)")
+    seed: int = Field(ge=0, description="seed of the random phases and of the MRU noise (the same seed gives "
+                                        "the same sea), -")
+    gamma: float | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor, -; "
+                                                              "null: DNV's Tp/sqrt(Hs) rule")
+    n_components: int = Field(200, ge=200, le=2000, description="number of wave components, -")
+    spreading_s: float | None = Field(None, gt=0, le=100, description="cos-2s directional spreading exponent s, -; "
+                                                                      "null: long-crested")
+    rao_file: str | None = Field(None, description="RAO table, a CSV file (relative to the problem file) with the "
+                                                   "shipped table's columns; null: the shipped 83 m supply vessel")
+    rao_axes: Literal["mss", "fwd-port-up"] = Field(
+        "mss", description="axes of rao_file: mss (x forward, y starboard, z down) or fwd-port-up (x forward, "
+                           "y port, z up)")
+    omega_range_rad_s: tuple[float, float] | None = Field(
+        None, description="[low, high] wave frequency range, rad/s; null: [0.5, 4] x 2 pi / tp")
+    discretisation: Literal["perturbed", "equal_energy"] = Field(
+        "perturbed", description="perturbed: a random frequency in each of equal cells; equal_energy: cells of "
+                                 "equal spectral energy")
+    min_amplitude: float = Field(0.0, ge=0, description="components of a DOF smaller than this are dropped, "
+                                                        "m or rad")
 
     @model_validator(mode="after")
     def _range(self):
@@ -90,8 +107,9 @@ class SeaStateConfig(Strict):
 class VesselConfig(Strict):
     """Vessel motion: pseudo-harmonic series per DOF (10.40), or an irregular sea state."""
 
-    motion: VesselMotionConfig = VesselMotionConfig()
-    sea_state: SeaStateConfig | None = None
+    motion: VesselMotionConfig = Field(VesselMotionConfig(), description="pseudo-harmonic series per DOF (10.43)")
+    sea_state: SeaStateConfig | None = Field(
+        None, description="an irregular sea through the vessel's RAOs, instead of motion; null: the motion series")
 
     @model_validator(mode="after")
     def _one_source(self):
@@ -102,26 +120,36 @@ class VesselConfig(Strict):
         return self
 
 
-class SplineConfig(Strict):
-    nodes: int = Field(61, ge=3, description="nodal values M_0..M_p incl. both ends (10.11)")
-    start: Literal["natural", "clamped"] = "natural"
-    end: Literal["natural", "clamped"] = "natural"
+class SplineDriveConfig(Strict):
+    """A drive angle as a cubic spline through nodal values (10.38.1)."""
+
+    nodes: int = Field(61, ge=3, description="nodal values M_0..M_p incl. both ends (10.11), -; nodes - 1 must "
+                                             "divide the shooting intervals")
+    start: Literal["natural", "clamped"] = Field(
+        "natural", description="end condition at t = 0 (10.10.4)/(10.10.5): natural (second derivative 0) or "
+                               "clamped (first derivative 0); a drum that starts at rest forces clamped")
+    end: Literal["natural", "clamped"] = Field(
+        "natural", description="end condition at the horizon's end: natural (second derivative 0) or clamped "
+                               "(first derivative 0)")
 
 
+class HarmonicDriveConfig(Strict):
+    """A drive angle as a pseudo-harmonic series (10.38.2); the frequencies start at the
+    vessel motion's."""
 
-class HarmonicConfig(Strict):
-    harmonics: int = Field(2, ge=1, le=20)
+    harmonics: int = Field(2, ge=1, le=20, description="number of sines s, -")
     amplitude_guess: float = Field(0.5, description="starting amplitude of each sine, rad")
 
 
-
 class IpoptConfig(Strict):
-    tol: float = Field(1e-8, gt=0)
-    max_iter: int = Field(1000, ge=1)
-    linear_solver: Literal["mumps"] = "mumps"
+    """IPOPT's options for the optimal control problem."""
+
+    tol: float = Field(1e-8, gt=0, lt=1, description="IPOPT's convergence tolerance (tol), -")
+    max_iter: int = Field(1000, ge=1, description="iteration limit, -")
+    linear_solver: Literal["mumps"] = Field("mumps", description="IPOPT's linear solver")
     hessian: Literal["exact", "gauss-newton"] = Field(
-        "exact", description="gauss-newton: 2 J^T J of least-squares objectives (cheaper per "
-                             "iteration; the reel-lay optimal drive uses it)")
+        "exact", description="exact: the Lagrangian's Hessian; gauss-newton: 2 J^T J of least-squares objectives "
+                             "(cheaper per iteration; the reel-lay optimal drive uses it)")
     path_curvature: bool = Field(
         False, description="gauss-newton only: add the path limits' own curvature in (x, u) "
                            "(about 25 % more time per iteration)")
@@ -134,13 +162,11 @@ class IpoptConfig(Strict):
         return self
 
 
-
-
 class BoxSectionConfig(Strict):
     """Rectangular steel box section of a beam (defaults are set where it is used)."""
 
-    width: float = Field(gt=0, description="m")
-    height: float = Field(gt=0, description="m")
+    width: float = Field(gt=0, description="outer width, m")
+    height: float = Field(gt=0, description="outer height, m")
     wall: float = Field(gt=0, description="wall thickness, m")
 
     @model_validator(mode="after")
@@ -151,21 +177,24 @@ class BoxSectionConfig(Strict):
 
 
 class MaterialConfig(Strict):
+    """Elastic material of a flexible structure (steel by default)."""
+
     E: float = Field(2.1e11, gt=0, description="Young's modulus, Pa")
     G: float = Field(8.1e10, gt=0, description="shear modulus, Pa")
-    density: float = Field(7850.0, gt=0, description="kg/m^3")
-    damping_ratio: float = Field(0.02, ge=0, lt=1, description="structural damping of the first mode")
+    density: float = Field(7850.0, gt=0, description="density, kg/m^3")
+    damping_ratio: float = Field(0.02, ge=0, lt=1, description="structural damping ratio of the first mode, -")
 
 
 class ProblemBase(Strict):
     """Keys every problem file has: the device, the horizon and its grid, the vessel."""
 
-    device: str
-    name: str = ""
-    horizon_s: float = Field(60.0, gt=0, description="t_k, s")
-    interval_s: float = Field(0.1, gt=0, description="length of one shooting interval, s")
-    steps_per_interval: int = Field(2, ge=1, le=100, description="RK4 steps per interval")
-    vessel: VesselConfig = VesselConfig()
+    device: str = Field(description="the device this file describes")
+    name: str = Field("", description="one-line title (plots, summaries)")
+    horizon_s: float = Field(60.0, gt=0, description="horizon t_k, s")
+    interval_s: float = Field(0.1, gt=0, description="length of one shooting interval, s; the horizon must hold "
+                                                     "a whole number")
+    steps_per_interval: int = Field(2, ge=1, le=100, description="RK4 steps per shooting interval, -")
+    vessel: VesselConfig = Field(VesselConfig(), description="the vessel's motion")
 
     @field_validator("name")
     @classmethod

@@ -6,32 +6,40 @@ from pydantic import Field, model_validator
 from ...schema.closed_loop import ClosedLoopBase, MpcConfig
 from ...schema.common import (
     BoxSectionConfig,
-    HarmonicConfig,
+    HarmonicDriveConfig,
     IpoptConfig,
     MaterialConfig,
     ProblemBase,
-    SplineConfig,
+    SplineDriveConfig,
     Strict,
     Vec3,
 )
 
 
 class RopeConfig(Strict):
-    EA: float = Field(5.0265e8, gt=0, description="axial stiffness E*A, N")
+    """The hoist rope from the drum over the pulley to the load: a linear spring-damper
+    c_R = EA / l, l the unstretched length paid out."""
+
+    EA: float = Field(5.0265e8, gt=0, description="rope axial stiffness EA, N")
     damping: float = Field(1.557e4, ge=0, description="rope damping d_R, N s/m")
 
 
 class LoadConfig(Strict):
-    mass: float = Field(1.0e5, gt=0, description="kg")
-    start: Vec3 = Field((5.0, 0.0, -300.0), description="load position at t = 0 (static equilibrium), m")
+    """The load hanging from the rope."""
+
+    mass: float = Field(1.0e5, gt=0, description="load mass, kg")
+    start: Vec3 = Field((5.0, 0.0, -300.0), description="load position at t = 0 (at rest, static equilibrium), m")
 
 
 class AFrameConfig(Strict):
+    """The simplified A-frame (10.2): a rigid frame with the pulley, the drum on the deck,
+    the rope and the load. Frame: x aft, z up, z = 0 at the water line."""
+
     pulley: Vec3 = Field((5.0, 0.0, 13.0), description="pulley centre S, ship frame at rest, m")
-    drum_centre: Vec3 = Field((-12.0, 0.0, 4.0), description="drum centre H, m")
-    drum_radius: float = Field(1.0, gt=0, description="m")
-    rope: RopeConfig = RopeConfig()
-    load: LoadConfig = LoadConfig()
+    drum_centre: Vec3 = Field((-12.0, 0.0, 4.0), description="drum centre H, ship frame at rest, m")
+    drum_radius: float = Field(1.0, gt=0, description="drum radius r_H, m")
+    rope: RopeConfig = Field(RopeConfig(), description="the hoist rope")
+    load: LoadConfig = Field(LoadConfig(), description="the load")
 
     @model_validator(mode="after")
     def _load_below_pulley(self):
@@ -46,61 +54,80 @@ class FullAFrameConfig(Strict):
     The frame is one beam A_L -> leg top L -> leg top R -> A_R; the pulley sits at the
     middle of the top beam (it must be aframe.pulley)."""
 
-    hinge_left: Vec3 = Field((0.0, -4.0, 3.0), description="A_L on the deck, m")
-    hinge_right: Vec3 = Field((0.0, 4.0, 3.0), description="A_R, m")
-    leg_top_left: Vec3 = Field((5.0, -4.0, 13.0), description="m")
-    leg_top_right: Vec3 = Field((5.0, 4.0, 13.0), description="m")
-    servo_deck_left: Vec3 = Field((-6.0, -4.0, 3.0), description="servomotor S_L deck end, m")
-    servo_deck_right: Vec3 = Field((-6.0, 4.0, 3.0), description="m")
-    servo_leg_left: Vec3 = Field((2.5, -4.0, 8.0), description="servomotor S_L leg end, m")
-    servo_leg_right: Vec3 = Field((2.5, 4.0, 8.0), description="m")
-    section: BoxSectionConfig = BoxSectionConfig(width=0.8, height=0.8, wall=0.02)
-    material: MaterialConfig = MaterialConfig()
-    elements_per_beam: int = Field(10, ge=1, le=200, description="spring-damping elements per straight beam")
-    time_step_s: float = Field(0.005, gt=0, le=0.1, description="Newmark step, s")
-    drift_control: Literal["projection", "baumgarte", "none"] = "projection"
-    baumgarte_rate: float = Field(20.0, gt=0, description="1/s, for drift_control: baumgarte")
+    hinge_left: Vec3 = Field((0.0, -4.0, 3.0), description="deck hinge A_L of the left leg, m")
+    hinge_right: Vec3 = Field((0.0, 4.0, 3.0), description="deck hinge A_R of the right leg, m")
+    leg_top_left: Vec3 = Field((5.0, -4.0, 13.0), description="top of the left leg, m")
+    leg_top_right: Vec3 = Field((5.0, 4.0, 13.0), description="top of the right leg, m")
+    servo_deck_left: Vec3 = Field((-6.0, -4.0, 3.0), description="servomotor S_L, deck end, m")
+    servo_deck_right: Vec3 = Field((-6.0, 4.0, 3.0), description="servomotor S_R, deck end, m")
+    servo_leg_left: Vec3 = Field((2.5, -4.0, 8.0), description="servomotor S_L, leg end (on the leg's centreline), m")
+    servo_leg_right: Vec3 = Field((2.5, 4.0, 8.0), description="servomotor S_R, leg end (on the leg's centreline), m")
+    section: BoxSectionConfig = Field(BoxSectionConfig(width=0.8, height=0.8, wall=0.02),
+                                      description="the frame's steel box section")
+    material: MaterialConfig = Field(MaterialConfig(), description="the frame's material")
+    elements_per_beam: int = Field(10, ge=1, le=200, description="spring-damping elements per straight beam "
+                                                                 "(3 beams), -")
+    time_step_s: float = Field(0.005, gt=0, le=0.1, description="Newmark time step, s")
+    drift_control: Literal["projection", "baumgarte", "none"] = Field(
+        "projection", description="how the constraints' drift is held: projection, baumgarte or none")
+    baumgarte_rate: float = Field(20.0, gt=0, description="Baumgarte stabilisation rate (drift_control: "
+                                                          "baumgarte), 1/s")
 
 
 class LimitsConfig(Strict):
     """Drive limits; null switches a limit off."""
 
     drum_starts_at_rest: bool = Field(True, description="drum speed 0 at t = 0; false leaves it free")
-    rope_speed: float | None = Field(2.0, gt=0, description="|r_H phi_H'| bound, m/s")
-    rope_acceleration: float | None = Field(1.0, gt=0, description="|r_H phi_H''| bound, m/s^2")
-    min_rope_tension: float | None = Field(0.0, ge=0, description="lower bound on c Delta + d Delta', N")
+    rope_speed: float | None = Field(2.0, gt=0, description="bound on the rope speed |r_H phi_H'|, m/s; null: none")
+    rope_acceleration: float | None = Field(1.0, gt=0, description="bound on the rope acceleration |r_H phi_H''|, "
+                                                                   "m/s^2; null: none")
+    min_rope_tension: float | None = Field(0.0, ge=0, description="lower bound on the rope tension c Delta + d "
+                                                                  "Delta' (the slack-rope constraint), N; null: none")
 
 
 class ObjectiveConfig(Strict):
-    kind: Literal["omega1", "omega2"] = "omega1"
+    """What the optimal drive minimises: the load's depth error h (10.37)."""
+
+    kind: Literal["omega1", "omega2"] = Field(
+        "omega1", description="omega1: integral of the squared depth error (10.37.1); omega2: its peak (10.37.2)")
     omega1_weight_in_omega2: float = Field(
-        1.0, ge=0, description="weight (1/(m s)) of Omega1 added to Omega2; Omega2 alone is degenerate")
-    drive_acceleration_weight: float = Field(0.0, ge=0, description="weight of int (r_H phi'')^2 dt, s^3")
+        1.0, ge=0, description="weight of Omega1 added to Omega2 (Omega2 alone is degenerate), 1/(m s)")
+    drive_acceleration_weight: float = Field(0.0, ge=0, description="weight w of w int (r_H phi'')^2 dt added to "
+                                                                    "the objective, s^3")
 
 
-class DriveConfig(Strict):
+class DriveFunctionConfig(Strict):
     """How the drum angle is represented: piecewise-constant acceleration (multiple
     shooting default), a cubic spline of the angle (10.38.1), or pseudo-harmonic (10.38.2)."""
 
-    kind: Literal["piecewise_constant", "spline", "harmonic"] = "piecewise_constant"
-    spline: SplineConfig = SplineConfig()
-    harmonic: HarmonicConfig = HarmonicConfig()
+    kind: Literal["piecewise_constant", "spline", "harmonic"] = Field(
+        "piecewise_constant", description="piecewise_constant (drum acceleration per interval), spline (10.38.1) "
+                                          "or harmonic (10.38.2)")
+    spline: SplineDriveConfig = Field(SplineDriveConfig(), description="the spline drive (kind: spline)")
+    harmonic: HarmonicDriveConfig = Field(HarmonicDriveConfig(), description="the harmonic drive (kind: harmonic)")
 
 
 class NelderMeadConfig(Strict):
-    drive: Literal["spline", "harmonic"] = Field("harmonic", description="drive used when the drive.kind is piecewise_constant")
-    spline: SplineConfig = SplineConfig(nodes=13)
-    harmonic: HarmonicConfig = HarmonicConfig()
-    max_evaluations: int = Field(20000, ge=10)
-    penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective")
+    """The document's method: Nelder-Mead over a spline or harmonic drive's parameters."""
+
+    drive: Literal["spline", "harmonic"] = Field(
+        "harmonic", description="drive Nelder-Mead optimises when drive.kind is piecewise_constant")
+    spline: SplineDriveConfig = Field(SplineDriveConfig(nodes=13), description="its spline drive")
+    harmonic: HarmonicDriveConfig = Field(HarmonicDriveConfig(), description="its harmonic drive")
+    max_evaluations: int = Field(20000, ge=10, description="cap on objective evaluations, -")
+    penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective, -")
 
 
 class SolverConfig(Strict):
-    method: Literal["ipopt", "sqpmethod", "nelder-mead"] = "ipopt"
-    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals")
-    jit: bool = Field(False, description="compile the interval function with the C compiler")
-    ipopt: IpoptConfig = IpoptConfig()
-    nelder_mead: NelderMeadConfig = NelderMeadConfig()
+    """How ``ocp solve`` solves the A-frame's optimal control problem."""
+
+    method: Literal["ipopt", "sqpmethod", "nelder-mead"] = Field(
+        "ipopt", description="ipopt or sqpmethod (multiple shooting), or nelder-mead (the document's method)")
+    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
+    jit: bool = Field(False, description="compile the interval function with the C compiler (about 3x faster "
+                                         "solve, about 15 s longer build)")
+    ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")
+    nelder_mead: NelderMeadConfig = Field(NelderMeadConfig(), description="Nelder-Mead's options")
 
 
 class AFrameMpcWeightsConfig(Strict):
@@ -112,37 +139,40 @@ class AFrameMpcWeightsConfig(Strict):
 
 
 class AFrameMpcConfig(MpcConfig):
-    weights: AFrameMpcWeightsConfig = AFrameMpcWeightsConfig()
+    """The A-frame's MPC: the shared options and its stage cost's weights."""
+
+    weights: AFrameMpcWeightsConfig = Field(AFrameMpcWeightsConfig(), description="the stage cost's scales")
 
 
 class PidConfig(Strict):
     """Feedforward of the pulley's motion + PID on the load depth + inner speed loop."""
 
-    kp: float = Field(0.02, ge=0, description="rope speed per depth error, 1/s")
-    ki: float = Field(0.0, ge=0, description="1/s^2")
-    kd: float = Field(0.0, ge=0, description="-")
-    speed_gain: float = Field(10.0, gt=0, description="drum acceleration per speed error, 1/s")
+    kp: float = Field(0.02, ge=0, description="proportional gain: rope speed per depth error, 1/s")
+    ki: float = Field(0.0, ge=0, description="integral gain: rope speed per integrated depth error, 1/s^2")
+    kd: float = Field(0.0, ge=0, description="derivative gain: rope speed per depth error rate, -")
+    speed_gain: float = Field(10.0, gt=0, description="inner speed loop: drum acceleration per speed error, 1/s")
 
 
 class ClosedLoopConfig(ClosedLoopBase):
     """``ocp simulate``: a controller in closed loop with a mismatched plant in the file's sea."""
 
-    mpc: AFrameMpcConfig = AFrameMpcConfig()
-    pid: PidConfig = PidConfig()
+    mpc: AFrameMpcConfig = Field(AFrameMpcConfig(), description="the model predictive controller")
+    pid: PidConfig = Field(PidConfig(), description="the feedforward + PID controller (--controller pid)")
 
 
 class AFrameProblem(ProblemBase):
     """A problem file with ``device: aframe`` (section 10.2)."""
 
-    device: Literal["aframe"]
-    target_depth: float = Field(-300.0, description="h of (10.37), m (z up, 0 at the water line)")
-    aframe: AFrameConfig = AFrameConfig()
-    limits: LimitsConfig = LimitsConfig()
-    objective: ObjectiveConfig = ObjectiveConfig()
-    drive: DriveConfig = DriveConfig()
-    solver: SolverConfig = SolverConfig()
-    full_model: FullAFrameConfig | None = None
-    closed_loop: ClosedLoopConfig = ClosedLoopConfig()
+    device: Literal["aframe"] = Field(description="the device: aframe")
+    target_depth: float = Field(-300.0, description="target load depth h of (10.37) (z up, 0 at the water line), m")
+    aframe: AFrameConfig = Field(AFrameConfig(), description="the simplified A-frame, rope and load")
+    limits: LimitsConfig = Field(LimitsConfig(), description="the drive limits")
+    objective: ObjectiveConfig = Field(ObjectiveConfig(), description="the objective")
+    drive: DriveFunctionConfig = Field(DriveFunctionConfig(), description="the drum drive's representation")
+    solver: SolverConfig = Field(SolverConfig(), description="the solver")
+    full_model: FullAFrameConfig | None = Field(
+        None, description="the RFEM frame that ocp verify replays the drive on; null: none (ocp verify needs it)")
+    closed_loop: ClosedLoopConfig = Field(ClosedLoopConfig(), description="the closed loop of ocp simulate")
 
     @model_validator(mode="after")
     def _pulley_on_top_beam(self):

@@ -9,85 +9,123 @@ from ...schema.common import BoxSectionConfig, IpoptConfig, MaterialConfig, Prob
 
 
 class JibRopeConfig(Strict):
-    EA: float = Field(1.0e8, gt=0, description="hoist rope axial stiffness, N")
-    damping_ratio: float = Field(0.05, ge=0, lt=1, description="of critical, rope-load axial mode")
+    """The hoist rope from the drum over the jib tip G and along the auxiliary element."""
+
+    EA: float = Field(1.0e8, gt=0, description="hoist rope axial stiffness EA, N")
+    damping_ratio: float = Field(0.05, ge=0, lt=1, description="damping ratio of the rope-load axial mode, "
+                                                               "of critical, -")
 
 
 class JibLoadConfig(Strict):
-    mass: float = Field(1.0e4, gt=0, description="kg")
-    depth: float = Field(-20.0, description="z of the load at rest at t = 0, m")
+    """The load on the hoist rope."""
+
+    mass: float = Field(1.0e4, gt=0, description="load mass, kg")
+    depth: float = Field(-20.0, description="z of the load at rest at t = 0 (z up), m")
 
 
 class JibCraneConfig(Strict):
-    jib_length: float = Field(14.0, gt=0, description="d of (10.52), m")
-    luffing_angle_deg: float = Field(50.0, gt=-90, lt=90, description="psi, deg")
-    slewing_angle_deg: float = Field(0.0, description="phi, deg")
+    """The crane of section 10.3: a rigid jib on a pedestal, the auxiliary element hung
+    from its tip, the drum, the rope and the load."""
+
+    jib_length: float = Field(14.0, gt=0, description="jib length d of (10.52), m")
+    luffing_angle_deg: float = Field(50.0, gt=-90, lt=90, description="luffing angle psi, deg")
+    slewing_angle_deg: float = Field(0.0, ge=-360, le=360, description="slewing angle phi, deg")
     pedestal: Vec3 = Field((0.0, 0.0, 1.025), description="jib foot in deck axes, m")
-    element_length: float = Field(5.0, gt=0, description="L_D, the auxiliary element, m")
-    drum_radius: float = Field(0.5, gt=0, description="r_B, m")
-    rope: JibRopeConfig = JibRopeConfig()
-    load: JibLoadConfig = JibLoadConfig()
-    drag: float = Field(1.6e4, ge=0, description="horizontal linear drag on the load, N s/m (our F, T)")
+    element_length: float = Field(5.0, gt=0, description="length L_D of the auxiliary element, m")
+    drum_radius: float = Field(0.5, gt=0, description="drum radius r_B, m")
+    rope: JibRopeConfig = Field(JibRopeConfig(), description="the hoist rope")
+    load: JibLoadConfig = Field(JibLoadConfig(), description="the load")
+    drag: float = Field(1.6e4, ge=0, description="horizontal linear drag on the load (our reading of the "
+                                                 "document's F, T), N s/m")
 
 
 class JibLimitsConfig(Strict):
     """Drive limits for multiple shooting; null switches one off."""
 
-    drives_start_at_rest: bool = Field(False, description="drive rates 0 at t = 0; false: free (stabilisation already running)")
-    rope_speed: float | None = Field(2.5, gt=0, description="|r_B alpha'|, m/s")
-    rope_acceleration: float | None = Field(2.5, gt=0, description="|r_B alpha''|, m/s^2")
-    element_angle_deg: float | None = Field(30.0, gt=0, lt=90, description="|theta|, |gamma|, deg")
-    element_rate_deg_s: float | None = Field(20.0, gt=0, description="|theta'|, |gamma'|, deg/s")
-    element_acceleration_deg_s2: float | None = Field(20.0, gt=0, description="|theta''|, |gamma''|, deg/s^2")
-    min_tension_fraction: float | None = Field(0.1, ge=0, lt=1, description="rope tension >= this x m g")
+    drives_start_at_rest: bool = Field(False, description="drive rates 0 at t = 0; false: free (stabilisation "
+                                                          "already running)")
+    rope_speed: float | None = Field(2.5, gt=0, description="bound on the rope speed |r_B alpha'|, m/s; null: none")
+    rope_acceleration: float | None = Field(2.5, gt=0, description="bound on the rope acceleration "
+                                                                   "|r_B alpha''|, m/s^2; null: none")
+    element_angle_deg: float | None = Field(30.0, gt=0, lt=90, description="bound on the element's tilts |theta|, "
+                                                                          "|gamma|, deg; null: none")
+    element_rate_deg_s: float | None = Field(20.0, gt=0, description="bound on the tilt rates |theta'|, |gamma'|, "
+                                                                    "deg/s; null: none")
+    element_acceleration_deg_s2: float | None = Field(20.0, gt=0, description="bound on the tilt accelerations "
+                                                                             "|theta''|, |gamma''|, deg/s^2; "
+                                                                             "null: none")
+    min_tension_fraction: float | None = Field(0.1, ge=0, lt=1, description="lower bound on the rope tension, a "
+                                                                           "fraction of the load's weight m g, -; "
+                                                                           "null: none")
 
 
 class JibNelderMeadConfig(Strict):
-    harmonics: int = Field(4, ge=1, le=12, description="n of (10.60), the same for the three drives")
-    max_evaluations: int = Field(20000, ge=10)
-    penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective")
-    amplitude_bound_factor: float = Field(2.0, gt=1, description="(10.66): |A| <= factor x |A_initial| + margin")
-    frequency_bound_fraction: float = Field(0.1, gt=0, lt=1, description="(10.66): omega within +- this fraction")
-    phase_bound_rad: float = Field(math.pi / 2, gt=0, description="(10.66): phase within +- this of the initial")
+    """The document's method (10.60)-(10.71): the IK drives' Fourier series, refined by
+    Nelder-Mead within the bounds (10.66)."""
+
+    harmonics: int = Field(4, ge=1, le=12, description="harmonics n of (10.60), the same for the three drives, -")
+    max_evaluations: int = Field(20000, ge=10, description="cap on objective evaluations, -")
+    penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective, -")
+    amplitude_bound_factor: float = Field(2.0, gt=1, description="(10.66): |A| <= factor x |A_initial| + margin, -")
+    frequency_bound_fraction: float = Field(0.1, gt=0, lt=1, description="(10.66): omega within +- this fraction "
+                                                                         "of the initial, -")
+    phase_bound_rad: float = Field(math.pi / 2, gt=0, description="(10.66): phase within +- this of the "
+                                                                 "initial, rad")
 
 
 class ElementConfig(Strict):
-    mass: float = Field(500.0, gt=0, description="auxiliary element, kg")
-    inertia: float | None = Field(None, gt=0, description="about its hinge's centre of mass, kg m^2; null: m L_D^2 / 12")
-    com_fraction: float = Field(0.5, ge=0, le=1, description="centre of mass along the element, from the hinge")
+    """The auxiliary element as a rigid body."""
+
+    mass: float = Field(500.0, gt=0, description="mass of the auxiliary element, kg")
+    inertia: float | None = Field(None, gt=0, description="moment of inertia about its centre of mass, kg m^2; "
+                                                          "null: m L_D^2 / 12")
+    com_fraction: float = Field(0.5, ge=0, le=1, description="centre of mass along the element from the hinge, "
+                                                             "a fraction of L_D, -")
 
 
 class PedestalConfig(Strict):
-    mass: float = Field(0.0, ge=0, description="kg")
-    com: Vec3 | None = Field(None, description="deck axes, m")
+    """The pedestal, rigid on the deck (it adds to the base reactions only)."""
+
+    mass: float = Field(0.0, ge=0, description="pedestal mass, kg")
+    com: Vec3 | None = Field(None, description="pedestal centre of mass in deck axes, m; null: half the jib "
+                                               "foot's height")
 
 
 class DriveSpringConfig(Strict):
-    stiffness: float = Field(gt=0, description="N m/rad")
-    damping: float = Field(ge=0, description="N m s/rad")
+    """One kinematic drive's parallel spring and damper."""
+
+    stiffness: float = Field(gt=0, description="spring stiffness, N m/rad")
+    damping: float = Field(ge=0, description="damper, N m s/rad")
 
 
 class DriveSpringsConfig(Strict):
     """Kinematic driving through a parallel spring and damper (Table 10.1)."""
 
-    slewing: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=3.9e7)
-    luffing: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=5.4e7)
-    drum: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e8, damping=1.5e6)
-    theta: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=5.8e6)
-    gamma: DriveSpringConfig = DriveSpringConfig(stiffness=2.0e9, damping=5.8e6)
+    slewing: DriveSpringConfig = Field(DriveSpringConfig(stiffness=2.0e9, damping=3.9e7),
+                                       description="the slewing drive phi")
+    luffing: DriveSpringConfig = Field(DriveSpringConfig(stiffness=2.0e9, damping=5.4e7),
+                                       description="the luffing drive psi")
+    drum: DriveSpringConfig = Field(DriveSpringConfig(stiffness=2.0e8, damping=1.5e6),
+                                    description="the drum drive alpha")
+    theta: DriveSpringConfig = Field(DriveSpringConfig(stiffness=2.0e9, damping=5.8e6),
+                                     description="the element's radial tilt theta")
+    gamma: DriveSpringConfig = Field(DriveSpringConfig(stiffness=2.0e9, damping=5.8e6),
+                                     description="the element's tangential tilt gamma")
 
 
 class FlexibleJibConfig(Strict):
     """The basic model (Table 10.1) on which ``ocp verify`` replays the drives."""
 
-    modes: int = Field(4, ge=2, le=40, description="m cantilever modes of the jib, m/2 per bending plane (even)")
-    section: BoxSectionConfig = BoxSectionConfig(width=0.6, height=0.6, wall=0.016)
-    material: MaterialConfig = MaterialConfig()
-    element: ElementConfig = ElementConfig()
-    drum_inertia: float = Field(200.0, gt=0, description="kg m^2")
-    pedestal: PedestalConfig = PedestalConfig()
-    drives: DriveSpringsConfig = DriveSpringsConfig()
-    time_step_s: float = Field(0.0025, gt=0, le=0.05, description="Newmark step, s")
+    modes: int = Field(4, ge=2, le=40, description="cantilever modes m of the jib, m/2 per bending plane "
+                                                   "(even), -")
+    section: BoxSectionConfig = Field(BoxSectionConfig(width=0.6, height=0.6, wall=0.016),
+                                      description="the jib's steel box section")
+    material: MaterialConfig = Field(MaterialConfig(), description="the jib's material")
+    element: ElementConfig = Field(ElementConfig(), description="the auxiliary element")
+    drum_inertia: float = Field(200.0, gt=0, description="drum moment of inertia J_B, kg m^2")
+    pedestal: PedestalConfig = Field(PedestalConfig(), description="the pedestal")
+    drives: DriveSpringsConfig = Field(DriveSpringsConfig(), description="the five drives' springs and dampers")
+    time_step_s: float = Field(0.0025, gt=0, le=0.05, description="Newmark time step, s")
 
     @model_validator(mode="after")
     def _even_modes(self):
@@ -97,27 +135,34 @@ class FlexibleJibConfig(Strict):
 
 
 class JibSolverConfig(Strict):
-    method: Literal["ipopt", "sqpmethod", "nelder-mead", "ik"] = "ipopt"
-    threads: int = Field(2, ge=1, le=64)
-    jit: bool = False
-    ipopt: IpoptConfig = IpoptConfig()
-    nelder_mead: JibNelderMeadConfig = JibNelderMeadConfig()
+    """How ``ocp solve`` finds the jib crane's drives."""
+
+    method: Literal["ipopt", "sqpmethod", "nelder-mead", "ik"] = Field(
+        "ipopt", description="ipopt or sqpmethod (multiple shooting), nelder-mead (the document's method) or ik "
+                             "(quasi-static inverse kinematics)")
+    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
+    jit: bool = Field(False, description="compile the interval function with the C compiler")
+    ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")
+    nelder_mead: JibNelderMeadConfig = Field(JibNelderMeadConfig(), description="Nelder-Mead's options")
 
 
 class JibMpcWeightsConfig(Strict):
     """Stage cost: sum of (value / scale)^2 at every node."""
 
     load_position_m: float = Field(0.01, gt=0, description="load position error scale (each axis), m")
-    rope_paid_out_m: float = Field(1.0, gt=0, description="drum angle x radius scale, m")
-    element_angle_rad: float = Field(1.0, gt=0, description="theta, gamma scale, rad")
-    rope_acceleration_m_s2: float = Field(2.0, gt=0, description="m/s^2")
-    element_acceleration_rad_s2: float = Field(0.2, gt=0, description="rad/s^2")
+    rope_paid_out_m: float = Field(1.0, gt=0, description="rope paid out (drum angle x radius) scale, m")
+    element_angle_rad: float = Field(1.0, gt=0, description="element tilts theta, gamma scale, rad")
+    rope_acceleration_m_s2: float = Field(2.0, gt=0, description="rope acceleration scale, m/s^2")
+    element_acceleration_rad_s2: float = Field(0.2, gt=0, description="element tilt acceleration scale, rad/s^2")
 
 
 class JibMpcConfig(MpcConfig):
-    horizon_s: float = Field(2.0, gt=0, le=60, description="prediction horizon, s")
-    steps_per_interval: int = Field(1, ge=1, le=20, description="RK4 steps per controller period")
-    weights: JibMpcWeightsConfig = JibMpcWeightsConfig()
+    """The jib crane's MPC: the shared options, its own horizon and its stage cost's weights."""
+
+    horizon_s: float = Field(2.0, gt=0, le=60, description="prediction horizon, a whole number of controller "
+                                                          "periods, s")
+    steps_per_interval: int = Field(1, ge=1, le=20, description="RK4 steps per controller period, -")
+    weights: JibMpcWeightsConfig = Field(JibMpcWeightsConfig(), description="the stage cost's scales")
 
 
 class JibPidConfig(Strict):
@@ -125,13 +170,15 @@ class JibPidConfig(Strict):
     (``--controller pid``). Gains: metres of correction per metre of error (kp), per metre
     second (ki, 1/s), per metre/second (kd, s)."""
 
-    z_kp: float = Field(1.0, ge=0)
-    z_ki: float = Field(0.2, ge=0)
-    horizontal_kp: float = Field(1.0, ge=0)
-    horizontal_ki: float = Field(0.2, ge=0)
-    horizontal_kd: float = Field(0.0, ge=0)
-    z_filter_rad_s: float | None = Field(None, gt=0, description="low-pass on the z measurement; null: none")
-    servo_bandwidth_rad_s: float = Field(4.0, gt=0, le=30, description="drive position servo")
+    z_kp: float = Field(1.0, ge=0, description="vertical loop: proportional gain, -")
+    z_ki: float = Field(0.2, ge=0, description="vertical loop: integral gain, 1/s")
+    horizontal_kp: float = Field(1.0, ge=0, description="radial and tangential loops: proportional gain, -")
+    horizontal_ki: float = Field(0.2, ge=0, description="radial and tangential loops: integral gain, 1/s")
+    horizontal_kd: float = Field(0.0, ge=0, description="radial and tangential loops: derivative gain, s")
+    z_filter_rad_s: float | None = Field(None, gt=0, description="corner of a low-pass on the z measurement, "
+                                                                 "rad/s; null: no filter")
+    servo_bandwidth_rad_s: float = Field(4.0, gt=0, le=30, description="bandwidth of the drives' position "
+                                                                       "servos, rad/s")
 
 
 class JibClosedLoopConfig(ClosedLoopBase):
@@ -139,22 +186,25 @@ class JibClosedLoopConfig(ClosedLoopBase):
     mismatched plant."""
 
     mru_filter_s: float | None = Field(
-        1.0, gt=0, description="complementary filter of the MRU's values with its rates (time constant, s); null: raw")
-    mpc: JibMpcConfig = JibMpcConfig()
-    pid: JibPidConfig = JibPidConfig()
+        1.0, gt=0, description="time constant of the complementary filter of the MRU's values with its rates, s; "
+                               "null: raw values")
+    mpc: JibMpcConfig = Field(JibMpcConfig(), description="the model predictive controller")
+    pid: JibPidConfig = Field(JibPidConfig(), description="the feedforward + PID controller (--controller pid)")
 
 
 class JibCraneProblem(ProblemBase):
     """A problem file with ``device: jib_crane`` (section 10.3)."""
 
-    device: Literal["jib_crane"]
-    horizon_s: float = Field(20.0, gt=0, description="t_k, s")
-    interval_s: float = Field(0.05, gt=0, description="length of one shooting interval, s")
-    jib_crane: JibCraneConfig = JibCraneConfig()
-    limits: JibLimitsConfig = JibLimitsConfig()
-    solver: JibSolverConfig = JibSolverConfig()
-    full_model: FlexibleJibConfig | None = None
-    closed_loop: JibClosedLoopConfig = JibClosedLoopConfig()
+    device: Literal["jib_crane"] = Field(description="the device: jib_crane")
+    horizon_s: float = Field(20.0, gt=0, description="horizon t_k, s")
+    interval_s: float = Field(0.05, gt=0, description="length of one shooting interval, s; the horizon must hold "
+                                                      "a whole number")
+    jib_crane: JibCraneConfig = Field(JibCraneConfig(), description="the crane, rope and load")
+    limits: JibLimitsConfig = Field(JibLimitsConfig(), description="the drive limits")
+    solver: JibSolverConfig = Field(JibSolverConfig(), description="the solver")
+    full_model: FlexibleJibConfig | None = Field(
+        None, description="the basic model that ocp verify replays the drives on; null: none (ocp verify needs it)")
+    closed_loop: JibClosedLoopConfig = Field(JibClosedLoopConfig(), description="the closed loop of ocp simulate")
 
     @model_validator(mode="after")
     def _load_below_jib(self):

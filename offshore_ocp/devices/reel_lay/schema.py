@@ -9,15 +9,15 @@ from ...schema.common import IpoptConfig, ProblemBase, Strict, VesselConfig
 class PipeConfig(Strict):
     """Steel pipe (default 12.75 in x 19.1 mm: EA 3.79e9 N, 147 kg/m, 580 N/m submerged)."""
 
-    outer_diameter: float = Field(0.3239, gt=0, le=2, description="m")
-    wall: float = Field(0.0191, gt=0, description="m")
-    youngs_modulus: float = Field(2.07e11, gt=0, description="Pa")
-    steel_density: float = Field(7850.0, gt=0, description="kg/m^3")
-    extra_mass_per_length: float = Field(0.0, ge=0, description="coating / contents, kg/m")
-    added_mass_coefficient: float = Field(1.0, ge=0, description="Ca, normal direction")
-    drag_normal: float = Field(1.0, ge=0, description="Cd_n")
-    drag_tangential: float = Field(0.015, ge=0, description="Cd_t")
-    damping_ratio: float = Field(0.05, ge=0, lt=1, description="axial Kelvin-Voigt damping per segment")
+    outer_diameter: float = Field(0.3239, gt=0, le=2, description="pipe outer diameter, m")
+    wall: float = Field(0.0191, gt=0, description="pipe wall thickness, m")
+    youngs_modulus: float = Field(2.07e11, gt=0, description="steel Young's modulus, Pa")
+    steel_density: float = Field(7850.0, gt=0, description="steel density, kg/m^3")
+    extra_mass_per_length: float = Field(0.0, ge=0, description="coating and contents, mass per length of pipe, kg/m")
+    added_mass_coefficient: float = Field(1.0, ge=0, description="added mass coefficient Ca, normal direction, -")
+    drag_normal: float = Field(1.0, ge=0, description="Morison drag coefficient Cd_n, normal direction, -")
+    drag_tangential: float = Field(0.015, ge=0, description="Morison drag coefficient Cd_t, along the pipe, -")
+    damping_ratio: float = Field(0.05, ge=0, lt=1, description="axial Kelvin-Voigt damping ratio per segment, -")
 
     @model_validator(mode="after")
     def _wall_fits(self):
@@ -27,61 +27,82 @@ class PipeConfig(Strict):
 
 
 class SeabedConfig(Strict):
+    """The seabed: water depth and a soft contact under the lying pipe."""
+
     depth: float = Field(300.0, gt=10, le=4000, description="water depth, m")
-    stiffness: float = Field(2.0e5, gt=0, description="N/m per m of pipe")
-    damping: float = Field(2.0e4, ge=0, description="N s/m per m of pipe, vertical")
-    friction: float = Field(0.0, ge=0, description="linear horizontal friction, N s/m per m")
+    stiffness: float = Field(2.0e5, gt=0, description="contact stiffness per m of pipe, N/m per m")
+    damping: float = Field(2.0e4, ge=0, description="vertical contact damping per m of pipe, N s/m per m")
+    friction: float = Field(0.0, ge=0, description="linear horizontal friction per m of pipe (0: none), "
+                                                   "N s/m per m")
 
 
-class PipelineConfig(Strict):
-    segments: int = Field(10, ge=4, le=200, description="N lumped-mass segments")
+class PipelineLayConfig(Strict):
+    """The nominal lay from which the static catenary is found: the chain's discretisation,
+    the top tension, the lying part and the ramp tip's depth."""
+
+    segments: int = Field(10, ge=4, le=200, description="number N of lumped-mass segments, -")
     top_tension_kN: float = Field(1300.0, gt=0, description="nominal top tension, kN")
     lying_length: float = Field(200.0, ge=0, description="pipe on the seabed up to the anchor, m")
     tip_depth: float = Field(3.0, ge=0, description="ramp tip below the still-water level, m")
 
 
 class ReelConfig(Strict):
+    """The rigid reel, its nominal lay speed and the operator's brake."""
+
     radius: float = Field(8.0, gt=0, description="winding radius r_R, m")
-    inertia: float = Field(3.0e7, gt=0, description="J incl. the wound pipe, kg m^2")
-    lay_speed_m_per_h: float = Field(2000.0, gt=0, le=20000)
-    brake: Literal["constant", "friction"] = Field("constant", description="constant moment, or a friction brake")
+    inertia: float = Field(3.0e7, gt=0, description="moment of inertia J incl. the wound pipe, kg m^2")
+    lay_speed_m_per_h: float = Field(2000.0, gt=0, le=20000, description="nominal lay speed, m/h")
+    brake: Literal["constant", "friction"] = Field(
+        "constant", description="constant: a constant moment whatever the reel's direction; friction: a friction "
+                                "brake (cannot turn the reel backwards)")
     brake_slip_speed: float = Field(0.005, gt=0, description="friction brake's slip speed, rad/s")
 
 
 class RampTipConfig(Strict):
+    """Where the ramp tip (the pipe's top) sits relative to the vessel's rotation centre."""
+
     aft: float = Field(30.0, description="tip aft of the vessel's rotation centre, m")
-    above: float = Field(15.0, description="tip above the rotation centre, m")
+    above: float = Field(15.0, description="tip above the vessel's rotation centre, m")
 
 
 class SwayingConfig(Strict):
     """psi = A sin(2 pi t / T), ramped in over ramp_s."""
 
-    amplitude_deg: float = Field(4.0, ge=0, le=15)
-    period_s: float = Field(8.0, ge=2, le=30)
+    amplitude_deg: float = Field(4.0, ge=0, le=15, description="swaying amplitude A, deg")
+    period_s: float = Field(8.0, ge=2, le=30, description="swaying period T, s")
     ramp_s: float = Field(10.0, ge=0, description="wave ramped in over this time, s")
 
 
-class DriveConfig(Strict):
+class ReelDriveConfig(Strict):
+    """The reel's electric drive: the frequency converter's limits and who holds the pipe."""
+
     power_kW: float = Field(670.0, gt=0, description="electric drive's power limit, kW")
-    force_kN: float = Field(2000.0, gt=0, description="force through the drive structure, kN")
-    reading: Literal["brake+drive", "all-electric"] = "brake+drive"
+    force_kN: float = Field(2000.0, gt=0, description="limit on the force through the drive structure, kN")
+    reading: Literal["brake+drive", "all-electric"] = Field(
+        "brake+drive", description="brake+drive: the brake holds the mean tension, the drive compensates; "
+                                   "all-electric: the drive alone holds the pipe")
 
 
 class KnowledgeConfig(Strict):
     """What the controller gets wrong (1.0 / 0.0: it knows exactly)."""
 
-    inertia_factor: float = Field(1.0, gt=0.2, lt=5)
-    geometry_factor: float = Field(1.0, gt=0.2, lt=5)
+    inertia_factor: float = Field(1.0, gt=0.2, lt=5, description="the controller's reel inertia / the true one, -")
+    geometry_factor: float = Field(1.0, gt=0.2, lt=5, description="the controller's ramp-tip lever / the true "
+                                                                 "one, -")
     delay_s: float = Field(0.0, ge=0, le=2, description="measurement delay, s (whole controller periods)")
 
 
 class ControllerConfig(Strict):
-    rate_hz: float = Field(50.0, ge=5, le=1000)
-    bandwidth_rad_s: float = Field(2.0, gt=0, le=50, description="speed-loop crossover")
-    integral_ratio: float = Field(4.0, gt=0, description="crossover / integral corner")
+    """The active drive's controller: a PI on the reel speed with feedforward of the
+    measured vessel motion."""
+
+    rate_hz: float = Field(50.0, ge=5, le=1000, description="controller rate, Hz")
+    bandwidth_rad_s: float = Field(2.0, gt=0, le=50, description="speed-loop crossover, rad/s")
+    integral_ratio: float = Field(4.0, gt=0, description="crossover / integral corner, -")
     payout_gain: float = Field(0.5, ge=0, le=10, description="pay-out position error -> speed reference, 1/s")
-    min_speed_ratio: float = Field(0.15, ge=0, le=1, description="lowest reference / nominal speed (friction brake)")
-    knowledge: KnowledgeConfig = KnowledgeConfig()
+    min_speed_ratio: float = Field(0.15, ge=0, le=1, description="lowest reference / nominal speed (friction "
+                                                                 "brake), -")
+    knowledge: KnowledgeConfig = Field(KnowledgeConfig(), description="what the controller gets wrong")
 
     @model_validator(mode="after")
     def _delay_whole_periods(self):
@@ -93,8 +114,12 @@ class ControllerConfig(Strict):
 
 
 class SweepConfig(Strict):
-    amplitudes_deg: list[float] = Field([1.0, 2.0, 3.0, 4.0], min_length=2)
-    periods_s: list[float] = Field([6.0, 8.0, 10.0, 12.0], min_length=2)
+    """The seas of ``ocp sweep`` (Fig. 10.38): every amplitude with every period."""
+
+    amplitudes_deg: list[float] = Field([1.0, 2.0, 3.0, 4.0], min_length=2, description="swaying amplitudes, "
+                                                                                        "each in (0, 15], deg")
+    periods_s: list[float] = Field([6.0, 8.0, 10.0, 12.0], min_length=2, description="swaying periods, "
+                                                                                     "each in [2, 30], s")
 
     @model_validator(mode="after")
     def _ranges(self):
@@ -110,8 +135,9 @@ class ContinuationConfig(Strict):
     times each factor (in order, each from the previous solution, the file's Hessian), then
     with the file's limit and ``final_hessian``. For seas where the power limit binds."""
 
-    power_factors: list[float] = Field(min_length=1, description="each > 1, decreasing")
-    final_hessian: Literal["exact", "gauss-newton"] = "exact"
+    power_factors: list[float] = Field(min_length=1, description="power limit factors, each > 1, decreasing, -")
+    final_hessian: Literal["exact", "gauss-newton"] = Field(
+        "exact", description="Hessian of the last solve, with the file's power limit")
 
     @model_validator(mode="after")
     def _factors(self):
@@ -125,41 +151,47 @@ class ReelIpoptConfig(IpoptConfig):
     """The optimal drive's IPOPT settings; the defaults are the benchmark's (a file's
     ``ipopt:`` block that names only some keys keeps these for the rest)."""
 
-    tol: float = Field(1e-6, gt=0)
-    max_iter: int = Field(200, ge=1)
+    tol: float = Field(1e-6, gt=0, lt=1, description="IPOPT's convergence tolerance (tol), -")
+    max_iter: int = Field(200, ge=1, description="iteration limit, -")
     hessian: Literal["exact", "gauss-newton"] = Field(
-        "gauss-newton", description="the objective is least squares; exact: about 230 s on the reference sea")
+        "gauss-newton", description="gauss-newton: 2 J^T J of the least-squares objective; exact: the "
+                                    "Lagrangian's Hessian (about 230 s on the reference sea)")
 
 
 class ReelSolverConfig(Strict):
+    """What ``ocp solve`` runs: the closed loops, and optionally the optimal drive."""
+
     method: Literal["pid", "ipopt"] = Field("pid", description="pid: closed loops only; ipopt: also the optimal drive")
-    threads: int = Field(2, ge=1, le=64)
-    jit: bool = False
-    ipopt: ReelIpoptConfig = ReelIpoptConfig()
-    continuation: ContinuationConfig | None = Field(None, description="null: one solve with the file's limits")
+    threads: int = Field(2, ge=1, le=64, description="threads evaluating the optimal drive's shooting intervals, -")
+    jit: bool = Field(False, description="compile the optimal drive's NLP with the C compiler")
+    ipopt: ReelIpoptConfig = Field(ReelIpoptConfig(), description="IPOPT's options for the optimal drive")
+    continuation: ContinuationConfig | None = Field(
+        None, description="the optimal drive by continuation in the power limit; null: one solve with the file's "
+                          "limits")
     contact_smoothing_m: float | None = Field(None, gt=0, le=0.5, description=(
-        "seabed contact smoothing of the optimal drive's model, m; null: the plant's own "
-        "(1 mm). Otherwise the drive is found on the smoothed model and replayed on the plant"))
+        "seabed contact smoothing of the optimal drive's model, m (the drive found on the smoothed model is "
+        "replayed on the plant); null: the plant's own contact (1 mm)"))
 
 
 class ReelLayProblem(ProblemBase):
     """A problem file with ``device: reel_lay`` (section 10.4)."""
 
-    device: Literal["reel_lay"]
+    device: Literal["reel_lay"] = Field(description="the device: reel_lay")
     horizon_s: float = Field(50.0, gt=0, le=600, description="simulated time, s")
-    interval_s: float = Field(0.1, gt=0, description="optimal drive: one shooting interval, s")
-    steps_per_interval: int = Field(4, ge=1, le=100, description="RK4 steps per interval (optimal drive)")
-    vessel: VesselConfig | None = Field(None, description="not used: see vessel_swaying")
-    pipe: PipeConfig = PipeConfig()
-    seabed: SeabedConfig = SeabedConfig()
-    pipeline: PipelineConfig = PipelineConfig()
-    reel: ReelConfig = ReelConfig()
-    ramp_tip: RampTipConfig = RampTipConfig()
-    vessel_swaying: SwayingConfig = SwayingConfig()
-    drive: DriveConfig = DriveConfig()
-    controller: ControllerConfig = ControllerConfig()
-    sweep: SweepConfig = SweepConfig()
-    solver: ReelSolverConfig = ReelSolverConfig()
+    interval_s: float = Field(0.1, gt=0, description="length of one shooting interval of the optimal drive, s")
+    steps_per_interval: int = Field(4, ge=1, le=100, description="RK4 steps per interval (optimal drive), -")
+    vessel: VesselConfig | None = Field(None, description="not used by reel_lay, must be absent or null: the "
+                                                          "vessel's motion is vessel_swaying")
+    pipe: PipeConfig = Field(PipeConfig(), description="the steel pipe")
+    seabed: SeabedConfig = Field(SeabedConfig(), description="the seabed")
+    pipeline: PipelineLayConfig = Field(PipelineLayConfig(), description="the nominal lay configuration")
+    reel: ReelConfig = Field(ReelConfig(), description="the reel and its brake")
+    ramp_tip: RampTipConfig = Field(RampTipConfig(), description="the ramp tip's position on the vessel")
+    vessel_swaying: SwayingConfig = Field(SwayingConfig(), description="the vessel's swaying (its only motion)")
+    drive: ReelDriveConfig = Field(ReelDriveConfig(), description="the reel's electric drive")
+    controller: ControllerConfig = Field(ControllerConfig(), description="the active drive's controller")
+    sweep: SweepConfig = Field(SweepConfig(), description="the seas of ocp sweep")
+    solver: ReelSolverConfig = Field(ReelSolverConfig(), description="the solver")
 
     @model_validator(mode="after")
     def _no_vessel(self):
