@@ -113,7 +113,7 @@ def run_once(rel, method, drive=None, size=None, cap=None):
         per_limit["rope_acceleration"] = (max(0.0, s["peak_rope_acceleration_m_s2"] - lim.rope_acceleration)
                                           / lim.rope_acceleration)
     if lim.min_rope_tension is not None:
-        g = ocp.info["parameters"].gravity * ocp.info["parameters"].load_mass
+        g = ocp.setup.parameters.gravity * ocp.setup.parameters.load_mass
         per_limit["rope_tension"] = max(0.0, lim.min_rope_tension - s["min_rope_tension_N"]) / g
     if lim.drum_starts_at_rest:
         per_limit["drum_at_rest_initial_rope_speed_m_s"] = abs(float(res.x["drum_speed"][0])) * r

@@ -205,7 +205,7 @@ def main(argv=None):
 
     log(f"solving the simplified OCP over {horizon:g} s (IPOPT) ...")
     ocp = problem(horizon)
-    P, motion = ocp.info["parameters"], ocp.info["motion"]
+    P, motion = ocp.setup.parameters, ocp.setup.motion
     t0 = time.perf_counter()
     opt = ocp.solve("ipopt", threads=2)
     solve_s = time.perf_counter() - t0
@@ -267,7 +267,8 @@ def main(argv=None):
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = "flexible_jib_crane_quick" if args.quick else "flexible_jib_crane"
     plot(out_dir / f"{stem}.png", opt.t, idle_s, opt, basic["idle"], basic["ipopt"],
-         f"Jib crane, base motion (10.57), {horizon:g} s: simplified-model IPOPT drives replayed on the basic model (m = 4)")
+         f"Jib crane, base motion (10.57), {horizon:g} s: simplified-model IPOPT drives replayed on the basic model "
+         "(m = 4)")
 
     cmd = f"python benchmarks/flexible_jib_crane.py{' --quick' if args.quick else ''}"
     prov = {"date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
@@ -288,7 +289,8 @@ def main(argv=None):
     L = []
     L += [f"# Basic (flexible-jib) jib crane model{' (quick)' if args.quick else ''}", "",
           f"- date (UTC): {prov['date_utc']}",
-          f"- machine: {prov['machine']} (load average at the end {', '.join(f'{x:.1f}' for x in prov['load_average'])})",
+          f"- machine: {prov['machine']} (load average at the end "
+          f"{', '.join(f'{x:.1f}' for x in prov['load_average'])})",
           f"- versions: offshore_ocp {offshore_ocp.__version__}, casadi {casadi.__version__}, numpy {np.__version__}, "
           f"scipy {scipy.__version__}, Python {platform.python_version()}",
           f"- command: `{cmd}`",
@@ -296,8 +298,10 @@ def main(argv=None):
           f"`offshore_ocp/rfem/flexible_jib_crane.py` with its default `full_model` data (box 0.6 x 0.6 x 0.016 m, "
           f"E 2.1e11 Pa, 7850 kg/m^3, 2 % jib damping, element 500 kg, drive springs 2e9 N m/rad (drum 2e8), "
           f"critically damped), Newmark (trapezoidal) step {fp.time_step * 1e3:g} ms",
-          f"- drives: IPOPT on the simplified model over {horizon:g} s (solve {solve_s:.1f} s, goal {opt.objective:.3g}; "
-          f"idle {idle_s.objective:.5g}), and the quasi-static IK drives (goal {ik.objective:.3g} on the simplified model)",
+          f"- drives: IPOPT on the simplified model over {horizon:g} s (solve {solve_s:.1f} s, goal "
+          f"{opt.objective:.3g}; "
+          f"idle {idle_s.objective:.5g}), and the quasi-static IK drives (goal {ik.objective:.3g} on the simplified "
+          "model)",
           "", f"## Run time of a {horizon:g} s basic-model run (IPOPT drives), median of {repeats}", "",
           "| m | coordinates (14 + m) | steps | build (s) | simulate (s) | Newton its/step | jib modes (rad/s) | "
           "static tip deflection (m) | x, y, z peak residual (mm) |",
@@ -321,7 +325,8 @@ def main(argv=None):
                      f"{r['y_peak_m']:.3g} | {r['z_rms_m']:.3g} / {r['z_peak_m']:.3g} | {r['goal']:.4g} | "
                      f"{r['eta_min']:.4f} .. {r['eta_max']:.4f} |")
     L += ["", "Basic model, m = 4:", "",
-          "| drives | drive error max / relative: slewing, luffing, drum, gamma, theta | dynamic tip deflection peak (m) | "
+          "| drives | drive error max / relative: slewing, luffing, drum, gamma, theta | dynamic tip deflection peak "
+          "(m) | "
           "F_z min .. max (kN) | M_y min .. max (kN m) |", "|---|---|---|---|---|"]
     for k in ("idle", "ipopt", "ik"):
         d = details[k]
@@ -339,15 +344,18 @@ def main(argv=None):
           "| factor | first jib mode (rad/s) | idle drives RMS / peak (m) | IPOPT drives RMS / peak (m) |",
           "|---|---|---|---|"]
     for r in conv:
-        L.append(f"| {r['factor']:g} | {r['jib_first_mode_rad_s']:.1f} | {r['idle_rms_m']:.3g} / {r['idle_peak_m']:.3g} | "
+        L.append(f"| {r['factor']:g} | {r['jib_first_mode_rad_s']:.1f} | {r['idle_rms_m']:.3g} / "
+                 f"{r['idle_peak_m']:.3g} | "
                  f"{r['ipopt_rms_m']:.3g} / {r['ipopt_peak_m']:.3g} |")
     L += ["", "## Time step (IPOPT drives, against h = 1.25 ms)", "",
-          "| h (ms) | load max diff (m) | eta max diff | tip deflection max diff (m) | simulate (s) |", "|---|---|---|---|---|"]
+          "| h (ms) | load max diff (m) | eta max diff | tip deflection max diff (m) | simulate (s) "
+          "|", "|---|---|---|---|---|"]
     for r in steps:
         L.append(f"| {r['time_step_s'] * 1e3:g} | {r['load_max_diff_m']:.2g} | {r['eta_max_diff']:.2g} | "
                  f"{r['tip_max_diff_m']:.2g} | {r['wall_s']:.2f} |")
     L += ["", "## Statics (deck at rest; pedestal 2e4 kg at (0.5, -0.3, 0.5) m for the reactions)", "",
-          "| m | tip deflection model (m) | beam theory (m) | error | F_z / weight - 1 | M_x, M_y (kN m) | luffing drive (kN m) |",
+          "| m | tip deflection model (m) | beam theory (m) | error | F_z / weight - 1 | M_x, M_y (kN m) | luffing "
+          "drive (kN m) |",
           "|---|---|---|---|---|---|---|"]
     for r in statics:
         R = r["reactions"]

@@ -319,7 +319,7 @@ def main(argv=None):
     log = (lambda s: print(s, file=sys.stderr, flush=True))
 
     ocp20 = problem(20.0)
-    params, motion = ocp20.info["parameters"], ocp20.info["motion"]
+    params, motion = ocp20.setup.parameters, ocp20.setup.motion
     loop = JibCraneLoop.from_ocp(ocp20, wave_scale=WAVE_SCALE)
     nominal_loop = JibCraneLoop.from_ocp(ocp20)
     delay_loop = JibCraneLoop.from_ocp(ocp20, wave_scale=WAVE_SCALE, delay=DELAY)
@@ -357,7 +357,7 @@ def main(argv=None):
         "provenance": prov,
         "problem": PROBLEM, "wave_scale": WAVE_SCALE,
         "target_r_L0_m": loop.target.tolist(),
-        "plant_rest_position_m": np.asarray(loop.plant.info["r_L0"]).tolist(),
+        "plant_rest_position_m": np.asarray(loop.plant.rest.r_L0).tolist(),
         "controller_period_s": loop.period, "substeps": loop.substeps, "servo_bandwidth_rad_s": servo,
         "servo_braking_fraction": 0.5,
         "limits": {k: vars(v) for k, v in loop.limits.items()},
@@ -384,7 +384,7 @@ def main(argv=None):
           "(translations and angles), the drive functions are those of the nominal sea.",
           f"- set-point: the nominal model's rest position r_L0 = {np.round(loop.target, 6).tolist()} m "
           f"(the scaled sea's own rest position differs by "
-          f"{np.linalg.norm(loop.plant.info['r_L0'] - loop.target):.1e} m).",
+          f"{np.linalg.norm(loop.plant.rest.r_L0 - loop.target):.1e} m).",
           f"- sampling: controller period {loop.period * 1e3:g} ms (zero-order hold), plant RK4 at "
           f"{loop.period / loop.substeps * 1e3:g} ms; the drives follow their commanded angles through "
           f"servos of bandwidth {servo:g} rad/s (critically damped, reference rate and acceleration fed "

@@ -80,14 +80,15 @@ def servo_run(ocp, feedforward, horizon):
     run = loop.run(feedforward, "open-loop", horizon, x0=x0, windows=(horizon,))
     r = run.result
     goal = float(np.trapezoid(r.y["goal_integrand"], r.t))
-    return {"goal": goal, "peak_rope_speed_m_s": float(np.abs(r.x["drum_speed"]).max() * ocp.info["parameters"].drum_radius),
+    rope_speed = np.abs(r.x["drum_speed"]).max() * ocp.setup.parameters.drum_radius
+    return {"goal": goal, "peak_rope_speed_m_s": float(rope_speed),
             "peak_theta_rate_deg_s": float(np.degrees(np.abs(r.x["theta_rate"]).max())),
             "peak_gamma_rate_deg_s": float(np.degrees(np.abs(r.x["gamma_rate"]).max()))}
 
 
 def fourier_feedforward(ocp, ik, harmonics=4):
     from offshore_ocp.devices.jib_crane.ik import fourier_fits
-    fits = fourier_fits(ocp.info["parameters"], ocp.info["motion"], harmonics)
+    fits = fourier_fits(ocp.setup.parameters, ocp.setup.motion, harmonics)
     from offshore_ocp.drives import PseudoHarmonic
     ph = PseudoHarmonic(harmonics)
     t = np.linspace(0.0, ocp.horizon, int(round(ocp.horizon / 0.005)) + 1)
@@ -116,7 +117,7 @@ def main(argv=None):
     ik_run = ik.simulate(ocp)
     binding["ik_unlimited"] = {"goal": float(ik_run.objective),
                                "peak_rope_speed_m_s": float(np.abs(ik_run.x["drum_speed"]).max()
-                                                            * ocp.info["parameters"].drum_radius),
+                                                            * ocp.setup.parameters.drum_radius),
                                "peak_theta_rate_deg_s": float(np.degrees(np.abs(ik_run.x["theta_rate"]).max())),
                                "peak_gamma_rate_deg_s": float(np.degrees(np.abs(ik_run.x["gamma_rate"]).max()))}
     binding["ik_through_limited_servos"] = servo_run(ocp, Feedforward.from_ik(ik), 20.0)
@@ -140,7 +141,8 @@ def main(argv=None):
         "",
         "## Reference limits",
         "",
-        "| horizon (s) | goal (10.59) | status | iterations | build (s) | solve (s, median) | repeats | max bound violation |",
+        "| horizon (s) | goal (10.59) | status | iterations | build (s) | solve (s, median) | repeats | max bound "
+        "violation |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for h, r in rows.items():

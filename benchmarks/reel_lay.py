@@ -134,7 +134,8 @@ def report(out, env, total):
 
     def table(title, rows):
         out_ = ["", f"## {title}", "",
-                "| case | delta U_F [kN] | delta omega_E [%] | tension min..max [kN] | reel speed min..max [rad/s] | peak power [kW] | peak moment [kN m] | at limits [s] |",
+                "| case | delta U_F [kN] | delta omega_E [%] | tension min..max [kN] | reel speed min..max [rad/s] | "
+                "peak power [kW] | peak moment [kN m] | at limits [s] |",
                 "|---|---|---|---|---|---|---|---|"]
         for name, m in rows.items():
             out_.append(f"| {name} | {m['delta_U_F_kN']:.1f} | {m['delta_omega_E_pct']:.0f} | "
@@ -150,7 +151,8 @@ def report(out, env, total):
         for k, m in ref.items() if k.startswith("active")) + "."]
     L += table("Readings of the power budget, and the friction brake", out["readings"])
     L += ["", "## Segments (reference sea)", "",
-          "| N | RK4 substeps | nominal tension [kN] | passive delta U_F [kN] | passive delta omega_E [%] | active delta U_F [kN] | active delta omega_E [%] |",
+          "| N | RK4 substeps | nominal tension [kN] | passive delta U_F [kN] | passive delta omega_E [%] | active "
+          "delta U_F [kN] | active delta omega_E [%] |",
           "|---|---|---|---|---|---|---|"]
     for n, c in out["segments"].items():
         L.append(f"| {n} | {c['rk4_substeps']} | {c['nominal_tension_kN']:.1f} | {c['passive']['delta_U_F_kN']:.1f} | "

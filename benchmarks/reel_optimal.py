@@ -73,7 +73,7 @@ def main():
                      (args.smoothing or None) if short else None,
                      curvature=short and args.path_curvature)
         ocp = reel_lay.build(cfg, "ipopt")
-        runs, _ = reel_lay.run_cases(cfg, ocp.info["lay"])
+        runs, _ = reel_lay.run_cases(cfg, ocp.setup.lay)
         opt = solve_optimal(ocp, runs["active"], cfg)
         s = opt.summary
         row = {"amplitude_deg": A, "period_s": T,
@@ -115,13 +115,15 @@ def main():
             f"T = {r['period_s']:g} s: {r['contact_smoothing_m'] * 100:g} cm" for r in rows)
         + " (the plant's: 0.1 cm); path-limit curvature in the Hessian: "
         + ", ".join(f"T = {r['period_s']:g} s: {'yes' if r['path_curvature'] else 'no'}" for r in rows) + ".", "",
-        "| sea | case | delta U_F [kN] | RMS tension deviation [kN] | delta omega_E [%] | peak power [kW] | peak moment [kN m] | at limits [s] |",
+        "| sea | case | delta U_F [kN] | RMS tension deviation [kN] | delta omega_E [%] | peak power [kW] | peak "
+        "moment [kN m] | at limits [s] |",
         "|---|---|---|---|---|---|---|---|"]
     for r in rows:
         for case in ("passive", "active_pi", "optimal_model", "optimal"):
             m = r[case]
             lines.append(f"| A = {r['amplitude_deg']:g} deg, T = {r['period_s']:g} s | {case} | "
-                         f"{m['delta_U_F_kN']:.1f} | {m['tension_rms_deviation_kN']:.1f} | {m['delta_omega_E_pct']:.0f} | "
+                         f"{m['delta_U_F_kN']:.1f} | {m['tension_rms_deviation_kN']:.1f} | "
+                         f"{m['delta_omega_E_pct']:.0f} | "
                          f"{m['peak_power_kW']:.0f} | {m['peak_moment_kNm']:.0f} | {m['time_at_limits_s']:.1f} |")
     lines += ["", "| sea | status | iterations | build [s] | solve [s] | total [s] | target | max violation |",
               "|---|---|---|---|---|---|---|---|"]

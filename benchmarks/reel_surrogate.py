@@ -133,7 +133,8 @@ def closed_loop(lay, sur, held, dt):
 def markdown(env, total_s, d, stem):
     tr, ho, sp, cl = d["training"], d["held_out"], d["speed"], d["closed_loop"]
     worst = max(r["max_kN"] for r in ho)
-    L = [f"# Reel: neural-network surrogate of the pipe force on the reel (10.4.1){' (quick)' if 'quick' in stem else ''}",
+    L = ["# Reel: neural-network surrogate of the pipe force on the reel "
+         f"(10.4.1){' (quick)' if 'quick' in stem else ''}",
          "", *header_lines(env, total_s), "",
          "## Set-up", "",
          f"- lumped model: `ReelLay(n_segments=10, reel=ReelProperties(ramp_s=10.0))`, T0 = {d['T0_kN']:.1f} kN, "
@@ -151,7 +152,8 @@ def markdown(env, total_s, d, stem):
          "", "## Held-out cases (open loop: features from the lumped run)", "",
          "| mode | A [deg] | T [s] | tension swing [kN] | RMS error [kN] | max error [kN] |",
          "| --- | --- | --- | --- | --- | --- |"]
-    L += [f"| {r['mode']} | {r['A_deg']:g} | {r['T_s']:g} | {r['swing_kN']:.0f} | {r['rms_kN']:.2f} | {r['max_kN']:.1f} |"
+    L += [f"| {r['mode']} | {r['A_deg']:g} | {r['T_s']:g} | {r['swing_kN']:.0f} | {r['rms_kN']:.2f} | "
+          f"{r['max_kN']:.1f} |"
           for r in ho]
     L += ["", f"**5 kN bar (held-out max error <= {BAR_KN:g} kN): {'MET' if d['bar_met'] else 'NOT MET'}** -- "
           f"worst held-out max error {worst:.1f} kN, held-out RMS {min(r['rms_kN'] for r in ho):.1f}-"
@@ -161,9 +163,11 @@ def markdown(env, total_s, d, stem):
           f"{sp['numpy_batch_per_sample_us']:.3f} us in a batch of {sp['samples_per_run']} (one 50 s run); "
           f"CasADi Function {sp['casadi_single_sample_us']:.1f} us per call, "
           f"{sp['casadi_map_per_sample_us']:.3f} us mapped over the run.",
-          "", "| mode | surrogate 50 s closed loop [s] | lumped 50 s closed loop [s] | speed-up | surrogate first call (build) [s] |",
+          "", "| mode | surrogate 50 s closed loop [s] | lumped 50 s closed loop [s] | speed-up | surrogate first "
+              "call (build) [s] |",
           "| --- | --- | --- | --- | --- |"]
-    L += [f"| {m} | {sp[f'surrogate_{m}_run_50s_s']:.4f} | {sp[f'lumped_{m}_run_50s_s']:.4f} | {sp[f'speedup_{m}']:.1f} | "
+    L += [f"| {m} | {sp[f'surrogate_{m}_run_50s_s']:.4f} | {sp[f'lumped_{m}_run_50s_s']:.4f} | "
+          f"{sp[f'speedup_{m}']:.1f} | "
           f"{sp[f'surrogate_{m}_first_call_s']:.2f} |" for m in MODES]
     L += ["", "(one held-out case, (2.5 deg, 9 s), median of the repeats; lumped model RK4 with "
           f"{d['lumped_substeps']} substeps per 20 ms, surrogate RK4 with 1.) Right-hand side size: surrogate "
@@ -176,7 +180,8 @@ def markdown(env, total_s, d, stem):
           "| mode | A [deg] | T [s] | tension RMS / max error [kN] | reel speed RMS error [rad/s] | "
           "excess pay-out max error [m] | delta_U_F surrogate / lumped [kN] | delta_omega_E surrogate / lumped [%] |",
           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    L += [f"| {r['mode']} | {r['A_deg']:g} | {r['T_s']:g} | {r['tension']['rms_kN']:.1f} / {r['tension']['max_kN']:.1f} | "
+    L += [f"| {r['mode']} | {r['A_deg']:g} | {r['T_s']:g} | {r['tension']['rms_kN']:.1f} / "
+          f"{r['tension']['max_kN']:.1f} | "
           f"{r['reel_speed_rms_error_rad_s']:.2e} | {r['excess_payout_max_error_m']:.3f} | "
           f"{r['delta_U_F_kN']['surrogate']:.0f} / {r['delta_U_F_kN']['lumped']:.0f} | "
           f"{r['delta_omega_E_pct']['surrogate']:.0f} / {r['delta_omega_E_pct']['lumped']:.0f} |" for r in cl]
@@ -184,7 +189,8 @@ def markdown(env, total_s, d, stem):
     L += ["", f"Integration check: RK4 with 1 vs 4 substeps per 20 ms, active, ({chk['A_deg']:g} deg, "
           f"{chk['T_s']:g} s): tension differs by at most {chk['substeps_1_vs_4_tension_max_diff_kN']:.2g} kN.",
           "", "## Reading", "", *d["reading"], "",
-          f"Weights: `{d['weights_file']}`" + (" (written by this run)." if d["weights_written"] else " (not written by --quick)."),
+          f"Weights: `{d['weights_file']}`" + (" (written by this "
+                                               "run)." if d["weights_written"] else " (not written by --quick)."),
           ""]
     return "\n".join(L)
 

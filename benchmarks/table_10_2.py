@@ -213,8 +213,8 @@ def differences(data):
     drag = sens["drag"]
     parts = [
         f"**Idle drives.** {g(idle[20.0]['goal'])} / {g(idle[60.0]['goal'])} against the document's 47.07 / 142.10 "
-        f"({100 * (idle[20.0]['goal'] / 47.07 - 1):+.1f} % / {100 * (idle[60.0]['goal'] / 142.10 - 1):+.2f} %). The idle "
-        "goal is the load's pendulum swing, set by the horizontal damping: the document does not give its "
+        f"({100 * (idle[20.0]['goal'] / 47.07 - 1):+.1f} % / {100 * (idle[60.0]['goal'] / 142.10 - 1):+.2f} %). "
+        "The idle goal is the load's pendulum swing, set by the horizontal damping: the document does not give its "
         "hydrodynamic forces F and T, and the model's linear drag of 1.6e4 N s/m (our assumption) is what brings "
         f"the idle goal there -- with no drag it is {g(drag[0.0]['idle'][20.0])} / {g(drag[0.0]['idle'][60.0])}, "
         f"with half the drag {g(drag[8000.0]['idle'][20.0])} / {g(drag[8000.0]['idle'][60.0])}, with twice "
@@ -233,7 +233,8 @@ def differences(data):
         "are below that floor, so its start cannot have had such a transient.",
         f"**IK drive on the dynamic model.** Its goal, {g(ik[20.0]['goal_model_start'])} / "
         f"{g(ik[60.0]['goal_model_start'])}, is the piecewise-constant acceleration's error: on intervals half as long "
-        f"it falls to {g(ik[20.0]['goal_model_start_half_interval'])} / {g(ik[60.0]['goal_model_start_half_interval'])}. "
+        f"it falls to {g(ik[20.0]['goal_model_start_half_interval'])} / "
+        f"{g(ik[60.0]['goal_model_start_half_interval'])}. "
         "The quasi-static solution holds the load exactly at r_L0 in the dynamic model too (no velocity, so no "
         "drag; no acceleration, so no inertia) except for the rope damping's response to the slowly changing "
         "static stretch, so it is nearly the exact optimum. The document does not report its goal.",
@@ -285,9 +286,11 @@ def differences(data):
         "frequencies within +-10 % but never more than 0.45 omega away (neighbouring harmonics keep their "
         "identity; the deck motion is exactly periodic, so v omega are the natural values and only the finite "
         "horizon rewards a shift), phases within +-pi/2, the constant term within +-(0.01 A_max + 0.1 sum A); "
-        f"{at_bound} optimised parameters in all ended on a bound ('at a bound' column). Initial simplex: HarmonicDrive's steps (amplitudes "
+        f"{at_bound} optimised parameters in all ended on a bound ('at a bound' column). Initial simplex: "
+        "HarmonicDrive's steps (amplitudes "
         "1 % of the drive's largest, frequencies 5 %, phases 0.5 rad); simplex steps scaled to each fitted "
-        "harmonic (a few % of its amplitude and phase) did worse in a separate trial with equal caps (20 s, not rerun here). Evaluations are "
+        "harmonic (a few % of its amplitude and phase) did worse in a separate trial with equal caps (20 s, not rerun "
+        "here). Evaluations are "
         f"capped for the time budget; {capped} of {len(runs)} runs stopped on their cap, i.e. were still "
         f"improving: {nm}. The document's factors: {doc} (it does not say whether its 'iterations' count "
         "simplex iterations or goal evaluations; its 60 s, n = 6 row gets worse, 0.000121 -> 0.000490, which a "
@@ -375,14 +378,16 @@ def markdown(env, data, total_s):
     nmax = max(data["initial"])
     c = data["initial"][nmax]["coefficients"]
     out += ["", f"Constant term and amplitudes (rad) of the n = {nmax} fit: " + "; ".join(
-        f"{name} {c[name]['x0']:.4g} | " + ", ".join(f"{a:.3g}" for a in c[name]["amplitudes"]) for name in DRIVE_ANGLES),
+        f"{name} {c[name]['x0']:.4g} | "
+        "" + ", ".join(f"{a:.3g}" for a in c[name]["amplitudes"]) for name in DRIVE_ANGLES),
         "", "## Sensitivity to the drag (simulations only)", "",
         "| horizontal drag (N s/m) | idle 20 s | idle 60 s | "
         + " | ".join(f"n = {n} 20 s | n = {n} 60 s" for n in data["initial"]) + " |",
         "|---|---|---|" + "---|---|" * len(data["initial"])]
     for d, r in data["sensitivity"]["drag"].items():
         out.append(f"| {d:g} | {g(r['idle'][20.0])} | {g(r['idle'][60.0])} | "
-                   + " | ".join(f"{g(r['initial'][n][20.0])} | {g(r['initial'][n][60.0])}" for n in data["initial"]) + " |")
+                   + " | ".join(f"{g(r['initial'][n][20.0])} | "
+                                f"{g(r['initial'][n][60.0])}" for n in data["initial"]) + " |")
     out += ["", "## Where and why the numbers differ from the document's", "", differences(data), ""]
     return "\n".join(out)
 
@@ -396,11 +401,11 @@ def main(argv=None):
     t_start = time.perf_counter()
     params, motion = JibCraneParameters(), vessel_motion()
     model = jib_crane_model(params, motion)
-    models = {"model": model, "with_D": start_moving_with_D(model, params, motion), "r_L0": model.info["r_L0"]}
+    models = {"model": model, "with_D": start_moving_with_D(model, params, motion), "r_L0": model.rest.r_L0}
     # at rest D hangs L_D below G on the rope's line, so |G L| = L_D + |D L|
-    span = params.element_length + float(np.linalg.norm(model.info["r_D0"] - model.info["r_L0"]))
+    span = params.element_length + float(np.linalg.norm(model.rest.r_D0 - model.rest.r_L0))
     data = {"quick": bool(args.quick), "geometry": {"G_to_load_m": span,
-                         "r_L0": model.info["r_L0"].tolist(), "r_D0": model.info["r_D0"].tolist()}}
+                         "r_L0": model.rest.r_L0.tolist(), "r_D0": model.rest.r_D0.tolist()}}
 
     data["idle"] = idle_rows(models)
     data["ik"] = ik_rows(params, motion, models)
@@ -450,8 +455,9 @@ def main(argv=None):
     total = time.perf_counter() - t_start
     env = environment(command, load_start, load_average())
     data["settings"] = {"interval_s": INTERVAL, "steps_per_interval": STEPS, "ik_dt_s": IK_DT,
-                        "fourier_samples": FOURIER_SAMPLES, "omega": OMEGA, "box": {k: float(v) for k, v in BOX.items()},
-                        "cap_rule": "quick: %d" % QUICK_CAP if args.quick else
+                        "fourier_samples": FOURIER_SAMPLES, "omega": OMEGA,
+                        "box": {k: float(v) for k, v in BOX.items()},
+                        "cap_rule": f"quick: {QUICK_CAP:d}" if args.quick else
                         {str(int(T)): f"{c} x decisions" for T, c in CAP_PER_DECISION.items()},
                         "harmonics": list(harmonics), "start": "rope_consistent (model start given alongside)"}
 

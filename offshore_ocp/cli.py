@@ -1,5 +1,6 @@
 """The ``ocp`` command.
 
+    ocp [--version] [--traceback] VERB ...
     ocp validate FILE
     ocp solve FILE [--method ipopt|nelder-mead|sqpmethod|ik|pid] [--out DIR] [--no-plot]
     ocp verify FILE [--from DIR] [--method ...] [--out DIR] [--no-plot]
@@ -146,7 +147,7 @@ def cmd_sweep(args):
     cfg = _load(args.file)
     sweeper = _device_offering(cfg, args.file, "sweep", "sweep").module("sweep")
     ocp = _build(cfg, args.file, cfg.solver.method)
-    table, plotter = sweeper.sweep(cfg, ocp.info["lay"])
+    table, plotter = sweeper.sweep(cfg, ocp.setup.lay)
     table["provenance"] = provenance(args.file)
     table["problem"] = cfg.model_dump(mode="json")
     print(sweeper.format_sweep(table))
@@ -266,7 +267,11 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def parser():
+    from . import __version__
     ap = OneLineParser(prog="ocp", description="Optimal control of offshore cranes.")
+    ap.add_argument("--version", action="version", version=f"ocp (offshore_ocp) {__version__}")
+    ap.add_argument("--traceback", action="store_true",
+                    help="on an internal error, print the stack (for developers) instead of one line")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=OneLineParser)
     v = sub.add_parser("validate", help="check a problem file without solving")
     v.add_argument("file")
@@ -318,7 +323,9 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("error: interrupted; nothing written", file=sys.stderr)
         return 130
-    except Exception as err:  # a bug, not bad input: still one line, never a traceback
+    except Exception as err:  # a bug, not bad input: one line unless the developer asks for the stack
+        if args.traceback:
+            raise
         print(f"error: internal error ({type(err).__name__}: {err}); nothing written", file=sys.stderr)
         return 1
     return 0

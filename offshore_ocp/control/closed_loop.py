@@ -5,10 +5,10 @@ controller period is a single CasADi SX Function built once,
 
     period_step(t_k, x_k, u_k, p) -> (x_{k+1}, xs)      xs: the states at the fine steps,
 
-so the loop in Python only calls compiled code once per period. The controller is any
-callable ``controller(t_k, measurement) -> u_k`` (``measurement`` a dict of the measured
-names, states or outputs of the model); its output is held constant over the period
-(zero-order hold). Sequence at each sample t_k = t0 + k T:
+so the loop in Python only calls compiled code once per period. The controller is a
+:class:`~offshore_ocp.control.controller.Controller`, ``controller(k, measured) -> u_k``
+(``measured`` a dict of the measured names, states or outputs of the model); its output
+is held constant over the period (zero-order hold). Sequence at each sample t_k = t0 + k T:
 
     1. measure m_k = h(t_k, x_k) (outputs that depend on u see u_{k-1});
     2. the controller sees m_{k-d} (a measurement delay of d periods; before t0 + d T it
@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..ocp.interval import rk4_step
+from ..ocp.interval import rk4_interval
 
 
 def period_step_function(model, period, substeps, jit=False):
@@ -36,18 +36,8 @@ def period_step_function(model, period, substeps, jit=False):
     x0 = ca.SX.sym("x0", model.nx)
     u = ca.SX.sym("u", model.nu)
     p = ca.SX.sym("p", len(model.p))
-    h = float(period) / int(substeps)
-
-    def f(t, x):
-        return model.rhs(t, x, u, p)
-
-    x, xs = x0, []
-    for j in range(int(substeps)):
-        xs.append(x)
-        x = rk4_step(f, t0 + j * h, x, h)
-    opts = {"jit": True, "compiler": "shell", "jit_options": {"flags": ["-O1"]}} if jit else {}
-    return ca.Function("period_step", [t0, x0, u, p], [x, ca.horzcat(*xs)],
-                       ["t0", "x0", "u", "p"], ["xf", "xs"], opts)
+    return rk4_interval("period_step", lambda t, x: model.rhs(t, x, u, p), float(period), int(substeps),
+                        {"t0": t0, "x0": x0, "u": u, "p": p}, x0, t0, lambda tau, t, x: {"xs": x}, jit=jit)
 
 
 @dataclass
@@ -89,7 +79,7 @@ class ClosedLoopSimulator:
         if not self.period > 0:
             raise ValueError("period must be positive")
         self.substeps = int(substeps)
-        self.step = period_step_function(model, self.period, self.substeps, jit=jit)
+        self.period_step = period_step_function(model, self.period, self.substeps, jit=jit)
         self.params = np.asarray(model.param_values if params is None else params, dtype=float)
         measured = tuple(measured) if measured is not None else tuple(model.output_names)
         exprs = []
@@ -108,8 +98,9 @@ class ClosedLoopSimulator:
         self.delay_periods = int(round(n))
 
     def run(self, controller, t_end, x0=None, t0=0.0, u0=None):
-        """Simulate <t0, t_end> (t_end - t0 a whole number of periods, rounded);
-        ``u0`` is the input the first measurement sees (default zeros)."""
+        """Simulate ``controller`` (a :class:`~offshore_ocp.control.controller.Controller`)
+        over <t0, t_end> (t_end - t0 a whole number of periods, rounded); ``u0`` is the
+        input the first measurement sees (default zeros)."""
         m, T = self.model, self.period
         n = int(round((t_end - t0) / T))
         if n < 1:
@@ -134,11 +125,11 @@ class ClosedLoopSimulator:
             seen = buffer[0]          # m_{k-d}, or m_0 while the buffer fills
             Mseen[k] = seen
             c0 = time.perf_counter()
-            u = np.asarray(controller(tk, dict(zip(self.measured, seen.tolist()))), dtype=float).reshape(-1)
+            u = np.asarray(controller(k, dict(zip(self.measured, seen.tolist()))), dtype=float).reshape(-1)
             ctrl_time += time.perf_counter() - c0
             if u.size != m.nu:
                 raise ValueError(f"the controller returned {u.size} inputs, the model takes {m.nu}")
-            xf, xs = self.step(tk, x, u, p)
+            xf, xs = self.period_step(tk, x, u, p)
             X[:, k * S:(k + 1) * S] = np.asarray(xs)
             U[:, k * S:(k + 1) * S] = u[:, None]
             Uc[k] = u

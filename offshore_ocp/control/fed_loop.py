@@ -5,7 +5,8 @@ vessel's motion as Hermite data, ``motion/pulley_input.py``, ``motion/dof_input.
 whose time is local to the period. Each period k:
 
     1. the state x_k and the period's measurements are recorded;
-    2. the controller gets the record of period k - delay and returns u_k;
+    2. the controller (a :class:`~offshore_ocp.control.controller.Controller`) gets the
+       record of period k - delay and returns u_k;
     3. RK4 integrates the plant over ``substeps`` steps with u_k held and
        p = [fixed; inputs[:, k]].
 
@@ -32,20 +33,21 @@ def run_fed_loop(plant, inputs, controller, measure, period, substeps, delay_per
     X = np.empty((plant.nx, n * S + 1))
     U = np.empty((n, plant.nu))
     seen = []
+    label = getattr(controller, "name", "controller")     # a plain function is a controller too
     bar = None
     if progress:
         from tqdm import tqdm
-        bar = tqdm(total=n, desc=f"closed loop ({controller.name})", unit="step", leave=False)
+        bar = tqdm(total=n, desc=f"closed loop ({label})", unit="step", leave=False)
     start = time.perf_counter()
     for k in range(n):
         seen.append(measure(k, x))
-        u = np.asarray(controller.step(k, seen[max(k - delay_periods, 0)]), dtype=float).reshape(-1)
+        u = np.asarray(controller(k, seen[max(k - delay_periods, 0)]), dtype=float).reshape(-1)
         xf, xs = step(0.0, x, u, np.r_[fixed, inputs[:, k]])
         X[:, k * S:(k + 1) * S] = np.asarray(xs)
         U[k] = u
         x = np.asarray(xf).ravel()
         if not np.all(np.isfinite(x)):
-            raise FloatingPointError(f"closed loop ({controller.name}) diverged at t = {(k + 1) * T:.6g} s")
+            raise FloatingPointError(f"closed loop ({label}) diverged at t = {(k + 1) * T:.6g} s")
         if bar is not None:
             bar.update(1)
     if bar is not None:

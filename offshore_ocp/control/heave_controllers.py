@@ -1,5 +1,6 @@
-"""Heave-compensation controllers for the A-frame's drum, each a step
-``controller.step(k, measured) -> drum acceleration`` at the controller's rate.
+"""Heave-compensation controllers for the A-frame's drum, each a
+:class:`~offshore_ocp.control.controller.Controller`, ``controller(k, measured) -> drum
+acceleration`` at the controller's rate.
 
 What every controller is given at step k (the ``measured`` dict, ``delay`` periods old):
 the plant's state (load position and velocity, drum angle and speed) and the motion
@@ -55,7 +56,7 @@ class Idle:
     def __init__(self, n_controls=1):
         self.zero = np.zeros(int(n_controls))
 
-    def step(self, k, measured):
+    def __call__(self, k, measured):
         return self.zero
 
 
@@ -66,7 +67,7 @@ class OpenLoopDrive:
         a = np.asarray(accelerations, dtype=float)
         self.accelerations = a.reshape(a.shape[0], -1)     # one row per period
 
-    def step(self, k, measured):
+    def __call__(self, k, measured):
         a = self.accelerations
         return a[k] if k < a.shape[0] else np.zeros(a.shape[1])
 
@@ -89,7 +90,7 @@ class FeedforwardPid:
         self.pid = PID(kp, ki, kd, period, derivative_filter=period if kd else None)
         self.applied = []
 
-    def step(self, k, m):
+    def __call__(self, k, m):
         lag = self.delay * self.period
         pulley = np.array([m["pulley_x"], m["pulley_y"], m["pulley_z"]])
         velocity = np.array([m["pulley_vx"], m["pulley_vy"], m["pulley_vz"]])
@@ -137,7 +138,7 @@ class MpcController:
         nu = horizon.model.nu
         self._zero = np.zeros(nu)
 
-    def step(self, k, m):
+    def __call__(self, k, m):
         N, d = self.horizon.N, self.delay
         x = np.array([m[n] for n in self.state_names])
         seen = max(k - d, 0)

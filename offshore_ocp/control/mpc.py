@@ -18,8 +18,8 @@ import time
 import casadi as ca
 import numpy as np
 
-from ..ocp.interval import rk4_step
-from ..ocp.multiple_shooting import gauss_newton_hessian
+from ..ocp.derivatives import gauss_newton_hessian
+from ..ocp.interval import rk4_interval
 
 SOLVERS = ("ipopt", "fatrop", "sqp")
 HESSIANS = ("exact", "gauss-newton")
@@ -30,11 +30,7 @@ def interval_function(model, h, steps):
     x = ca.SX.sym("x", model.nx)
     u = ca.SX.sym("u", model.nu)
     p = ca.SX.sym("p", len(model.p))
-    dt = h / steps
-    z = x
-    for j in range(steps):
-        z = rk4_step(lambda t, s: model.rhs(t, s, u, p), j * dt, z, dt)
-    return ca.Function("F", [x, u, p], [z], ["x", "u", "p"], ["xf"])
+    return rk4_interval("F", lambda t, s: model.rhs(t, s, u, p), h, steps, {"x": x, "u": u, "p": p}, x)
 
 
 def solver_hessian(solver, requested):

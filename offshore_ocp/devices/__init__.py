@@ -23,5 +23,5 @@ def offering(verb: str) -> list[str]:
 def build_problem(cfg, source=None, method=None):
     """The Ocp a problem file describes (for ``method``; default the file's own)."""
     ocp = device_of(cfg).problem.build(cfg, method or cfg.solver.method)
-    ocp.info["source"] = source
+    ocp.source = source
     return ocp

@@ -90,7 +90,7 @@ class Model:
             for n in names:
                 self.x.index(n)
             self.x0 = np.asarray(fn(self.x0), dtype=float).ravel()
-        self.info = {}
+        self.rest = None          # the device's description of the model at rest, if it has one
 
     @property
     def nx(self):

@@ -12,20 +12,30 @@ per output instead of N copies of the integrator:
           -s_j <= e_j(t, x, u) <= s_j at every RK step (peak objective, 10.37.2)
           variable bounds on states and piecewise-constant controls.
 
-Derivatives: the constraint Jacobian is assembled by the chain rule through the mapped
-intervals' outputs (:func:`constraint_jacobian`, half the AD directions of CasADi's own);
-``hessian="gauss-newton"`` is the generalized Gauss-Newton one: the least-squares terms'
-2 J^T J, optionally plus the path constraints' own curvature (:func:`path_constraint_curvature`).
+:class:`MultipleShooting` builds it step by step (variables, the mapped intervals,
+objective, start values, constraints, bounds, derivatives, solver), then solves from an
+initial guess and reads the result; :func:`solve_multiple_shooting` is the entry.
+
+Derivatives (``derivatives.py``): the constraint Jacobian is assembled by the chain rule
+through the mapped intervals' outputs (:func:`constraint_jacobian`, half the AD directions
+of CasADi's own); ``hessian="gauss-newton"`` is the generalized Gauss-Newton one: the
+least-squares terms' 2 J^T J, optionally plus the path constraints' own curvature
+(:func:`path_constraint_curvature`).
 """
 import os
 import time
+from collections import namedtuple
 
 import casadi as ca
 import numpy as np
 
 from .controls import PiecewiseConstant
-from .result import Result, trajectories
+from .derivatives import constraint_jacobian, gauss_newton_hessian, path_constraint_curvature
+from .result import Result, max_violation, trajectories
 from .single_shooting import build_simulator, ocp_guess, peak_values
+
+__all__ = ["SOLVER_OPTIONS", "HESSIANS", "MultipleShooting", "solve_multiple_shooting", "constraint_jacobian",
+           "gauss_newton_hessian", "path_constraint_curvature", "max_violation", "default_threads"]
 
 SOLVER_OPTIONS = {
     "ipopt": {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
@@ -37,6 +47,12 @@ SOLVER_OPTIONS = {
 
 
 HESSIANS = ("exact", "gauss-newton")
+
+# the interval Function's outputs, each mapped over the N intervals (see interval.py)
+Intervals = namedtuple("Intervals", "xf q g e xs us u_end r")
+
+# the solver's timers of the derivative evaluations
+DERIVATIVE_TIMERS = ("t_wall_nlp_hess_l", "t_wall_nlp_jac_g", "t_wall_nlp_grad_f")
 
 
 def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=None,
@@ -57,6 +73,11 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     power limit binding: 42 iterations instead of 72 from a poor start, 42 instead of 39
     from a good one).
     """
+    transcription = MultipleShooting(ocp, solver, options, threads, jit, hessian, path_curvature)
+    return transcription.solve(initial_guess, state_guess)
+
+
+def check_settings(ocp, solver, hessian):
     if solver not in SOLVER_OPTIONS:
         raise ValueError(f"solver {solver!r}: expected one of {sorted(SOLVER_OPTIONS)}")
     if hessian not in HESSIANS:
@@ -64,227 +85,218 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     if hessian == "gauss-newton" and len(ocp.residuals) != len(ocp.integrals):
         raise ValueError("hessian 'gauss-newton': every integral objective must be added by "
                          "minimize_least_squares")
-    t_build = time.perf_counter()
-    model, N = ocp.model, ocp.intervals
-    nx = model.nx
-    F = ocp.interval_function(jit=jit)
-    threads = default_threads() if threads is None else int(threads)
-    Fmap = F.map(N, "thread", threads) if threads > 1 else F.map(N)
 
-    X = ca.MX.sym("X", nx, N + 1)
-    theta = ca.MX.sym("theta", ocp.n_decisions)
-    s = ca.MX.sym("s", len(ocp.peaks))
-    p = ca.MX.sym("p", len(ocp.p))
-    W = ocp.interval_params(theta)
-    t0 = ca.DM(ocp.grid[:-1]).T
-    XF, Q, G, E, XS, US, UE, R = Fmap(X[:, :-1], t0, W, ca.repmat(p, 1, N))
-    _, path_f, _, terminal, path = ocp.functions()
 
-    J = ca.sum2(Q) + terminal(ocp.horizon, X[:, -1], UE[:, -1], p)
-    for j, (_, _, weight) in enumerate(ocp.peaks):
-        J = J + weight * s[j]
+class ConstraintBlocks:
+    """The NLP's g stacked block by block with its bounds, and where its named blocks start."""
 
-    x0_expr, x0_residual = ocp.initial_state_expr(theta, X[:, 0])
-    free = [i for i in range(nx) if ca.is_equal(x0_expr[i], X[i, 0])]
-    driven = [i for i in range(nx) if i not in free
-              and (ca.depends_on(x0_expr[i], theta) or ca.depends_on(x0_expr[i], X))]
-    fixed0 = np.asarray(ca.Function("x0c", [theta, X], [x0_expr])(0, 0)).ravel()
+    def __init__(self):
+        self.g, self.lbg, self.ubg, self.offsets = [], [], [], {}
 
-    def constraints(XF, G, E, UE):
+    def add(self, expr, lo, hi, name=None):
+        """A block of g; ``lo``/``hi`` scalars (for every row) or one value per row."""
+        if name:
+            self.offsets[name] = sum(gi.numel() for gi in self.g)
+        self.g.append(ca.vec(expr))
+        n = self.g[-1].numel()
+        self.lbg.append(np.broadcast_to(lo, (n,)) if np.ndim(lo) == 0 else np.asarray(lo))
+        self.ubg.append(np.broadcast_to(hi, (n,)) if np.ndim(hi) == 0 else np.asarray(hi))
+
+    def stacked(self):
+        return ca.vertcat(*self.g), np.concatenate(self.lbg), np.concatenate(self.ubg), self.offsets
+
+
+class MultipleShooting:
+    """The multiple-shooting NLP of an :class:`~offshore_ocp.ocp.Ocp` and its solver, built
+    once (the arguments as for :func:`solve_multiple_shooting`); :meth:`solve` solves it
+    from an initial guess."""
+
+    def __init__(self, ocp, solver="ipopt", options=None, threads=None, jit=False, hessian="exact",
+                 path_curvature=False):
+        check_settings(ocp, solver, hessian)
+        start = time.perf_counter()
+        self.ocp, self.solver, self.hessian, self.jit = ocp, solver, hessian, bool(jit)
+        self.path_curvature = bool(path_curvature and hessian == "gauss-newton")
+        self.threads = default_threads() if threads is None else int(threads)
+        self.add_variables()
+        self.add_intervals()
+        self.add_objective()
+        self.add_start()
+        self.g, self.lbg, self.ubg, self.offsets = self.constraints(*self.held_outputs())
+        self.add_bounds()
+        self.options = self.solver_options(options)
+        self.nlpsol = ca.nlpsol("ms", solver, {"x": self.z, "p": self.p, "f": self.J, "g": self.g},
+                                self.options)
+        self.build_time_s = time.perf_counter() - start
+
+    # ---- the NLP, step by step ----------------------------------------------------------
+    def add_variables(self):
+        """States at the nodes X, drive parameters theta, peak epigraph variables s; the
+        model's parameters p."""
+        ocp = self.ocp
+        self.X = ca.MX.sym("X", ocp.model.nx, ocp.intervals + 1)
+        self.theta = ca.MX.sym("theta", ocp.n_decisions)
+        self.s = ca.MX.sym("s", len(ocp.peaks))
+        self.p = ca.MX.sym("p", len(ocp.p))
+        self.z = ca.vertcat(ca.vec(self.X), self.theta, self.s)
+
+    def add_intervals(self):
+        """The interval Function mapped over the N intervals, on threads."""
+        ocp, N = self.ocp, self.ocp.intervals
+        F = ocp.interval_function(jit=self.jit)
+        self.Fmap = F.map(N, "thread", self.threads) if self.threads > 1 else F.map(N)
+        self.W = ocp.interval_params(self.theta)
+        self.t0 = ca.DM(ocp.grid[:-1]).T
+        self.out = Intervals(*self.Fmap(self.X[:, :-1], self.t0, self.W, ca.repmat(self.p, 1, N)))
+        _, self.path_f, _, self.terminal, self.path = ocp.functions()
+
+    def add_objective(self):
+        ocp, X = self.ocp, self.X
+        J = ca.sum2(self.out.q) + self.terminal(ocp.horizon, X[:, -1], self.out.u_end[:, -1], self.p)
+        for j, (_, _, weight) in enumerate(ocp.peaks):
+            J = J + weight * self.s[j]
+        self.J = J
+
+    def add_start(self):
+        """How x_0 is given: ``free`` entries are decision variables, ``driven`` ones follow
+        the drives (equality constraints), the others are fixed to ``fixed0``."""
+        X, nx = self.X, self.ocp.model.nx
+        self.x0_expr, self.x0_residual = self.ocp.initial_state_expr(self.theta, X[:, 0])
+        self.free = [i for i in range(nx) if ca.is_equal(self.x0_expr[i], X[i, 0])]
+        self.driven = [i for i in range(nx) if i not in self.free
+                       and (ca.depends_on(self.x0_expr[i], self.theta) or ca.depends_on(self.x0_expr[i], X))]
+        self.fixed0 = np.asarray(ca.Function("x0c", [self.theta, X], [self.x0_expr])(0, 0)).ravel()
+
+    def held_outputs(self):
+        """The interval outputs g is built from (the Jacobian's chain rule goes through them)."""
+        return [self.out.xf, self.out.g, self.out.e, self.out.u_end]
+
+    def constraints(self, xf, g, e, u_end):
         """g, its bounds and where its named blocks start, from the intervals' outputs
         (the real ones, or placeholders)."""
-        g, lbg, ubg, offsets = [], [], [], {}
+        X, blocks = self.X, ConstraintBlocks()
+        blocks.add(X[:, 1:] - xf, 0.0, 0.0)                                        # continuity
+        if self.driven:
+            blocks.add(X[self.driven, 0] - self.x0_expr[self.driven], 0.0, 0.0)   # drive-given start values
+        if self.x0_residual.numel():
+            blocks.add(self.x0_residual, 0.0, 0.0)
+        if self.path:
+            lo = np.array([b.lower for b in self.path])
+            hi = np.array([b.upper for b in self.path])
+            steps = g.shape[1]
+            blocks.add(g, np.tile(lo, steps), np.tile(hi, steps), "path")
+            # and at the end (the intervals' g holds every RK4 step's start, not the final time)
+            blocks.add(self.path_f(self.ocp.horizon, X[:, -1], u_end[:, -1], self.p), lo, hi, "path_end")
+        if self.ocp.peaks:
+            n_e = e.shape[1]
+            blocks.add(ca.repmat(self.s, 1, n_e) - e, 0.0, np.inf)
+            blocks.add(ca.repmat(self.s, 1, n_e) + e, 0.0, np.inf)
+        return blocks.stacked()
 
-        def add(expr, lo, hi, name=None):
-            if name:
-                offsets[name] = sum(gi.numel() for gi in g)
-            g.append(ca.vec(expr))
-            n = g[-1].numel()
-            lbg.append(np.broadcast_to(lo, (n,)) if np.ndim(lo) == 0 else np.asarray(lo))
-            ubg.append(np.broadcast_to(hi, (n,)) if np.ndim(hi) == 0 else np.asarray(hi))
+    def add_bounds(self):
+        """lbz, ubz: the state bounds at every node (fixed start values pinned), the drives'
+        bounds (tightened by the control bounds) and s >= 0."""
+        ocp, N = self.ocp, self.ocp.intervals
+        (xlo, xhi), (ulo, uhi), _ = ocp.variable_bounds()
+        self.Xlo = np.repeat(xlo.reshape(-1, 1), N + 1, axis=1)
+        self.Xhi = np.repeat(xhi.reshape(-1, 1), N + 1, axis=1)
+        for i in range(ocp.model.nx):
+            if i not in self.driven and i not in self.free:    # free and drive-given starts keep the state bounds
+                self.Xlo[i, 0] = self.Xhi[i, 0] = self.fixed0[i]
+        tlo, thi = [], []
+        for name, par, _ in ocp.decision_layout():
+            lo, hi = par.bounds()
+            if isinstance(par, PiecewiseConstant):
+                lo = np.maximum(lo, ulo.get(name, -np.inf))
+                hi = np.minimum(hi, uhi.get(name, np.inf))
+            tlo.append(lo)
+            thi.append(hi)
+        self.lbz = np.concatenate([self.Xlo.ravel(order="F"), *tlo, np.zeros(len(ocp.peaks))])
+        self.ubz = np.concatenate([self.Xhi.ravel(order="F"), *thi, np.full(len(ocp.peaks), np.inf)])
 
-        add(X[:, 1:] - XF, 0.0, 0.0)                                        # continuity
-        if driven:
-            add(X[driven, 0] - x0_expr[driven], 0.0, 0.0)   # drive-given and completed start values
-        if x0_residual.numel():
-            add(x0_residual, 0.0, 0.0)
-        if path:
-            lo = np.array([b.lower for b in path])
-            hi = np.array([b.upper for b in path])
-            steps = G.shape[1]
-            add(G, np.tile(lo, steps), np.tile(hi, steps), "path")
-            # and at the end (the intervals' G holds every RK4 step's start, not the final time)
-            add(path_f(ocp.horizon, X[:, -1], UE[:, -1], p), lo, hi, "path_end")
-        if ocp.peaks:
-            n_e = E.shape[1]
-            add(ca.repmat(s, 1, n_e) - E, 0.0, np.inf)
-            add(ca.repmat(s, 1, n_e) + E, 0.0, np.inf)
-        return ca.vertcat(*g), np.concatenate(lbg), np.concatenate(ubg), offsets
+    # ---- derivatives and the solver -----------------------------------------------------
+    def solver_options(self, options):
+        """The solver's options: the defaults, the caller's, then the NLP's derivatives."""
+        opts = dict(SOLVER_OPTIONS[self.solver])
+        opts.update(options or {})
+        z, p, g = self.z, self.p, self.g
+        jac_g = constraint_jacobian(z, p, g, lambda *held: self.constraints(*held)[0], self.held_outputs())
+        if self.solver == "ipopt":
+            opts.setdefault("jac_g", ca.Function("nlp_jac_g", [z, p], [g, jac_g], ["x", "p"], ["g", "jac_g_x"]))
+        else:
+            opts.setdefault("jac_fg", ca.Function("nlp_jac_fg", [z, p], [self.J, ca.gradient(self.J, z), g, jac_g],
+                                                  ["x", "p"], ["f", "grad_f_x", "g", "jac_g_x"]))
+        if self.hessian == "gauss-newton":
+            opts["hess_lag"] = self.gauss_newton()
+        return opts
 
-    g, lbg, ubg, offsets = constraints(XF, G, E, UE)
-
-    # variable bounds and the initial guess (the idle-drum simulation)
-    (xlo, xhi), (ulo, uhi), _ = ocp.variable_bounds()
-    Xlo = np.repeat(xlo.reshape(-1, 1), N + 1, axis=1)
-    Xhi = np.repeat(xhi.reshape(-1, 1), N + 1, axis=1)
-    for i in range(nx):
-        if i not in driven and i not in free:    # free and drive-given starts keep the state bounds
-            Xlo[i, 0] = Xhi[i, 0] = fixed0[i]
-    tlo, thi = [], []
-    for name, par, sl in ocp.decision_layout():
-        lo, hi = par.bounds()
-        if isinstance(par, PiecewiseConstant):
-            lo = np.maximum(lo, ulo.get(name, -np.inf))
-            hi = np.minimum(hi, uhi.get(name, np.inf))
-        tlo.append(lo)
-        thi.append(hi)
-    theta0 = ocp_guess(ocp) if initial_guess is None else np.asarray(initial_guess, dtype=float)
-    sim = build_simulator(ocp)
-    _, _, E0, x_end0, XS0, _, _, _ = sim(theta0, ocp.param_values, ocp.x0)
-    steps = ocp.steps
-    X0 = np.hstack([np.asarray(XS0)[:, ::steps], np.asarray(x_end0).reshape(-1, 1)])
-    s0 = peak_values(ocp, E0)
-    if state_guess is not None:
-        X0 = np.asarray(state_guess, dtype=float)
-        if X0.shape != (nx, N + 1):
-            raise ValueError(f"state_guess must be {nx} x {N + 1}, not {X0.shape[0]} x {X0.shape[1]}")
-
-    z = ca.vertcat(ca.vec(X), theta, s)
-    lbz = np.concatenate([Xlo.ravel(order="F"), *tlo, np.zeros(len(ocp.peaks))])
-    ubz = np.concatenate([Xhi.ravel(order="F"), *thi, np.full(len(ocp.peaks), np.inf)])
-    z0 = np.concatenate([np.clip(X0, Xlo, Xhi).ravel(order="F"), theta0, s0])
-    nlp = {"x": z, "p": p, "f": J, "g": g}
-    opts = dict(SOLVER_OPTIONS[solver])
-    opts.update(options or {})
-    jac_g = constraint_jacobian(z, p, g, lambda *held: constraints(*held)[0], [XF, G, E, UE])
-    if solver == "ipopt":
-        opts.setdefault("jac_g", ca.Function("nlp_jac_g", [z, p], [g, jac_g], ["x", "p"], ["g", "jac_g_x"]))
-    else:
-        opts.setdefault("jac_fg", ca.Function("nlp_jac_fg", [z, p], [J, ca.gradient(J, z), g, jac_g],
-                                              ["x", "p"], ["f", "grad_f_x", "g", "jac_g_x"]))
-    if hessian == "gauss-newton":
+    def gauss_newton(self):
+        """hess_lag: the residuals' 2 dt J^T J, the non-integral terms' Hessian and, on
+        request, the path constraints' curvature."""
+        ocp = self.ocp
         dt = ocp.interval_length / ocp.steps
         curvature = None
-        if path_curvature:
+        if self.path_curvature:
             step_times = (ocp.grid[:-1, None] + np.arange(ocp.steps) * dt).ravel()
-            curvature = path_constraint_curvature(path_f, z, p, offsets, [
-                (step_times, XS, US, "path"), ([ocp.horizon], X[:, -1], UE[:, -1], "path_end")])
-        opts["hess_lag"] = gauss_newton_hessian(z, p, R, J - ca.sum2(Q), dt, g.numel(), curvature)
-    nlpsol = ca.nlpsol("ms", solver, nlp, opts)
-    build_time = time.perf_counter() - t_build
+            X, out = self.X, self.out
+            curvature = path_constraint_curvature(self.path_f, self.z, self.p, self.offsets, [
+                (step_times, out.xs, out.us, "path"), ([ocp.horizon], X[:, -1], out.u_end[:, -1], "path_end")])
+        return gauss_newton_hessian(self.z, self.p, self.out.r, self.J - ca.sum2(self.out.q), dt, self.g.numel(),
+                                    curvature)
 
-    t_solve = time.perf_counter()
-    sol = nlpsol(x0=z0, lbx=lbz, ubx=ubz, lbg=lbg, ubg=ubg,
-                 p=ocp.param_values)
-    solve_time = time.perf_counter() - t_solve
-    st = nlpsol.stats()
+    # ---- the start point, the solve and its result --------------------------------------
+    def initial_guess(self, initial_guess=None, state_guess=None):
+        """z0: the given drive parameters (default the drives' own guess) and states at the
+        nodes (default the simulation of that drive), clipped to the bounds; the peak
+        variables at the simulation's peaks."""
+        ocp, nx, N = self.ocp, self.ocp.model.nx, self.ocp.intervals
+        theta0 = ocp_guess(ocp) if initial_guess is None else np.asarray(initial_guess, dtype=float)
+        _, _, E0, x_end0, XS0, _, _, _ = build_simulator(ocp)(theta0, ocp.param_values, ocp.x0)
+        X0 = np.hstack([np.asarray(XS0)[:, ::ocp.steps], np.asarray(x_end0).reshape(-1, 1)])
+        s0 = peak_values(ocp, E0)
+        if state_guess is not None:
+            X0 = np.asarray(state_guess, dtype=float)
+            if X0.shape != (nx, N + 1):
+                raise ValueError(f"state_guess must be {nx} x {N + 1}, not {X0.shape[0]} x {X0.shape[1]}")
+        return np.concatenate([np.clip(X0, self.Xlo, self.Xhi).ravel(order="F"), theta0, s0])
 
-    zopt = np.asarray(sol["x"]).reshape(-1)
-    Xopt = zopt[: nx * (N + 1)].reshape((nx, N + 1), order="F")
-    theta_opt = zopt[nx * (N + 1): nx * (N + 1) + ocp.n_decisions]
-    _, _, _, _, XS, US_, UE_, _ = (np.asarray(v) for v in Fmap(Xopt[:, :-1], t0, ca.Function("W", [theta], [W])(theta_opt),
-                                                            np.repeat(ocp.param_values.reshape(-1, 1), N, axis=1)))
-    t, x, u, y = trajectories(ocp, XS, US_, Xopt[:, -1], UE_[:, -1])
-    stats = {
-        "method": solver, "solver": solver,
-        "transcription": "multiple_shooting", "success": bool(st.get("success", False)),
-        "status": str(st.get("return_status", "unknown")), "iterations": int(st.get("iter_count", -1)),
-        "build_time_s": build_time, "solve_time_s": solve_time,
-        "nlp_variables": int(z.numel()), "nlp_constraints": int(g.numel()),
-        "options": {k: v for k, v in opts.items() if not isinstance(v, (dict, ca.Function))},
-        "threads": threads, "jit": bool(jit), "hessian": hessian,
-        "path_curvature": bool(path_curvature and hessian == "gauss-newton"),
-        "time_in_derivatives_s": float(sum(v for k, v in st.items()
-                                           if k in ("t_wall_nlp_hess_l", "t_wall_nlp_jac_g", "t_wall_nlp_grad_f"))),
-    }
-    result = Result(float(sol["f"]), t, x, u, y, theta_opt, stats)
-    stats["max_violation"] = max_violation(ocp, result)
-    return result
+    def solve(self, initial_guess=None, state_guess=None):
+        """Solve from :meth:`initial_guess`; a :class:`Result` whose build time includes
+        the start point's."""
+        start = time.perf_counter()
+        z0 = self.initial_guess(initial_guess, state_guess)
+        build_time = self.build_time_s + time.perf_counter() - start
+        t_solve = time.perf_counter()
+        sol = self.nlpsol(x0=z0, lbx=self.lbz, ubx=self.ubz, lbg=self.lbg, ubg=self.ubg, p=self.ocp.param_values)
+        solve_time = time.perf_counter() - t_solve
+        stats = self.stats(self.nlpsol.stats(), build_time, solve_time)
+        result = self.result(np.asarray(sol["x"]).reshape(-1), float(sol["f"]), stats)
+        stats["max_violation"] = max_violation(self.ocp, result)
+        return result
 
+    def result(self, zopt, objective, stats):
+        """The trajectories on the integration grid: the intervals evaluated at the optimum."""
+        ocp, nx, N = self.ocp, self.ocp.model.nx, self.ocp.intervals
+        Xopt = zopt[: nx * (N + 1)].reshape((nx, N + 1), order="F")
+        theta_opt = zopt[nx * (N + 1): nx * (N + 1) + ocp.n_decisions]
+        W = ca.Function("W", [self.theta], [self.W])(theta_opt)
+        P = np.repeat(ocp.param_values.reshape(-1, 1), N, axis=1)
+        out = Intervals(*(np.asarray(v) for v in self.Fmap(Xopt[:, :-1], self.t0, W, P)))
+        t, x, u, y = trajectories(ocp, out.xs, out.us, Xopt[:, -1], out.u_end[:, -1])
+        return Result(objective, t, x, u, y, theta_opt, stats)
 
-def constraint_jacobian(z, p, g, rebuild, inner):
-    """dg/dz by the chain rule through the intervals' outputs ``inner`` (MX of the mapped
-    interval call): dg/dz = (dg/dz)|_inner + (dg/dinner) (dinner/dz).
-
-    Interval k's outputs depend on its own states and drive values only, so dinner/dz
-    colours in about nx + 1 forward directions. CasADi's Jacobian of g itself sees X_k
-    in the continuity rows of intervals k - 1 (identity) and k (the integrator) and
-    needs about twice as many (measured on the reel: 0.58 s -> 0.3 s per Jacobian).
-    ``rebuild(*placeholders)`` builds g again on placeholders for ``inner``.
-    """
-    held = [ca.MX.sym(f"inner{i}", v.numel()) for i, v in enumerate(inner)]
-    g_held = rebuild(*(ca.reshape(h, v.shape) for h, v in zip(held, inner)))
-    y_held = ca.vertcat(*held)
-    parts = ca.Function("g_parts", [z, p, y_held], [ca.jacobian(g_held, z), ca.jacobian(g_held, y_held)])
-    y = ca.vertcat(*(ca.vec(v) for v in inner))
-    direct, through = parts(z, p, y)
-    return direct + ca.mtimes(through, ca.jacobian(y, z))
-
-
-def gauss_newton_hessian(z, p, R, rest, dt, n_g, curvature=None):
-    """hess_lag for nlpsol: sigma (2 dt sum_j J_j^T J_j + Hessian of the non-integral
-    objective terms) [+ curvature(lam_g), the path constraints' own curvature]; R holds
-    the residuals at every RK4 step start (the integral int |r|^2 dt read as the
-    rectangle rule; the MPC's sum of squares is dt = 1)."""
-    Jr = ca.jacobian(ca.vec(R), z)
-    H = 2.0 * dt * ca.mtimes(Jr.T, Jr)
-    if ca.depends_on(rest, z):
-        H = H + ca.hessian(rest, z)[0]
-    sigma = ca.MX.sym("lam_f")
-    lam_g = ca.MX.sym("lam_g", n_g)
-    H = sigma * H
-    if curvature is not None:
-        H = H + curvature(lam_g)
-    return ca.Function("nlp_hess_l", [z, p, sigma, lam_g], [ca.triu(H)],
-                       ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
-
-
-def path_constraint_curvature(path_f, z, p, offsets, where):
-    """The path constraints' own curvature for a generalized Gauss-Newton Hessian
-    (Messerer, Baumgaertner, Diehl 2021): sum_j J_j^T (sum_i lam_ij d2 g_i/dv2) J_j with
-    v = (x, u) at the constraint's point j and J_j = dv_j/dz; the integrator's second
-    derivatives (dv_j/dz's own curvature) are left out. Only the components of v that
-    the constraints are nonlinear in enter (e.g. omega and M in |M omega| <= P).
-    ``where``: (times, x values, u values, offset name in g) per group of points.
-    Returns lam_g -> MX, or None when every path constraint is linear in (x, u)."""
-    if not path_f.numel_out() or "path" not in offsets:
-        return None
-    nx, nu = path_f.numel_in(1), path_f.numel_in(2)
-    t, x, u, ps = ca.SX.sym("t"), ca.SX.sym("x", nx), ca.SX.sym("u", nu), ca.SX.sym("p", path_f.numel_in(3))
-    mu = ca.SX.sym("mu", path_f.numel_out())
-    v = ca.vertcat(x, u)
-    H = ca.hessian(ca.dot(mu, path_f(t, x, u, ps)), v)[0]
-    cols = sorted(set(H.sparsity().row()))
-    if not cols:
-        return None
-    n = len(cols)
-    curv = ca.Function("path_curvature", [t, x, u, ps, mu], [ca.densify(H[cols, cols])])
-    n_path = path_f.numel_out()
-
-    def term(lam_g):
-        total = 0
-        for times, xv, uv, name in where:
-            m = len(times)
-            mu_v = ca.reshape(lam_g[offsets[name]:offsets[name] + n_path * m], n_path, m)
-            blocks = curv.map(m)(ca.DM(times).T, xv, uv, ca.repmat(p, 1, m), mu_v)
-            sp = ca.diagcat(*[ca.Sparsity.dense(n, n)] * m)
-            Jv = ca.jacobian(ca.vec(ca.vertcat(xv, uv)[cols, :]), z)
-            total = total + ca.mtimes([Jv.T, ca.MX(sp, ca.vec(blocks)), Jv])
-        return total
-    return term
-
-
-def max_violation(ocp, result):
-    """Largest scaled violation of any bound on the solution's integration grid."""
-    worst = 0.0
-    for b in ocp.bounds:
-        values = np.asarray(ocp.model.function("b", b.expr).map(result.t.size)(
-            result.t.reshape(1, -1), np.vstack([result.x[n] for n in ocp.x.names]),
-            np.vstack([result.u[n] for n in ocp.u.names]),
-            np.repeat(ocp.param_values.reshape(-1, 1), result.t.size, axis=1))).ravel()
-        v = np.maximum(np.maximum(b.lower - values, values - b.upper), 0.0).max() / b.scale
-        worst = max(worst, float(v))
-    return worst
+    def stats(self, st, build_time, solve_time):
+        return {
+            "method": self.solver, "solver": self.solver,
+            "transcription": "multiple_shooting", "success": bool(st.get("success", False)),
+            "status": str(st.get("return_status", "unknown")), "iterations": int(st.get("iter_count", -1)),
+            "build_time_s": build_time, "solve_time_s": solve_time,
+            "nlp_variables": int(self.z.numel()), "nlp_constraints": int(self.g.numel()),
+            "options": {k: v for k, v in self.options.items() if not isinstance(v, (dict, ca.Function))},
+            "threads": self.threads, "jit": self.jit, "hessian": self.hessian,
+            "path_curvature": self.path_curvature,
+            "time_in_derivatives_s": float(sum(v for k, v in st.items() if k in DERIVATIVE_TIMERS)),
+        }
 
 
 def default_threads():

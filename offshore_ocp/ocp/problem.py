@@ -47,7 +47,8 @@ class Ocp:
         self.x0 = model.x0.copy()
         self.free_initial = set()
         self.drives = {name: PiecewiseConstant(intervals) for name in model.u.names}
-        self.info = {}            # device metadata (target depth, file, ...), set by loaders
+        self.setup = None         # what the device built this problem from (its own typed object)
+        self.source = None        # the problem file, when the problem came from one
 
     # ---- building the problem -------------------------------------------------------
     @property

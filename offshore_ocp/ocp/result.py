@@ -40,3 +40,16 @@ def trajectories(ocp, xs, us, x_end, u_end):
     u = {name: U[i] for i, name in enumerate(model.u.names)}
     y = {name: Y[i] for i, name in enumerate(model.output_names)}
     return t, x, u, y
+
+
+def max_violation(ocp, result):
+    """Largest scaled violation of any bound on the solution's integration grid."""
+    worst = 0.0
+    for b in ocp.bounds:
+        values = np.asarray(ocp.model.function("b", b.expr).map(result.t.size)(
+            result.t.reshape(1, -1), np.vstack([result.x[n] for n in ocp.x.names]),
+            np.vstack([result.u[n] for n in ocp.u.names]),
+            np.repeat(ocp.param_values.reshape(-1, 1), result.t.size, axis=1))).ravel()
+        v = np.maximum(np.maximum(b.lower - values, values - b.upper), 0.0).max() / b.scale
+        worst = max(worst, float(v))
+    return worst

@@ -88,7 +88,8 @@ def plant_model(scenario):
 
 
 def run(scenario, controller, mru=None, progress=False):
-    """Simulate ``controller`` (``step(k, measured) -> drum acceleration``) on the plant."""
+    """Simulate ``controller`` (a :class:`~offshore_ocp.control.controller.Controller`,
+    ``(k, measured) -> drum acceleration``) on the plant."""
     mru = MruRecord.of(scenario) if mru is None else mru
     plant = plant_model(scenario)
     n, o = scenario.periods, mru.offset

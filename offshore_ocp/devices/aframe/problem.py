@@ -1,10 +1,25 @@
 """A-frame heave compensation (section 10.2): problem file -> Ocp, summary, table, plot."""
+from dataclasses import dataclass
+
 import numpy as np
 
 from ...analysis.statistics import half_peak_to_peak
 from ...motion.vessel import vessel_motion
 from ...ocp import HarmonicDrive, Ocp, SplineDrive
 from .model import AFrameParameters, aframe_model
+
+
+@dataclass(frozen=True)
+class AFrameSetup:
+    """What an A-frame Ocp was built from."""
+
+    config: object              # the validated problem file (AFrameProblem)
+    parameters: AFrameParameters
+    target_depth: float         # load depth the objective holds, m (z up)
+
+    @property
+    def name(self):
+        return self.config.name
 
 
 def wave_frequencies(cfg):
@@ -76,8 +91,7 @@ def build(cfg, method):
     drive = drive_for(cfg, ocp, method)
     if drive is not None:
         ocp.set_drive("drum_acceleration", drive)
-    ocp.info.update({"device": "aframe", "target_depth": cfg.target_depth, "parameters": params,
-                     "config": cfg, "name": cfg.name})
+    ocp.setup = AFrameSetup(cfg, params, cfg.target_depth)
     return ocp
 
 
@@ -90,18 +104,18 @@ def solve(cfg, ocp, method, options):
 
 def omegas(ocp, result):
     """Omega1 (10.37.1) by the trapezoidal rule on the integration grid, and Omega2 (10.37.2)."""
-    e = result.y["load_z"] - ocp.info["target_depth"]
+    e = result.y["load_z"] - ocp.setup.target_depth
     return float(np.trapezoid(e**2, result.t)), float(np.abs(e).max())
 
 
 def summary(ocp, result, idle):
-    r = ocp.info["parameters"].drum_radius
+    r = ocp.setup.parameters.drum_radius
     omega1, omega2 = omegas(ocp, result)
     idle1, idle2 = omegas(ocp, idle)
     y = result.y
     return {
         "objective": float(result.objective),
-        "objective_name": ocp.info["config"].objective.kind,
+        "objective_name": ocp.setup.config.objective.kind,
         "omega1_m2s": omega1, "omega2_m": omega2,
         "idle_omega1_m2s": idle1, "idle_omega2_m": idle2,
         "idle_amplitude_m": half_peak_to_peak(idle.t, idle.y["load_z"], ocp.horizon),
@@ -134,12 +148,12 @@ def plot(ocp, result, idle, path):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    h = ocp.info["target_depth"]
+    h = ocp.setup.target_depth
     ax[0].plot(idle.t, idle.y["load_z"] - h, color="0.6", label="drum idle")
     ax[0].plot(result.t, result.y["load_z"] - h, color="C0", label="optimised drum drive")
     ax[0].set_ylabel("load depth error z_L - h [m]")
     ax[0].legend(loc="upper right")
-    ax[0].set_title(ocp.info.get("name") or "A-frame heave compensation")
+    ax[0].set_title(ocp.setup.name or "A-frame heave compensation")
     ax[1].plot(result.t, result.y["rope_speed"], label="rope speed r_H phi' [m/s]")
     ax[1].plot(result.t, result.y["rope_acceleration"], label="rope acceleration r_H phi'' [m/s^2]")
     ax[1].plot(result.t, result.y["drum_angle"], label="drum angle phi_H [rad]")

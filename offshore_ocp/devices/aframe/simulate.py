@@ -25,7 +25,8 @@ from .problem import parameters
 CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
 
 
-def drive_limits(cfg):
+def rope_limits(cfg):
+    """The rope speed (m/s) and acceleration (m/s^2) limits the closed loop needs (all given)."""
     lim = cfg.limits
     for key in ("rope_speed", "rope_acceleration"):
         if getattr(lim, key) is None:
@@ -38,7 +39,7 @@ def scenario(cfg):
     nominal = parameters(cfg)
     plant = dataclasses.replace(nominal, rope_EA=nominal.rope_EA * c.plant.rope_stiffness_factor,
                                 load_mass=nominal.load_mass * c.plant.load_mass_factor)
-    speed, accel = drive_limits(cfg)
+    speed, accel = rope_limits(cfg)
     sea = cfg.vessel.sea_state
     noise = c.mru_noise
     return HeaveScenario(
@@ -61,7 +62,7 @@ def receding_horizon(cfg, solver=None):
     residual = ca.vertcat((y["load_z"] - cfg.target_depth) / w.load_depth_m,
                           y["drum_angle"] * params.drum_radius / w.rope_paid_out_m,
                           y["rope_acceleration"] / w.rope_acceleration_m_s2)
-    speed, accel = drive_limits(cfg)
+    speed, accel = rope_limits(cfg)
     r = params.drum_radius
     N = int(round(m.horizon_s / c.period_s))
     return RecedingHorizon(model, N, c.period_s, residual, NAMES, steps=m.steps_per_interval,

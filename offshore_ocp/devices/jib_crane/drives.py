@@ -134,7 +134,7 @@ class DriveLimit:
     acceleration: float = math.inf   # |q''| <= acceleration (rad/s^2)
 
 
-def drive_limits(cfg, params):
+def limits_by_drive(cfg, params):
     """The drive limits of a jib crane problem file (``cfg.limits``) by angle name."""
     lim, r = cfg.limits, params.drum_radius
     inf = math.inf
@@ -202,7 +202,7 @@ def servo_plant(model, bandwidth, limits=None, rate_gain=None, braking=0.5):
     names = [s.name() for s in ref_syms] + ["hold_start"]
     servo = Model(f"{model.name}_servo", t, x, u, p, xdot, model.x.names, names, model.p.names,
                   model.param_values, outputs, x0=model.x0, complete_initial=model.complete_initial)
-    servo.info = dict(model.info, servo_bandwidth=bandwidth, limits=limits)
+    servo.rest = model.rest
     return servo
 
 

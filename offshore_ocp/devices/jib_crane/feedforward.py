@@ -29,7 +29,8 @@ AXES = ("z", "radial", "tangential")
 
 
 class IkFeedforwardPid:
-    """``step(k, measured) -> (drum, theta, gamma) accelerations``.
+    """A :class:`~offshore_ocp.control.controller.Controller`: ``(k, measured) -> (drum,
+    theta, gamma) accelerations``.
 
     ``params``: the controller's crane (nominal); ``dof_input``: the ``DofInput`` its model
     was built with; ``record``: (DOF values, rates) as measured, row k + ``offset`` at step k;
@@ -80,7 +81,7 @@ class IkFeedforwardPid:
         self.q_ik = q
         return q, np.asarray(self.rate(0.0, q, inputs)).ravel()
 
-    def step(self, k, m):
+    def __call__(self, k, m):
         q_ff, v_ff = self._feedforward(k)
         load = np.array([m["load_x"], m["load_y"], m["load_z"]])
         if self.z_filter is not None:

@@ -35,13 +35,13 @@ def drive_sensitivities(params, motion):
 def loop_frequencies(model, params):
     """Pendulum frequency sqrt(g / l) (l = |r_D0 - r_L0|), the drag rate d = drag / m, and the
     rope-load axial frequency sqrt(c_l / m) with its damping ratio, of the rest configuration."""
-    info = model.info
-    length = float(np.linalg.norm(np.asarray(info["r_D0"]) - np.asarray(info["r_L0"])))
+    rest = model.rest
+    length = float(np.linalg.norm(np.asarray(rest.r_D0) - np.asarray(rest.r_L0)))
     m = params.load_mass
-    w_a = math.sqrt(info["rope_stiffness"] / m)
+    w_a = math.sqrt(rest.rope_stiffness / m)
     return {"pendulum_length_m": length, "pendulum_rad_s": math.sqrt(params.gravity / length),
             "drag_rate_1_s": params.drag / m, "axial_rad_s": w_a,
-            "axial_damping_ratio": info["rope_damping"] / (2.0 * math.sqrt(info["rope_stiffness"] * m))}
+            "axial_damping_ratio": rest.rope_damping / (2.0 * math.sqrt(rest.rope_stiffness * m))}
 
 
 @dataclass(frozen=True)

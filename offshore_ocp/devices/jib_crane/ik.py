@@ -340,23 +340,23 @@ def set_harmonic_drives(ocp, fits, bounds="box", amplitude_scale=0.01, free_rate
 # ---- entry points for the jib-crane device (offshore_ocp/devices/jib_crane.py) --------------
 def _crane(ocp):
     try:
-        return ocp.info["parameters"], ocp.info["motion"]
-    except KeyError:
-        raise ValueError("the OCP's info needs 'parameters' (JibCraneParameters) and 'motion' "
-                         "(VesselMotion), as devices.jib_crane.build sets them") from None
+        return ocp.setup.parameters, ocp.setup.motion
+    except AttributeError:
+        raise ValueError("the Ocp's setup needs parameters (JibCraneParameters) and motion "
+                         "(VesselMotion), as the jib crane's build sets them") from None
 
 
 def ik_drives(ocp, dt=0.025):
-    """The quasi-static drives over the OCP's horizon (cached in ``ocp.info['ik_drives']``);
+    """The quasi-static drives over the OCP's horizon (cached in ``ocp.setup.ik_drives``);
     samples every min(dt, interval length) s."""
-    cached = ocp.info.get("ik_drives")
+    cached = ocp.setup.ik_drives
     if cached is not None and cached.horizon >= ocp.horizon * (1 - 1e-12):
         return cached
     params, motion = _crane(ocp)
     t0 = time.perf_counter()
     ik = IkDrives.solve(params, motion, ocp.horizon, dt=min(float(dt), ocp.interval_length))
     ik.solve_time_s = time.perf_counter() - t0
-    ocp.info["ik_drives"] = ik
+    ocp.setup.ik_drives = ik
     return ik
 
 

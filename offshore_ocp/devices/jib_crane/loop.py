@@ -49,7 +49,7 @@ import numpy as np
 
 from ...control.closed_loop import ClosedLoopSimulator
 from ...control.pid import PID
-from .drives import DRIVES, DriveLimit, Feedforward, drive_limits, servo_plant
+from .drives import DRIVES, DriveLimit, Feedforward, limits_by_drive, servo_plant
 from .gains import GainRule, drive_sensitivities, linear_margins, loop_frequencies, rule_gains
 from .model import jib_crane_model
 
@@ -82,7 +82,8 @@ class LowPass2:
 class JibCraneController:
     """The three loops of Fig. 10.30 around the feedforward drive functions.
 
-    ``controller(t, {"load_x", "load_y", "load_z"}) -> u`` for :func:`servo_plant`.
+    A :class:`~offshore_ocp.control.controller.Controller`,
+    ``controller(k, {"load_x", "load_y", "load_z"}) -> u`` for :func:`servo_plant`.
     ``loops``: {"z", "radial", "tangential"} -> :class:`PID` or None (no feedback on that
     axis). ``target``: the load's set-point (3,), the rest position r_L0. ``sensitivity``:
     :func:`drive_sensitivities`. ``limits``: {angle: DriveLimit}; the commanded angle is
@@ -122,7 +123,8 @@ class JibCraneController:
         return {"z": float(r_L[2]), "radial": float(self.sens["radial"] @ r_L),
                 "tangential": float(self.sens["tangential"] @ r_L)}
 
-    def __call__(self, t, measurement):
+    def __call__(self, k, measurement):
+        t = k * self.period           # the feedforward's time: the loop starts at t = 0
         r_L = np.array([measurement[n] for n in MEASURED])
         if self.z_filter is not None:
             r_L[2] = self.z_filter(r_L[2])
@@ -237,7 +239,7 @@ class JibCraneLoop:
         self.period, self.substeps, self.delay = float(period), int(substeps), float(delay)
         self.plant = jib_crane_model(params, motion)
         self.nominal = self.plant if nominal_motion is None else jib_crane_model(params, self.nominal_motion)
-        self.target = np.asarray(self.nominal.info["r_L0"], dtype=float)
+        self.target = np.asarray(self.nominal.rest.r_L0, dtype=float)
         self.servo = servo_plant(self.plant, servo_bandwidth, self.limits, rate_gain, braking)
         self.sim = ClosedLoopSimulator(self.servo, self.period, self.substeps, measured=MEASURED,
                                        delay=self.delay)
@@ -249,9 +251,8 @@ class JibCraneLoop:
     def from_ocp(cls, ocp, wave_scale=1.0, **options):
         """From a jib crane Ocp (``load_problem``): its crane, its limits, its sea scaled by
         ``wave_scale`` as the plant's sea (the Ocp's own sea is the nominal one)."""
-        params, motion = ocp.info["parameters"], ocp.info["motion"]
-        cfg = ocp.info.get("config")
-        limits = options.pop("limits", None) or (drive_limits(cfg, params) if cfg is not None else {})
+        params, motion, cfg = ocp.setup.parameters, ocp.setup.motion, ocp.setup.config
+        limits = options.pop("limits", None) or (limits_by_drive(cfg, params) if cfg is not None else {})
         plant_motion = motion if wave_scale == 1.0 else scaled_motion(motion, wave_scale)
         return cls(params, plant_motion, limits=limits,
                    nominal_motion=None if wave_scale == 1.0 else motion, **options)

@@ -75,6 +75,18 @@ def element_end(theta, gamma, length):
     return ca.vertcat(z * ca.tan(theta), z * ca.tan(gamma), z)
 
 
+@dataclass(frozen=True)
+class JibCraneRest:
+    """The crane at rest, as the model was built around it."""
+
+    r_L0: np.ndarray            # the load's rest position (and the goal's target), m
+    r_D0: np.ndarray            # the rope's upper end D at rest, m
+    L0: float                   # unstretched rope length, m
+    rope_stiffness: float       # c0 = EA / L0, N/m
+    rope_damping: float         # b0, N s/m
+    start_state: object         # with motion inputs: Function inputs -> consistent start state; else None
+
+
 def point_D(params, motion, t, theta, gamma):
     """Inertial position of D: r_D = T_P(t) T_G r'_D (10.50)-(10.52)."""
     surge, sway, heave, roll, pitch, yaw = motion.dof(t)
@@ -163,6 +175,5 @@ def jib_crane_model(params: JibCraneParameters, motion) -> Model:
                     ("load_vx", "load_vy", "load_vz"))
     model = Model("jib_crane", t, x, u, p, xdot, STATE_NAMES, CONTROL_NAMES, names,
                   values, outputs, chains=CHAINS, x0=x0, complete_initial=complete)
-    model.info = {"r_L0": r_L0, "r_D0": r_D0, "L0": L0, "rope_stiffness": c0, "rope_damping": b0,
-                  "start_state": start}
+    model.rest = JibCraneRest(r_L0, r_D0, L0, c0, b0, start)
     return model

@@ -6,6 +6,7 @@ drives (10.60) started from the Fourier analysis of the IK drives), ``ik`` (the
 quasi-static IK drives (10.53)-(10.56) simulated on the dynamic model).
 """
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -16,6 +17,20 @@ from .model import JibCraneParameters, jib_crane_model
 
 DRIVE_STATES = ("drum_angle", "drum_speed", "theta", "theta_rate", "gamma", "gamma_rate")
 RATE_STATES = ("drum_speed", "theta_rate", "gamma_rate")
+
+
+@dataclass
+class JibCraneSetup:
+    """What a jib-crane Ocp was built from; ``ik_drives`` is filled by the first IK solve."""
+
+    parameters: JibCraneParameters
+    motion: object                      # the vessel motion (VesselMotion)
+    config: object = None               # the validated problem file, when there is one
+    ik_drives: object = None            # the quasi-static IK drives over the horizon (IkDrives)
+
+    @property
+    def name(self):
+        return None if self.config is None else self.config.name
 
 
 def parameters(cfg):
@@ -62,8 +77,7 @@ def build(cfg, method):
         add_limits(ocp, cfg, params)
     free = () if cfg.limits.drives_start_at_rest else RATE_STATES
     ocp.initial_state(free=free)
-    ocp.info.update({"device": "jib_crane", "parameters": params, "config": cfg, "name": cfg.name,
-                     "motion": motion, "r_L0": model.info["r_L0"]})
+    ocp.setup = JibCraneSetup(params, motion, cfg)
     return ocp
 
 
@@ -84,7 +98,7 @@ def summary(ocp, result, idle):
     res_amp = {a: half_peak_to_peak(result.t, result.y[a], T) for a in axes}
     idle_amp = {a: half_peak_to_peak(idle.t, idle.y[a], T) for a in axes}
     y = result.y
-    r = ocp.info["parameters"].drum_radius
+    r = ocp.setup.parameters.drum_radius
     return {
         "objective": float(result.objective), "objective_name": "omega (10.59)",
         "goal": float(np.trapezoid(y["goal_integrand"], result.t)),
@@ -128,7 +142,7 @@ def plot(ocp, result, idle, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    r0 = ocp.info["r_L0"]
+    r0 = ocp.model.rest.r_L0
     fig, ax = plt.subplots(3, 2, figsize=(12, 8), sharex=True)
     for k, (name, label) in enumerate((("load_x", "x_L - x_L0 [m]"), ("load_y", "y_L - y_L0 [m]"),
                                        ("load_z", "z_L - z_L0 [m]"))):
@@ -136,7 +150,7 @@ def plot(ocp, result, idle, path):
         ax[k, 0].plot(result.t, result.y[name] - r0[k], color="C0", label="controlled")
         ax[k, 0].set_ylabel(label)
     ax[0, 0].legend(loc="upper right", fontsize=8)
-    ax[0, 0].set_title(ocp.info.get("name") or "Jib crane with the auxiliary system")
+    ax[0, 0].set_title(ocp.setup.name or "Jib crane with the auxiliary system")
     ax[0, 1].plot(result.t, result.y["drum_angle"], label="drum alpha [rad]")
     ax[0, 1].set_ylabel("drum")
     ax[1, 1].plot(result.t, np.degrees(result.y["theta"]), label="theta (radial)")

@@ -122,7 +122,8 @@ def verify(params, full_params, motion, traj, horizon=None):
         basic[name] = r
     report = {"horizon_s": horizon, "simplified": simplified, "basic": basic,
               "full_model": crane.full.to_dict(), "build_s": build,
-              "static_tip_deflection_m": float(np.hypot(crane.static_outputs["tip_dx"], crane.static_outputs["tip_dz"])),
+              "static_tip_deflection_m": float(np.hypot(crane.static_outputs["tip_dx"],
+                                                        crane.static_outputs["tip_dz"])),
               "jib_frequencies_rad_s": sorted(set(np.round(crane.jib_frequencies, 3).tolist()))}
     return report, runs["controlled"], runs["idle"]
 

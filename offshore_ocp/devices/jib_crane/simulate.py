@@ -31,7 +31,7 @@ from ...control.report import controller_line, solve_time_lines, solver_summary
 from ...motion.dof_input import NAMES, DofInput, interval_inputs
 from ...motion.irregular import dof_kinematics
 from ...motion.vessel import vessel_motion
-from .drives import drive_limits as jib_drive_limits
+from .drives import limits_by_drive
 from .feedforward import IkFeedforwardPid
 from .gains import LoopGains
 from .model import STATE_NAMES, jib_crane_model
@@ -63,14 +63,14 @@ class DofRecord:
     offset: int
 
 
-def drive_limits(cfg, params):
+def closed_loop_limits(cfg, params):
     """[(rate, acceleration)] per drive (drum, theta, gamma) in the drives' own units
     (rad/s, rad/s^2) and the element's angle limit (rad); all must be given."""
     missing = [k for k in ("rope_speed", "rope_acceleration", "element_angle_deg", "element_rate_deg_s",
                            "element_acceleration_deg_s2") if getattr(cfg.limits, k) is None]
     if missing:
         raise ValueError(f"limits.{missing[0]}: ocp simulate needs the drive limit (null switches it off)")
-    lim = jib_drive_limits(cfg, params)
+    lim = limits_by_drive(cfg, params)
     return ([(lim[a].rate, lim[a].acceleration) for a in ("drum_angle", "theta", "gamma")],
             lim["theta"].angle)
 
@@ -109,7 +109,7 @@ def models(cfg):
 def receding_horizon(cfg, model, params, solver=None, hessian=None):
     c, m = cfg.closed_loop, cfg.closed_loop.mpc
     w, y = m.weights, model.y
-    r_L0 = model.info["r_L0"]
+    r_L0 = model.rest.r_L0
     residual = ca.vertcat(
         (y["load_x"] - r_L0[0]) / w.load_position_m, (y["load_y"] - r_L0[1]) / w.load_position_m,
         (y["load_z"] - r_L0[2]) / w.load_position_m,
@@ -118,7 +118,7 @@ def receding_horizon(cfg, model, params, solver=None, hessian=None):
         y["drum_acceleration"] * params.drum_radius / w.rope_acceleration_m_s2,
         y["theta_acceleration"] / w.element_acceleration_rad_s2,
         y["gamma_acceleration"] / w.element_acceleration_rad_s2)
-    limits, angle = drive_limits(cfg, params)
+    limits, angle = closed_loop_limits(cfg, params)
     states = {rate: (-lim[0], lim[0]) for (_, rate), lim in zip(DRIVES, limits)}
     states.update({"theta": (-angle, angle), "gamma": (-angle, angle)})
     controls = {acc: (-lim[1], lim[1]) for (acc, _), lim in zip(DRIVES, limits)}
@@ -133,7 +133,7 @@ def receding_horizon(cfg, model, params, solver=None, hessian=None):
 def limiter_for(cfg, params):
     """The drives' own limiter: rate and acceleration limits, and theta, gamma kept within
     the element's angle limit by braking in time."""
-    limits, angle = drive_limits(cfg, params)
+    limits, angle = closed_loop_limits(cfg, params)
     rate_index = [STATE_NAMES.index(rate) for _, rate in DRIVES]
     angle_index = [None, STATE_NAMES.index("theta"), STATE_NAMES.index("gamma")]
     T = cfg.closed_loop.period_s
@@ -171,7 +171,7 @@ def run(cfg, plant, rec, controller, delay, progress=False):
     def measure(k, x):
         return dict(zip(STATE_NAMES, x.tolist()))
 
-    x0 = np.asarray(plant.info["start_state"](inputs[:, 0])).ravel()
+    x0 = np.asarray(plant.rest.start_state(inputs[:, 0])).ravel()
     t, _, U, y, wall = run_fed_loop(plant, inputs, controller, measure,
                                     c.period_s, c.substeps, delay, progress, x0)
     return t, U, y, wall
@@ -179,7 +179,7 @@ def run(cfg, plant, rec, controller, delay, progress=False):
 
 def metrics(cfg, plant, t, y, idle=None):
     late = t >= cfg.closed_loop.settle_s - 1e-9
-    r_L0 = plant.info["r_L0"]
+    r_L0 = plant.rest.r_L0
     dev = np.vstack([y["load_x"], y["load_y"], y["load_z"]])[:, late] - r_L0.reshape(3, 1)
     rms = np.sqrt((dev**2).mean(axis=1))
     out = {"rms_load_error_m": {"x": float(rms[0]), "y": float(rms[1]), "z": float(rms[2]),
@@ -188,7 +188,7 @@ def metrics(cfg, plant, t, y, idle=None):
            "min_rope_tension_kN": float(y["rope_tension_raw"].min() / 1e3),
            "settle_s": cfg.closed_loop.settle_s}
     params = parameters(cfg)
-    limits, angle = drive_limits(cfg, params)
+    limits, angle = closed_loop_limits(cfg, params)
     tol = 1e-9
     violated = False
     for (acc, rate), lim in zip(DRIVES, limits):
@@ -206,7 +206,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
         raise ValueError(f"controller {controller!r}: the jib crane takes one of {', '.join(CONTROLLERS)}")
     c = cfg.closed_loop
     delay = int(round(c.delay_s / c.period_s))
-    drive_limits(cfg, parameters(cfg))          # before anything runs
+    closed_loop_limits(cfg, parameters(cfg))          # before anything runs
     rec = rec or record(cfg)
     model, plant, nominal, plant_params = models(cfg)
     idle_run = run(cfg, plant, rec, Idle(plant.nu), delay)

@@ -108,10 +108,9 @@ def solve_optimal(ocp, active_run, cfg):
     """Solve the optimal drive from the active closed loop's run; with
     ``solver.continuation``, through the looser power limits first (their stages are in
     the summary's ``continuation``; the times and iterations at the top are the totals).
-    The figures are the replay's on the plant (``ocp.info["lay"]``), the optimisation
+    The figures are the replay's on the plant (``ocp.setup.lay``), the optimisation
     model's own under ``optimisation_model``."""
-    lay = ocp.info.get("model_lay", ocp.info["lay"])
-    plant = ocp.info["lay"]
+    lay, plant = ocp.setup.model_lay, ocp.setup.lay
     theta, X = guess_from_run(ocp, active_run)
     if lay is not plant:
         # the plant's states do not fit the smoothed model's start (its static state

@@ -7,6 +7,7 @@ horizon, and with ``solver.method: ipopt`` also the optimal drive moment
 the drive's peak power and moment and the time at the limits.
 """
 import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -17,6 +18,15 @@ from .reel import DriveLimits, ReelLay, ReelProperties, lay_power
 
 CASES = ("passive", "active", "velocity")
 
+
+
+@dataclass(frozen=True)
+class ReelLaySetup:
+    """What a reel-lay Ocp was built from: the plant and the lay the optimal drive is posed on."""
+
+    config: object              # the validated problem file (ReelLayProblem)
+    lay: ReelLay                # the plant: the closed loops run on it and the drive is replayed on it
+    model_lay: ReelLay          # the optimisation model's lay (smoothed seabed contact, or the plant)
 
 
 def lay_from_config(cfg, contact_smoothing=None):
@@ -59,9 +69,9 @@ def knowledge_from_config(cfg):
 
 def build(cfg, method):
     """The optimal-drive Ocp (built, not solved). It is posed on the lay with the smoothed
-    seabed contact (``solver.contact_smoothing_m``, ``ocp.info["model_lay"]``; the plant
+    seabed contact (``solver.contact_smoothing_m``, ``ocp.setup.model_lay``; the plant
     itself when that is null); the plant the closed loops run and the drive is replayed
-    on is ``ocp.info["lay"]``."""
+    on is ``ocp.setup.lay``."""
     from .optimal import drive_ocp
     lay = lay_from_config(cfg)
     smoothing = cfg.solver.contact_smoothing_m
@@ -69,8 +79,7 @@ def build(cfg, method):
     sw = cfg.vessel_swaying
     ocp = drive_ocp(model_lay, sw.amplitude_deg, sw.period_s, cfg.horizon_s, cfg.intervals,
                     cfg.steps_per_interval)
-    ocp.info.update({"device": "reel_lay", "lay": lay, "model_lay": model_lay, "config": cfg,
-                     "name": cfg.name})
+    ocp.setup = ReelLaySetup(cfg, lay, model_lay)
     return ocp
 
 
@@ -92,7 +101,7 @@ def report(cfg, ocp, method):
     closed loops too."""
     import time
     start = time.perf_counter()
-    lay = ocp.info["lay"]
+    lay = ocp.setup.lay
     runs, loop = run_cases(cfg, lay)
     loop_time = time.perf_counter() - start
     summary = _header(cfg, lay)
@@ -159,9 +168,12 @@ def plot(cfg, runs, optimal, path):
             ax[2].plot(run.t, run.y["drive_moment"] / 1e3, color=colour, lw=1, label=label)
     if optimal is not None:
         grid = optimal.on_grid(runs["active"].t)
-        ax[0].plot(runs["active"].t, grid["reel_speed_rad_s"], "k--", lw=1, label="optimal drive (IPOPT, replayed on the plant)")
-        ax[1].plot(runs["active"].t, grid["tension_N"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT, replayed on the plant)")
-        ax[2].plot(runs["active"].t, grid["drive_moment_Nm"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT, replayed on the plant)")
+        ax[0].plot(runs["active"].t, grid["reel_speed_rad_s"], "k--", lw=1, label="optimal drive (IPOPT, replayed on "
+                                                                                  "the plant)")
+        ax[1].plot(runs["active"].t, grid["tension_N"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT, replayed on "
+                                                                                 "the plant)")
+        ax[2].plot(runs["active"].t, grid["drive_moment_Nm"] / 1e3, "k--", lw=1, label="optimal drive (IPOPT, "
+                                                                                       "replayed on the plant)")
     ax[0].set_ylabel("reel speed omega_E [rad/s]")
     ax[1].set_ylabel("axial force U_F [kN]")
     ax[2].set_ylabel("drive moment [kN m]")
@@ -183,7 +195,8 @@ def format_summary(s):
     for name in CASES + ("optimal",):
         if name in s:
             b = s[name]
-            lines.append(f"{name:>8}: delta omega_E {b['delta_omega_E_pct']:6.1f} %, delta U_F {b['delta_U_F_kN']:7.1f} kN, "
+            lines.append(f"{name:>8}: delta omega_E {b['delta_omega_E_pct']:6.1f} %, delta U_F "
+                         f"{b['delta_U_F_kN']:7.1f} kN, "
                          f"peak power {b['peak_power_kW']:5.0f} kW, peak moment {b['peak_moment_kNm']:6.0f} kN m, "
                          f"at limits {b['time_at_limits_s']:.1f} s")
     if s.get("force_reduction"):

@@ -121,6 +121,7 @@ def test_omega2_objective_with_regularisation():
     assert res.objective == pytest.approx(s["omega2_m"] + 1.0 * s["omega1_m2s"], rel=1e-3, abs=1e-5)
 
 
+@pytest.mark.slow
 def test_omega2_with_limits_keeps_the_unavoidable_peak_and_cleans_the_rest():
     # drum at rest at t = 0 and 1 m/s^2: the first heave peak cannot be removed; Omega2
     # minimises it, the Omega1 term then removes the residual after it

@@ -160,6 +160,7 @@ def mismatched():
     return {c: aframe_simulate.simulate(cfg, c, mru=mru)[1] for c in ("mpc", "pid", "open-loop")}
 
 
+@pytest.mark.slow
 def test_closed_loops_against_the_mismatched_plant(mismatched):
     """Measured over 60 s: MPC (AR predictor) 96.3 %, PID 93.6 %, open loop 97.5 %. The
     bars are a few points below, and the MPC must beat the PID."""
@@ -213,6 +214,6 @@ def test_a_failed_solve_follows_the_last_converged_plan():
     pred = SimpleNamespace(predict=lambda k, n: (np.zeros((n + 1, 1)), np.zeros((n + 1, 1))))
     ctrl = MpcController(Stub(), pred, None, 0, ("x",), lambda x, u: u,
                          lambda v, r: np.zeros((1, v.shape[0] - 1)))
-    applied = [float(ctrl.step(k, {"x": 0.0})[0]) for k in range(3)]
+    applied = [float(ctrl(k, {"x": 0.0})[0]) for k in range(3)]
     assert applied == [0.1, 0.2, 0.3]
     assert ctrl.failures == 2 and ctrl.fallbacks == 2

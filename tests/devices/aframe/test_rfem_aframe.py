@@ -69,6 +69,7 @@ def test_at_rest_the_full_model_stays_in_equilibrium(frame):
     np.testing.assert_allclose(out["hinge_L"][-1], frame.R_static[5:8], rtol=1e-3, atol=1.0)
 
 
+@pytest.mark.slow
 def test_stiff_frame_converges_to_the_simplified_model():
     cfg = config()
     data = problem_data("aframe_heave.yaml")
@@ -115,6 +116,7 @@ def test_drift_control_keeps_the_constraints(frame, drift):
     assert out["constraint_position"].max() < (1e-13 if drift == "projection" else 1e-9)
 
 
+@pytest.mark.slow
 def test_optimised_drive_keeps_the_load_still_on_the_full_model(tmp_path, write_problem, capsys):
     path = write_problem(problem_data("aframe_heave.yaml"))      # the reference, 60 s
     out = tmp_path / "run"

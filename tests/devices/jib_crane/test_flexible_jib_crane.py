@@ -35,7 +35,7 @@ def optimised(problem):
 
 @pytest.fixture(scope="module")
 def reference_run(problem, optimised):
-    crane = FlexibleJibCrane(problem.info["parameters"], FlexibleJibParameters(), problem.info["motion"])
+    crane = FlexibleJibCrane(problem.setup.parameters, FlexibleJibParameters(), problem.setup.motion)
     return crane, crane.simulate(drives_from_result(optimised), problem.horizon)
 
 
@@ -60,10 +60,11 @@ def test_coordinates_and_cantilever_modes():
     np.testing.assert_allclose(crane.jib_frequencies[:2], [22.13, 138.7], rtol=1e-3)
 
 
+@pytest.mark.slow
 def test_stiff_jib_and_drives_converge_to_the_simplified_model(problem, optimised, reference_run):
     """(a) Jib E and all drive springs x 1, 10, 100: the load's path on the optimised drives
     approaches the simplified model's, the difference ~ 1/stiffness."""
-    P, motion = problem.info["parameters"], problem.info["motion"]
+    P, motion = problem.setup.parameters, problem.setup.motion
     drives = drives_from_result(optimised)
     rms = []
     for factor in (1.0, 10.0, 100.0):
@@ -131,7 +132,7 @@ def test_reactions_at_rest_are_the_weight_and_its_moment():
 def test_reactions_in_motion_balance_momentum(problem):
     """R^(A) from the base rows of (10.47) with the deck moving (10.57): dP/dt = F + W + drag
     and dH/dt = M + p_D x F + M_W + r_L x drag, P and H of the whole crane and load."""
-    P, motion = problem.info["parameters"], problem.info["motion"]
+    P, motion = problem.setup.parameters, problem.setup.motion
     fp = FlexibleJibParameters(pedestal_mass=2.0e4, pedestal_com=(0.5, -0.3, 0.5))
     crane = FlexibleJibCrane(P, fp, motion)
     out = crane.simulate(None, 5.0, record_every=1)
@@ -154,6 +155,7 @@ def test_reactions_in_motion_balance_momentum(problem):
     assert np.abs(moment[late]).max() < 1e-4 * np.abs(M).max()
 
 
+@pytest.mark.slow
 def test_energy_is_conserved_without_damping():
     """(d) Deck at rest, no damping anywhere (rope, jib, drives, drag), drives held: the load
     swung 1 m out and pushed sideways (a 3-D swing), bouncing, the jib vibrating; 20 s.
@@ -190,6 +192,7 @@ def test_energy_is_conserved_without_damping():
     assert drift[1] > 3.0 * drift[0]
 
 
+@pytest.mark.slow
 def test_drive_springs_hold_the_optimised_drives(problem, optimised, tmp_path):
     """(e) drive errors < 0.1 % of the commanded angles on the optimised drives; the
     controlled load on the basic model moves < 3 % of the idle one (``verify``, the
@@ -197,7 +200,7 @@ def test_drive_springs_hold_the_optimised_drives(problem, optimised, tmp_path):
     from offshore_ocp.devices.jib_crane.problem import trajectory_table
     idle_s = problem.simulate()
     table = trajectory_table(problem, optimised, idle_s)
-    report, ctrl, idle = verify(problem.info["parameters"], FlexibleJibParameters(), problem.info["motion"], table)
+    report, ctrl, idle = verify(problem.setup.parameters, FlexibleJibParameters(), problem.setup.motion, table)
     basic = report["basic"]
     for name in DRIVE_NAMES:
         assert basic["controlled"]["drive_errors"][name]["relative"] < 1e-3, (name, basic["controlled"]["drive_errors"])
@@ -214,6 +217,7 @@ def test_drive_springs_hold_the_optimised_drives(problem, optimised, tmp_path):
     assert (tmp_path / "verify.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_drive_functions_from_result_and_table(optimised):
     """Hermite interpolants of the Result reproduce its piecewise-quadratic drives; the
     trajectories.csv columns give the same callable."""

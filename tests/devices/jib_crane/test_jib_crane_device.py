@@ -1,6 +1,7 @@
 """The jib crane end to end: IPOPT with drive limits, the IK and Nelder-Mead methods, the CLI."""
 import json
 
+import pytest
 from conftest import problem_data
 
 from offshore_ocp.cli import main
@@ -17,6 +18,7 @@ def problem(horizon=10.0, method="ipopt", **limits):
     return cfg, build_problem(cfg, method=method)
 
 
+@pytest.mark.slow
 def test_ipopt_holds_the_load_within_the_reference_limits():
     cfg, ocp = problem()
     res = solve(cfg, ocp, "ipopt", {"threads": 2})
@@ -38,6 +40,7 @@ def test_ipopt_holds_the_load_within_the_reference_limits():
     assert idle_eta["idle_max"] - idle_eta["idle_min"] > 0.2
 
 
+@pytest.mark.slow
 def test_binding_limits_are_honoured_and_cost_goal():
     cfg, ocp = problem(rope_speed=1.5, element_rate_deg_s=8.0)
     res = solve(cfg, ocp, "ipopt", {"threads": 2})

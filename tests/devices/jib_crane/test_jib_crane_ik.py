@@ -20,6 +20,7 @@ from offshore_ocp.devices.jib_crane.ik import (
     simulate_ik,
 )
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_model, point_D
+from offshore_ocp.devices.jib_crane.problem import JibCraneSetup
 from offshore_ocp.io.config import load_config
 from offshore_ocp.motion import HarmonicSeries, VesselMotion
 from offshore_ocp.motion.vessel import vessel_motion as motion_of_file
@@ -84,7 +85,7 @@ def test_ik_residual_and_point_D_over_the_load(crane, ik20):
     t, th, ga = ca.SX.sym("t"), ca.SX.sym("th"), ca.SX.sym("ga")
     rD = ca.Function("rD", [t, th, ga], [point_D(params, motion, t, th, ga)]).map(s["t"].size)
     D = np.asarray(rD(s["t"].reshape(1, -1), s["theta"].reshape(1, -1), s["gamma"].reshape(1, -1)))
-    r_L0 = model.info["r_L0"]
+    r_L0 = model.rest.r_L0
     assert np.abs(D[0] - r_L0[0]).max() < 1e-8
     assert np.abs(D[1] - r_L0[1]).max() < 1e-8
     assert np.all(D[2] > r_L0[2] + 20.0)
@@ -134,7 +135,7 @@ def test_ik_drive_cuts_the_goal(crane, ik20, idle20):
     ocp = make_ocp(crane[2], 20.0)
     r = ik20.simulate(ocp)
     assert idle20 / r.objective > 1e6
-    r_L0 = crane[2].info["r_L0"]
+    r_L0 = crane[2].rest.r_L0
     for i, c in enumerate("xyz"):
         assert np.abs(r.y[f"load_{c}"] - r_L0[i]).max() < 2e-3
     # the simulated drive follows the splines at the nodes
@@ -195,7 +196,7 @@ def test_device_entry_points_leave_the_ocp_alone(crane):
     params, motion, model = crane
     ocp = make_ocp(model, 20.0)
     ocp.initial_state(free=("drum_speed", "theta_rate", "gamma_rate"))
-    ocp.info.update({"parameters": params, "motion": motion})
+    ocp.setup = JibCraneSetup(params, motion)
     x0 = ocp.x0.copy()
     r = simulate_ik(ocp)
     assert r.objective < 1e-5 and r.stats["method"] == "ik"

@@ -102,7 +102,7 @@ def test_measurement_delay():
 @pytest.mark.parametrize("slewing_deg", [0.0, 30.0])
 def test_loop_signs_from_the_geometry(slewing_deg):
     params = JibCraneParameters(slewing_angle=math.radians(slewing_deg))
-    motion = load_problem(PROBLEMS / "jib_crane_aux.yaml").info["motion"]
+    motion = load_problem(PROBLEMS / "jib_crane_aux.yaml").setup.motion
     s = drive_sensitivities(params, motion)
     # by finite differences of r_D: tilting theta > 0 moves D outwards (+ radial), gamma > 0
     # along y' = -tangential (the jib-tip frame has z' down)
@@ -154,7 +154,7 @@ def mismatched_runs():
     """The quasi-static IK drives (10.3.3) of the nominal sea on a sea 10 % larger, 20 s."""
     from offshore_ocp.devices.jib_crane.ik import IkDrives
     ocp = load_problem(PROBLEMS / "jib_crane_aux.yaml")
-    ff = Feedforward.from_ik(IkDrives.solve(ocp.info["parameters"], ocp.info["motion"], 20.0))
+    ff = Feedforward.from_ik(IkDrives.solve(ocp.setup.parameters, ocp.setup.motion, 20.0))
     loop = JibCraneLoop.from_ocp(ocp, wave_scale=1.1)
     return loop, {kind: loop.run(ff, kind, 20.0) for kind in ("open-loop", "p", "pid")}
 
@@ -164,8 +164,8 @@ def test_plant_sea_is_scaled_and_target_is_nominal(mismatched_runs):
     nominal = loop.nominal_motion
     assert loop.motion.heave.amplitudes[0] == pytest.approx(1.1 * nominal.heave.amplitudes[0])
     assert loop.motion.pitch.omegas == nominal.pitch.omegas
-    np.testing.assert_allclose(loop.target, loop.nominal.info["r_L0"])
-    assert np.linalg.norm(loop.plant.info["r_L0"] - loop.target) < 1e-3   # barely moves
+    np.testing.assert_allclose(loop.target, loop.nominal.rest.r_L0)
+    assert np.linalg.norm(loop.plant.rest.r_L0 - loop.target) < 1e-3   # barely moves
     assert scaled_motion(nominal, 1.0) == nominal
 
 

@@ -36,7 +36,7 @@ def test_dof_input_reproduces_the_symbolic_motion():
     params = parameters(config("jib_crane_aux.yaml"))
     exact = jib_crane_model(params, MOTION)
     fed = jib_crane_model(params, DofInput(H))
-    assert np.allclose(fed.info["r_L0"], exact.info["r_L0"], atol=1e-12)
+    assert np.allclose(fed.rest.r_L0, exact.rest.r_L0, atol=1e-12)
     t0 = 4.0
     q, qd, _ = dof_kinematics(MOTION, [t0, t0 + H])
     p_fed = np.r_[exact.param_values, interval_inputs(q, qd)[:, 0]]
@@ -57,13 +57,13 @@ def test_start_state_hangs_the_load_under_the_moved_rope_end():
     fed = jib_crane_model(params, DofInput(H))
     q, qd, _ = dof_kinematics(MOTION, [2.0, 2.0 + H])
     inputs = interval_inputs(q, qd)[:, 0]
-    x0 = np.asarray(fed.info["start_state"](inputs)).ravel()
-    y = {n: float(v) for n, v in zip(fed.output_names,
-                                      np.asarray(fed.outputs(0.0, x0, np.zeros(3), np.r_[fed.param_values[:4], inputs])).ravel())}
+    x0 = np.asarray(fed.rest.start_state(inputs)).ravel()
+    values = fed.outputs(0.0, x0, np.zeros(3), np.r_[fed.param_values[:4], inputs])
+    y = {n: float(v) for n, v in zip(fed.output_names, np.asarray(values).ravel())}
     assert y["rope_tension"] == pytest.approx(params.load_mass * params.gravity, rel=1e-9)
-    D_rest = fed.info["r_D0"]
+    D_rest = fed.rest.r_D0
     assert np.allclose([y["load_x"], y["load_y"]], [y["D_x"], y["D_y"]], atol=1e-12)
-    assert y["load_z"] - fed.info["r_L0"][2] == pytest.approx(y["D_z"] - D_rest[2], abs=1e-12)
+    assert y["load_z"] - fed.rest.r_L0[2] == pytest.approx(y["D_z"] - D_rest[2], abs=1e-12)
 
 
 def test_inverse_kinematics_on_the_dof_input_matches_the_symbolic_motion():
@@ -119,6 +119,7 @@ def runs():
     return {c: jib_crane_simulate.simulate(cfg, c, rec=rec)[1] for c in ("mpc", "pid", "open-loop")}
 
 
+@pytest.mark.slow
 def test_mpc_with_the_predictor_holds_the_load_in_the_irregular_sea(runs):
     """The MPC knows only the delayed, noisy MRU record (AR predictor) and a nominal model
     of a plant 20 % softer and 10 % heavier; it holds the load's RMS error (3D) below 10 %
@@ -132,6 +133,7 @@ def test_mpc_with_the_predictor_holds_the_load_in_the_irregular_sea(runs):
     assert mpc["failed_solves"] <= 3
 
 
+@pytest.mark.slow
 def test_feedforward_pid_and_the_open_loop_bound(runs):
     pid, ol = runs["pid"], runs["open-loop"]
     assert pid["error_ratio_to_idle"] < 0.1 and not pid["limits_violated"]
