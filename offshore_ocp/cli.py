@@ -2,7 +2,7 @@
 
     ocp [--version] [--traceback] VERB ...
     ocp validate FILE
-    ocp solve FILE [--method ipopt|nelder-mead|sqpmethod|ik|pid] [--out DIR] [--no-plot]
+    ocp solve FILE [--method ipopt|sqp|nelder-mead|ik|pid] [--out DIR] [--no-plot]
     ocp verify FILE [--from DIR] [--method ...] [--out DIR] [--no-plot]
     ocp sweep FILE [--out DIR] [--no-plot]        (reel lay: the Fig. 10.38 surfaces)
     ocp simulate FILE [--controller mpc|pid|open-loop|idle] [--solver ipopt|fatrop|sqp]

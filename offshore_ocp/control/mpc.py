@@ -20,6 +20,7 @@ import numpy as np
 
 from ..ocp.derivatives import gauss_newton_hessian
 from ..ocp.interval import rk4_interval
+from ..ocp.multiple_shooting import NLP_PLUGINS
 
 SOLVERS = ("ipopt", "fatrop", "sqp")
 HESSIANS = ("exact", "gauss-newton")
@@ -128,7 +129,7 @@ class RecedingHorizon:
         if hessian == "gauss-newton":    # the residuals are already summed without a step
             self.options["hess_lag"] = gauss_newton_hessian(self.nlp["x"], self.nlp["p"], r, ca.MX(0),
                                                             1.0, n_g)
-        self.solver = ca.nlpsol("mpc", "sqpmethod" if solver == "sqp" else solver, self.nlp, self.options)
+        self.solver = ca.nlpsol("mpc", NLP_PLUGINS[solver], self.nlp, self.options)
 
         xlo, xhi = np.full(nx, -np.inf), np.full(nx, np.inf)
         for n, (lo, hi) in (state_bounds or {}).items():

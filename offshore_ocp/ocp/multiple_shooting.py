@@ -34,16 +34,19 @@ from .derivatives import constraint_jacobian, gauss_newton_hessian, path_constra
 from .result import Result, max_violation, trajectories
 from .single_shooting import build_simulator, ocp_guess, peak_values
 
-__all__ = ["SOLVER_OPTIONS", "HESSIANS", "MultipleShooting", "solve_multiple_shooting", "constraint_jacobian",
-           "gauss_newton_hessian", "path_constraint_curvature", "max_violation", "default_threads"]
+__all__ = ["SOLVER_OPTIONS", "NLP_PLUGINS", "HESSIANS", "MultipleShooting", "solve_multiple_shooting",
+           "constraint_jacobian", "gauss_newton_hessian", "path_constraint_curvature", "max_violation",
+           "default_threads"]
 
 SOLVER_OPTIONS = {
     "ipopt": {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False,
               "ipopt.tol": 1e-8, "ipopt.max_iter": 1000},
-    "sqpmethod": {"print_time": False, "print_header": False, "print_iteration": False,
-                  "print_status": False,
-                  "qpsol": "qrqp", "qpsol_options": {"print_iter": False, "print_header": False}},
+    "sqp": {"print_time": False, "print_header": False, "print_iteration": False,
+            "print_status": False,
+            "qpsol": "qrqp", "qpsol_options": {"print_iter": False, "print_header": False}},
 }
+# the project's solver names and CasADi's nlpsol plugins behind them (sqp: sqpmethod + qrqp)
+NLP_PLUGINS = {"ipopt": "ipopt", "sqp": "sqpmethod", "fatrop": "fatrop"}
 
 
 HESSIANS = ("exact", "gauss-newton")
@@ -125,7 +128,7 @@ class MultipleShooting:
         self.g, self.lbg, self.ubg, self.offsets = self.constraints(*self.held_outputs())
         self.add_bounds()
         self.options = self.solver_options(options)
-        self.nlpsol = ca.nlpsol("ms", solver, {"x": self.z, "p": self.p, "f": self.J, "g": self.g},
+        self.nlpsol = ca.nlpsol("ms", NLP_PLUGINS[solver], {"x": self.z, "p": self.p, "f": self.J, "g": self.g},
                                 self.options)
         self.build_time_s = time.perf_counter() - start
 
@@ -287,7 +290,7 @@ class MultipleShooting:
 
     def stats(self, st, build_time, solve_time):
         return {
-            "method": self.solver, "solver": self.solver,
+            "method": self.solver, "solver": NLP_PLUGINS[self.solver],
             "transcription": "multiple_shooting", "success": bool(st.get("success", False)),
             "status": str(st.get("return_status", "unknown")), "iterations": int(st.get("iter_count", -1)),
             "build_time_s": build_time, "solve_time_s": solve_time,

@@ -229,7 +229,7 @@ class Ocp:
 
     # ---- solving --------------------------------------------------------------------
     def solve(self, method="ipopt", **options):
-        """Solve; method 'ipopt' / 'sqpmethod' (multiple shooting) or 'nelder-mead' (single shooting)."""
+        """Solve; method 'ipopt' / 'sqp' (multiple shooting) or 'nelder-mead' (single shooting)."""
         from .solve import solve
         return solve(self, method, **options)
 

@@ -4,5 +4,5 @@ from ..base import Device
 from .schema import AFrameProblem
 
 DEVICE = Device(name="aframe", schema=AFrameProblem, package=__name__,
-                methods=("ipopt", "sqpmethod", "nelder-mead"),
+                methods=("ipopt", "sqp", "nelder-mead"),
                 verbs=frozenset({"verify", "simulate"}))

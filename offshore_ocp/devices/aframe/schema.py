@@ -121,8 +121,9 @@ class NelderMeadConfig(Strict):
 class SolverConfig(Strict):
     """How ``ocp solve`` solves the A-frame's optimal control problem."""
 
-    method: Literal["ipopt", "sqpmethod", "nelder-mead"] = Field(
-        "ipopt", description="ipopt or sqpmethod (multiple shooting), or nelder-mead (the document's method)")
+    method: Literal["ipopt", "sqp", "nelder-mead"] = Field(
+        "ipopt", description="ipopt or sqp (multiple shooting; sqp: CasADi's sqpmethod with qrqp), "
+        "or nelder-mead (the document's method)")
     threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
     jit: bool = Field(False, description="compile the interval function with the C compiler (about 3x faster "
                                          "solve, about 15 s longer build)")

@@ -4,5 +4,5 @@ from ..base import Device
 from .schema import JibCraneProblem
 
 DEVICE = Device(name="jib_crane", schema=JibCraneProblem, package=__name__,
-                methods=("ipopt", "sqpmethod", "nelder-mead", "ik"),
+                methods=("ipopt", "sqp", "nelder-mead", "ik"),
                 verbs=frozenset({"verify", "simulate"}))

@@ -73,7 +73,7 @@ def build(cfg, method):
     model = jib_crane_model(params, motion)
     ocp = Ocp(model, cfg.horizon_s, cfg.intervals, cfg.steps_per_interval)
     ocp.minimize_integral(ocp.y["goal_integrand"], name="goal")                     # (10.59)
-    if method in ("ipopt", "sqpmethod"):
+    if method in ("ipopt", "sqp"):
         add_limits(ocp, cfg, params)
     free = () if cfg.limits.drives_start_at_rest else RATE_STATES
     ocp.initial_state(free=free)

@@ -137,9 +137,9 @@ class FlexibleJibConfig(Strict):
 class JibSolverConfig(Strict):
     """How ``ocp solve`` finds the jib crane's drives."""
 
-    method: Literal["ipopt", "sqpmethod", "nelder-mead", "ik"] = Field(
-        "ipopt", description="ipopt or sqpmethod (multiple shooting), nelder-mead (the document's method) or ik "
-                             "(quasi-static inverse kinematics)")
+    method: Literal["ipopt", "sqp", "nelder-mead", "ik"] = Field(
+        "ipopt", description="ipopt or sqp (multiple shooting; sqp: CasADi's sqpmethod with qrqp), "
+        "nelder-mead (the document's method) or ik (quasi-static inverse kinematics)")
     threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
     jit: bool = Field(False, description="compile the interval function with the C compiler")
     ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")

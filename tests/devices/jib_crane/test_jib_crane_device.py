@@ -83,4 +83,4 @@ def test_cli_methods_and_verify(tmp_path, write_problem, capsys):
 def test_ik_method_only_for_the_jib_crane(capsys):
     from conftest import PROBLEMS
     assert main(["solve", str(PROBLEMS / "aframe_heave.yaml"), "--method", "ik"]) == 2
-    assert "aframe takes one of ipopt, sqpmethod, nelder-mead" in capsys.readouterr().err
+    assert "aframe takes one of ipopt, sqp, nelder-mead" in capsys.readouterr().err
