@@ -150,3 +150,24 @@ def test_console_script_runs_without_traceback(tmp_path):
                           capture_output=True, text=True)
     assert proc.returncode == 2
     assert proc.stderr.strip() == f"error: {bad}: aframe.load.mass: Input should be greater than 0"
+
+
+def test_version(capsys):
+    import offshore_ocp
+    with pytest.raises(SystemExit) as exit_:
+        main(["--version"])
+    assert exit_.value.code == 0
+    assert capsys.readouterr().out.strip() == f"ocp (offshore_ocp) {offshore_ocp.__version__}"
+
+
+def test_an_internal_error_is_one_line_unless_the_stack_is_asked_for(monkeypatch, capsys):
+    from offshore_ocp import cli
+
+    def broken(args):
+        raise ZeroDivisionError("a bug")
+    monkeypatch.setattr(cli, "cmd_validate", broken)
+    assert main(["validate", str(PROBLEMS / "aframe_heave.yaml")]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "internal error (ZeroDivisionError: a bug)" in err
+    with pytest.raises(ZeroDivisionError, match="a bug"):
+        main(["--traceback", "validate", str(PROBLEMS / "aframe_heave.yaml")])
