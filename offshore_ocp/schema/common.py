@@ -162,6 +162,15 @@ class IpoptConfig(Strict):
         return self
 
 
+
+class OcpSolverConfig(Strict):
+    """The options ``ocp solve`` shares across devices whose main job is one OCP."""
+
+    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
+    jit: bool = Field(False, description="compile the interval function with the C compiler (a faster "
+                                         "solve, a longer build)")
+    ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")
+
 class BoxSectionConfig(Strict):
     """Rectangular steel box section of a beam (defaults are set where it is used)."""
 

@@ -7,8 +7,8 @@ from ...schema.closed_loop import ClosedLoopBase, MpcConfig
 from ...schema.common import (
     BoxSectionConfig,
     HarmonicDriveConfig,
-    IpoptConfig,
     MaterialConfig,
+    OcpSolverConfig,
     ProblemBase,
     SplineDriveConfig,
     Strict,
@@ -118,16 +118,12 @@ class NelderMeadConfig(Strict):
     penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective, -")
 
 
-class SolverConfig(Strict):
+class SolverConfig(OcpSolverConfig):
     """How ``ocp solve`` solves the A-frame's optimal control problem."""
 
     method: Literal["ipopt", "sqp", "nelder-mead"] = Field(
         "ipopt", description="ipopt or sqp (multiple shooting; sqp: CasADi's sqpmethod with qrqp), "
         "or nelder-mead (the document's method)")
-    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
-    jit: bool = Field(False, description="compile the interval function with the C compiler (about 3x faster "
-                                         "solve, about 15 s longer build)")
-    ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")
     nelder_mead: NelderMeadConfig = Field(NelderMeadConfig(), description="Nelder-Mead's options")
 
 

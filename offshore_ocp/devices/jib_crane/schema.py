@@ -5,7 +5,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from ...schema.closed_loop import ClosedLoopBase, MpcConfig
-from ...schema.common import BoxSectionConfig, IpoptConfig, MaterialConfig, ProblemBase, Strict, Vec3
+from ...schema.common import BoxSectionConfig, MaterialConfig, OcpSolverConfig, ProblemBase, Strict, Vec3
 
 
 class JibRopeConfig(Strict):
@@ -134,15 +134,12 @@ class FlexibleJibConfig(Strict):
         return self
 
 
-class JibSolverConfig(Strict):
+class JibSolverConfig(OcpSolverConfig):
     """How ``ocp solve`` finds the jib crane's drives."""
 
     method: Literal["ipopt", "sqp", "nelder-mead", "ik"] = Field(
         "ipopt", description="ipopt or sqp (multiple shooting; sqp: CasADi's sqpmethod with qrqp), "
         "nelder-mead (the document's method) or ik (quasi-static inverse kinematics)")
-    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
-    jit: bool = Field(False, description="compile the interval function with the C compiler")
-    ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")
     nelder_mead: JibNelderMeadConfig = Field(JibNelderMeadConfig(), description="Nelder-Mead's options")
 
 
