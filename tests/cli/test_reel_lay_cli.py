@@ -33,6 +33,7 @@ def test_solve_writes_passive_and_active_blocks(tmp_path, capsys):
     assert "passive / active" in out
 
 
+@pytest.mark.slow
 def test_optimal_drive_on_a_small_model(tmp_path, write_problem, capsys):
     path = write_problem(reel(**{"horizon_s": 12.0, "interval_s": 0.2, "pipeline.segments": 4,
                                  "vessel_swaying.ramp_s": 4.0, "solver.method": "ipopt"}))
@@ -45,6 +46,7 @@ def test_optimal_drive_on_a_small_model(tmp_path, write_problem, capsys):
     assert opt["peak_power_kW"] <= 670.0 * (1 + 1e-6)
 
 
+@pytest.mark.slow
 def test_optimal_drive_through_a_power_continuation(tmp_path, write_problem, capsys):
     """solver.continuation: solved with the power limit x2 first, then with the file's limit
     on the exact Hessian from there; both stages are recorded, the totals add up, and the
@@ -63,6 +65,7 @@ def test_optimal_drive_through_a_power_continuation(tmp_path, write_problem, cap
     assert opt["peak_power_kW"] <= 670.0 * (1 + 1e-6)
 
 
+@pytest.mark.slow
 def test_optimal_drive_on_a_smoothed_contact_is_replayed_on_the_plant(tmp_path, write_problem, capsys):
     """solver.contact_smoothing_m: the drive is found on a model whose seabed contact is
     smoothed over 2 cm and replayed open loop on the plant (1 mm): the summary's figures

@@ -11,10 +11,11 @@ n = 20 they are ~1e-3 and the required 1 % leaves a factor ~4-10 of margin. "Rig
 (kappa = 1e4) adds a relative shear flexibility 3EI/(kappa G A L^2) ~ 1e-6, far below
 every tolerance. Quantities that are exact in the RFEM (axial static stretch, mass,
 resultants) are checked at 1e-9 (round-off with condition numbers ~1e8).
-Run `python tests/test_rfem_beam.py` to print the error tables.
+Run `python tests/core/test_rfem_beam.py` to print the error tables.
 """
 import numpy as np
 import pytest
+import scipy.linalg
 
 from offshore_ocp.rfem import GRAVITY, BoxSection, GenericSection, Material, RfeChain
 
@@ -23,7 +24,8 @@ MAT = Material(E=2.1e11, G=8.1e10, density=7850.0, damping_ratio=0.01)
 L = 10.0
 TIP = np.array([L, 0.0, 0.0])
 NS = (5, 10, 20, 40)
-BETA_L = np.array([1.87510407, 4.69409113, 7.85475744])   # cantilever roots of cos cosh = -1
+BETA_L = np.array([1.87510407, 4.69409113, 7.85475744, 10.99554073])   # roots of cos cosh = -1
+EPS = np.finfo(float).eps
 
 
 def cantilever(n, **kw):
@@ -107,10 +109,13 @@ def test_stiffness_symmetric_psd_six_rigid_modes():
             assert np.array_equal(K, K.T)
             assert np.abs(K @ c.rigid_body_modes()).max() < 1e-12 * np.abs(K).max()
             s = 1 / np.sqrt(np.diag(K))                   # Jacobi scaling: mixed N/m, N m/rad
-            ev = np.linalg.eigvalsh(K * s[:, None] * s[None, :])
-            # 6 round-off zeros (~1e-15), then a gap of > 5 decades to the 7th eigenvalue
-            # (5e-9 for the portal with rigid shear, the worst case here)
-            assert np.all(np.abs(ev[:6]) < 1e-13) and ev[6] > 1e5 * np.abs(ev[:6]).max()
+            K_scaled = K * s[:, None] * s[None, :]
+            ev = np.linalg.eigvalsh(K_scaled)
+            # 6 round-off zeros (measured ~1e-15) within eigvalsh's bound n_q eps ||K_scaled||
+            # (<= 1.3e-13), then the 7th eigenvalue over 1e3 times that bound (5e-9 for the
+            # portal with rigid shear, the worst case here)
+            zero = c.n_q * EPS * np.linalg.norm(K_scaled, 2)
+            assert np.all(np.abs(ev[:6]) < zero) and ev[6] > 1e3 * zero
 
 
 # ---- cantilever statics ---------------------------------------------------------------------
@@ -175,44 +180,70 @@ def test_clamp_reactions_and_point_operators():
 GROUPS = {"axial": (0,), "bend_xy": (1, 5), "bend_xz": (2, 4), "torsion": (3,)}
 
 
-def classify_modes(chain, omega, modes, rel=1e-7):
-    """Frequencies per motion type, by the share of kinetic energy in each DOF group.
-    Degenerate pairs (square box: equal frequencies in both planes) are first rotated
-    inside their eigenspace so that each vector lies in one bending plane."""
+def exact_frequencies(modes=3):
+    """Euler-Bernoulli cantilever omega (rad/s) of the first ``modes`` modes of each type."""
+    E, G, rho = MAT.E, MAT.G, MAT.density
+    odd = (2 * np.arange(1, modes + 1) - 1) * np.pi / (2 * L)
+    return {"bend_xy": BETA_L[:modes] ** 2 * np.sqrt(E * SEC.I_z / (rho * SEC.A * L ** 4)),
+            "bend_xz": BETA_L[:modes] ** 2 * np.sqrt(E * SEC.I_y / (rho * SEC.A * L ** 4)),
+            "torsion": odd * np.sqrt(G * SEC.J_t / (rho * SEC.I_p)),
+            "axial": odd * np.sqrt(E / rho)}
+
+
+def roundoff_eigenvalue(chain):
+    """eps ||K|| ||M^-1||: the round-off scale of a computed omega^2. The Cholesky-reduced
+    problem L^-1 K L^-T (M = L L^T) has norm <= ||K|| ||M^-1||, and a backward-stable
+    eigensolver returns its eigenvalues to a small multiple (<= n_q) of eps times that norm;
+    the constraint null-space reduction only lowers ||K|| and raises the smallest M eigenvalue."""
+    M = chain.mass_matrix
+    return EPS * np.linalg.norm(chain.stiffness_matrix, 2) / np.linalg.eigvalsh(M)[0]
+
+
+def group_content(chain, modes):
+    """C_g = V^T M_g V per DOF group g for M-orthonormal modes V. M is diagonal on a straight
+    beam along x, so M_g (M restricted to the group's DOFs) is the M-orthogonal projector
+    onto them and the eigenvalues of C_g are cos^2 of the principal angles between span V
+    and the group's DOFs. They are 0 or 1 exactly when span V is spanned by pure modes,
+    whichever basis the eigensolver picked inside a degenerate eigenspace."""
     M = chain.mass_matrix
     masks = {g: np.isin(np.arange(chain.n_q) % 6, idx) for g, idx in GROUPS.items()}
-    Mg = {g: M * np.outer(m, m) for g, m in masks.items()}
-    out = {g: [] for g in GROUPS}
-    start = 0
-    while start < len(omega):
-        stop = start + 1
-        while stop < len(omega) and omega[stop] - omega[start] < rel * omega[stop]:
-            stop += 1
-        V = modes[:, start:stop]
-        if stop - start > 1:
-            V = V @ np.linalg.eigh(V.T @ Mg["bend_xz"] @ V)[1]
-        for m in range(V.shape[1]):
-            share = {g: V[:, m] @ Mg[g] @ V[:, m] for g in GROUPS}
-            g = max(share, key=share.get)
-            assert share[g] > 0.99                     # modes of a straight beam are pure
-            out[g].append(omega[start + m])
-        start = stop
+    return {g: modes.T @ (M * np.outer(m, m)) @ modes for g, m in masks.items()}
+
+
+def classify_modes(chain, omega, modes, purity=1e-3):
+    """Frequencies per motion type: Ritz values of diag(omega^2) on the part of span V that
+    lies in each DOF group. Asserts span V splits into the groups (cos^2 within ``purity``
+    of 0 or 1). ``omega`` must end below a gap, so that no degenerate pair (the square box
+    bends alike in both planes) is cut in half; the whole eigenspace is then in span V.
+
+    ``purity``: round-off tilts a computed eigenvector by theta <= n_q roundoff_eigenvalue / gap
+    (Davis-Kahan), < 1e-2 here (n = 40: 250 x 2.2 rad^2/s^2 over the 5.9e4 rad^2/s^2 between
+    bending 2 and torsion 1), and cos^2 of a principal angle moves by theta^2 < 1e-4. A tilt of
+    the bending planes by alpha moves it by sin^2(alpha)."""
+    out = {}
+    for g, C in group_content(chain, modes).items():
+        cos2, U = np.linalg.eigh(C)
+        assert np.all(np.minimum(cos2, 1 - cos2) < purity), (g, cos2)
+        Ug = U[:, cos2 > 0.5]
+        out[g] = np.sqrt(np.linalg.eigvalsh(Ug.T @ (omega[:, None] ** 2 * Ug)))
     return out
 
 
 def frequency_errors(rotary_inertia=False):
-    E, G, rho = MAT.E, MAT.G, MAT.density
-    exact = {"bend_xy": BETA_L ** 2 * np.sqrt(E * SEC.I_z / (rho * SEC.A * L ** 4)),
-             "bend_xz": BETA_L ** 2 * np.sqrt(E * SEC.I_y / (rho * SEC.A * L ** 4)),
-             "torsion": np.pi / (2 * L) * np.sqrt(G * SEC.J_t / (rho * SEC.I_p)),
-             "axial": np.pi / (2 * L) * np.sqrt(E / rho)}
+    exact = exact_frequencies(4)
+    # cut between bending modes 3 and 4 (torsion 2, axial 2 lie on either side: single modes)
+    cut = np.sqrt(exact["bend_xy"][2] * exact["bend_xy"][3])
     rows = []
     for n in NS:
         c, D = cantilever(n, rotary_inertia=rotary_inertia)
-        found = classify_modes(c, *c.natural_frequencies(D, k=16))
+        omega, modes = c.natural_frequencies(D, k=16)
+        assert omega[-1] > cut                        # every mode below the cut computed
+        below = omega < cut
+        found = classify_modes(c, omega[below], modes[:, below])
+        assert {g: len(f) for g, f in found.items()} == {"axial": 1, "bend_xy": 3, "bend_xz": 3, "torsion": 2}
         rows.append([n] + [found[g][m] / exact[g][m] - 1 for g in ("bend_xy", "bend_xz")
                            for m in range(3)]
-                    + [found["torsion"][0] / exact["torsion"] - 1, found["axial"][0] / exact["axial"] - 1])
+                    + [found["torsion"][0] / exact["torsion"][0] - 1, found["axial"][0] / exact["axial"][0] - 1])
     return np.array(rows)
 
 
@@ -240,8 +271,20 @@ def test_simply_supported_with_pins():
     assert omega[0] == pytest.approx(exact, rel=0.01)
     h = c.hinge(0, [0, 0, 0], [0, 1, 0])               # hinge about y: one rigid mode left
     omega, modes = c.natural_frequencies(h, k=2)
-    assert omega[0] < 1e-6 * omega[1]
-    assert np.allclose(c.point_matrix(0, [0, 0, 0]) @ modes[:, 0], 0, atol=1e-12)
+    # omega_0^2 is a round-off zero, well below the first elastic omega^2 (bending in x-y,
+    # where the hinge acts as a clamp): bound 18 rad^2/s^2 against 3.4e3 rad^2/s^2; measured
+    # 2e-5 to 5e-4 rad^2/s^2 depending on the OpenBLAS kernel
+    lam_zero = c.n_q * roundoff_eigenvalue(c)
+    assert omega[0] ** 2 < lam_zero < 0.01 * omega[1] ** 2
+    # its shape is the rigid rotation about the hinge axis, up to the Davis-Kahan tilt
+    # lam_zero / gap; angles measured in the M inner product (kinetic energy)
+    L_m = np.linalg.cholesky(c.mass_matrix)
+    rotation_y = c.rigid_body_modes() @ [0, 0, 0, 0, 1, 0]
+    tilt = scipy.linalg.subspace_angles(L_m.T @ rotation_y[:, None], L_m.T @ modes[:, :1])[0]
+    assert np.sin(tilt) < lam_zero / (omega[1] ** 2 - lam_zero)
+    # the hinge point stays put (the modes are built in the constraints' null space)
+    hinge_motion = c.point_matrix(0, [0, 0, 0]) @ modes[:, 0]
+    assert np.abs(hinge_motion).max() < c.n_q * EPS * np.abs(modes[:, 0]).max()
 
 
 # ---- portal frame against a 3-D Euler-Bernoulli frame stiffness method ------------------------
@@ -363,4 +406,4 @@ if __name__ == "__main__":
     print("frequencies (EB): n, bend_xy 1-3, bend_xz 1-3, torsion, axial\n", frequency_errors())
     print("frequencies (with rotary inertia)\n", frequency_errors(True))
     for name, (err, ref, vals) in portal_errors().items():
-        print(name, "ref %.6e" % ref, "errors", err, "richardson %.2e" % ((4 * vals[-1] - vals[-2]) / 3 / ref - 1))
+        print(name, f"ref {ref:.6e}", "errors", err, f"richardson {(4 * vals[-1] - vals[-2]) / 3 / ref - 1:.2e}")
