@@ -101,7 +101,7 @@ def run_once(rel, method, drive=None, size=None, cap=None):
         res = ocp.solve(method="nelder-mead", max_evaluations=nm.max_evaluations,
                         penalty=nm.penalty, progress=None)
     idle = ocp.simulate()
-    s = device_of(cfg).summary(ocp, res, idle)
+    s = device_of(cfg).problem.summary(ocp, res, idle)
     st = res.stats
     lim = cfg.limits
     r = s["drum_radius_m"]
