@@ -72,9 +72,8 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
     least-squares terms' 2 J^T J, every integral must be a least-squares one; the
     constraints' curvature is left out, which is cheap and works where the dynamics are
     close to linear per interval). ``path_curvature`` (Gauss-Newton only) adds the path
-    constraints' own curvature in (x, u), at about 25 % more time per iteration (reel,
-    power limit binding: 42 iterations instead of 72 from a poor start, 42 instead of 39
-    from a good one).
+    constraints' own curvature in (x, u): more work per iteration, which pays only where
+    it saves iterations (docs/methods.md).
     """
     transcription = MultipleShooting(ocp, solver, options, threads, jit, hessian, path_curvature)
     return transcription.solve(initial_guess, state_guess)

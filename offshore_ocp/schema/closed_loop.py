@@ -46,7 +46,8 @@ class MpcConfig(Strict):
                              "fatrop always runs on the exact one")
     max_iter: int = Field(50, ge=1, le=1000, description="iteration limit per solve, -")
     tol: float = Field(1e-6, gt=0, lt=1, description="the solver's convergence tolerance, -")
-    jit: bool = Field(False, description="compile the NLP functions (build +25-80 s, solves 1.5-2x faster)")
+    jit: bool = Field(False, description="compile the NLP functions with the C compiler (a longer "
+                                         "build, faster solves)")
 
 
 class ClosedLoopBase(Strict):
