@@ -295,7 +295,8 @@ def main(argv=None):
           f"scipy {scipy.__version__}, Python {platform.python_version()}",
           f"- command: `{cmd}`",
           f"- scenario: problems/jib_crane_aux.yaml (base motion (10.57)), horizon {horizon:g} s; basic model "
-          f"`offshore_ocp/rfem/flexible_jib_crane.py` with its default `full_model` data (box 0.6 x 0.6 x 0.016 m, "
+          "`offshore_ocp/devices/jib_crane/full_model.py` with its default `full_model` data (box 0.6 x 0.6 x 0.016 "
+          "m, "
           f"E 2.1e11 Pa, 7850 kg/m^3, 2 % jib damping, element 500 kg, drive springs 2e9 N m/rad (drum 2e8), "
           f"critically damped), Newmark (trapezoidal) step {fp.time_step * 1e3:g} ms",
           f"- drives: IPOPT on the simplified model over {horizon:g} s (solve {solve_s:.1f} s, goal "

@@ -9,7 +9,7 @@
 2. A binding case: rope speed 1.5 m/s and element rates 8 deg/s, which the IK drives
    exceed. IPOPT honours the limits; the IK drives (and their 4-harmonic Fourier
    approximation, the document's initial guess) are run through the same rate-limited drive
-   servos (control/jib_crane_loop.py, open loop, nominal sea) to be executable at all, and
+   servos (devices/jib_crane/loop.py, open loop, nominal sea) to be executable at all, and
    their goal is compared with IPOPT's.
 Writes benchmarks/results/jib_crane_ipopt.md and .json.
 """

@@ -6,7 +6,7 @@
    (``ReelLay(n_segments=10, reel=ReelProperties(ramp_s=10.0))``) for A = 1, 2, 3, 4 deg x
    T = 6, 8, 10, 12 s, modes passive / active / velocity, the active and velocity
    controllers with four controller-knowledge variants (the passive brake has none).
-2. Training of the MLP (offshore_ocp/models/reel_surrogate.py) on every 10th sample.
+2. Training of the MLP (offshore_ocp/devices/reel_lay/surrogate.py) on every 10th sample.
 3. Held-out cases, never used for training or for any design choice: (A, T) = (1.5 deg,
    11 s), (2.5 deg, 9 s), (3.5 deg, 7 s), each mode, nominal controller: RMS and max error
    of the tension [kN] with the features of the lumped run (open loop).
