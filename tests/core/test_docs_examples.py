@@ -205,7 +205,13 @@ def deep_merge(base, extra):
     return base
 
 
-@pytest.mark.parametrize("block", BLOCKS, ids=[block_id(b) for b in BLOCKS])
+def solves(block):
+    """Whether the block runs a solve or a simulation (the slow examples), by its text."""
+    return any(f"ocp {verb} " in block[3] for verb in WRITING_VERBS) or ".solve(" in block[3]
+
+
+@pytest.mark.parametrize("block", [pytest.param(b, marks=pytest.mark.slow) if solves(b) else b for b in BLOCKS],
+                         ids=[block_id(b) for b in BLOCKS])
 def test_example_runs(block, tmp_path):
     page, line, language, text = block
     assert language in LANGUAGES, (f"tag the block at {page.name}:{line} with one of "
