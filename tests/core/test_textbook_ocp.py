@@ -51,7 +51,7 @@ def test_lqr_objective(lqr_solutions):
     assert res.stats["status"] == "Solve_Succeeded"
     assert res.stats["iterations"] >= 1
     # piecewise-constant control on h = 0.01: the cost error is O(h^2) ~ 5e-6 here, so
-    # 1e-3 relative (the brief's bound) holds with a wide margin; it is also a lower
+    # 1e-3 relative holds with a wide margin; it is also a lower
     # bound: no discretised control beats the continuous optimum (RK4 error ~ h^4)
     assert res.objective == pytest.approx(J_STAR, rel=1e-3)
     assert res.objective > J_STAR - 1e-9
@@ -60,7 +60,7 @@ def test_lqr_objective(lqr_solutions):
 def test_lqr_objective_converges(lqr_solutions):
     err = {N: lqr_solutions[N].objective - J_STAR for N in lqr_solutions}
     assert all(e > 0 for e in err.values())
-    # first order would give 2, second order 4; the brief asks > 1.8 (measured: ~4)
+    # first order would give 2, second order 4: more than 1.8 excludes first order
     ratios = [err[50] / err[100], err[100] / err[200]]
     assert all(r > 1.8 for r in ratios), ratios
     assert all(r < 4.5 for r in ratios), ratios   # and not implausibly fast

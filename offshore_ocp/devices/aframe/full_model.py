@@ -7,7 +7,7 @@ and two servomotors S_L, S_R of fixed length (the frame angle is held constant, 
 force each): the constraint vector R = [S_R, S_L, R_AR, R_AL] of (10.35), 8 reactions.
 The rope runs from the deck-fixed drum H over the pulley S at the middle of the top beam
 to the load L (a particle, inertial coordinates); its stretch and tension are those of
-the simplified model, (10.31)-(10.32), but the pulley now moves with the flexible frame.
+the simplified model, (10.31)-(10.32), but the pulley moves with the flexible frame.
 Generalised coordinates q = [q_F, x_L, y_L, z_L] (the drum angle is kinematic), so
 n_q = 6(1 + n) + 3 plus the driven drum angle: the document's 6(1+n) + 4.
 

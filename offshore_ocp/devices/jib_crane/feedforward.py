@@ -1,5 +1,5 @@
 """Feedforward + PID for the jib crane in an irregular sea: the industrial scheme that the
-MPC is compared with (issue 7), on the same measurements, delay and drive limiter.
+MPC is compared with, on the same measurements, delay and drive limiter.
 
 Each controller period k, from what the motion reference unit gave ``delay`` periods ago:
 

@@ -108,7 +108,7 @@ def test_load_at_rest_stays_put(still_model):
     res = ocp.simulate()
     assert res.t[0] == 0.0 and res.t[-1] == pytest.approx(10.0)
     for i, name in enumerate(STATES):
-        # equilibrium is exact up to round-off; 1e-9 m (and m/s) over 10 s is the brief's bound
+        # equilibrium is exact up to round-off; 1e-9 m (and m/s) over 10 s bounds it
         assert np.abs(res.x[name] - still_model.x0[i]).max() < 1e-9, name
     assert np.all(res.u["drum_acceleration"] == 0.0)
 
@@ -134,7 +134,7 @@ def test_natural_frequency_from_zero_crossings(free_oscillation, params):
     measured = 2 * np.pi / period
     wn, zeta = params.natural_frequency, params.damping_ratio
     wd = wn * math.sqrt(1 - zeta**2)
-    # the brief's tolerance (0.5 %) ...
+    # within 0.5 % ...
     assert measured == pytest.approx(wd, rel=5e-3)
     # ... and a sharper one: the linear system is integrated to ~1e-9 and zero crossings
     # of a sine are interpolated to second order, so 2e-5 holds; that separates the damped

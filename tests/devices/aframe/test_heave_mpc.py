@@ -1,4 +1,4 @@
-"""Closed-loop heave compensation (issue 7): the pulley input, the predictors, the
+"""Closed-loop heave compensation: the pulley input, the predictors, the
 receding-horizon problem on three solvers, and the loop against analytic limits."""
 
 import casadi as ca

@@ -1,4 +1,4 @@
-"""The closed loop on the jib crane (issue 7, the crane after the A-frame): the six-DOF input
+"""The closed loop on the jib crane: the six-DOF input
 against the symbolic motion, the inverse kinematics on it, the drives' limiter, and the
 MPC, the feedforward + PID and the open-loop drive against a mismatched plant in an
 irregular sea."""
