@@ -148,3 +148,10 @@ def test_a_partial_ipopt_block_keeps_the_reel_defaults():
     from offshore_ocp.io.config import parse_config
     ip = parse_config(reel(**{"solver.ipopt": {"path_curvature": True}})).solver.ipopt
     assert (ip.tol, ip.max_iter, ip.hessian, ip.path_curvature) == (1e-6, 200, "gauss-newton", True)
+
+
+def test_verify_is_refused_for_a_device_without_a_full_model(tmp_path, capsys):
+    code, _, err = run(["verify", PROBLEMS / "reel_lay.yaml", "--out", tmp_path / "v"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "reel_lay has no full model; the devices with one: aframe, jib_crane" in err
+    assert not (tmp_path / "v").exists()
