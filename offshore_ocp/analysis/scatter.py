@@ -1,0 +1,94 @@
+"""Wave scatter diagrams (Hs, Tp) and the workability an operability limit gives on one.
+
+A diagram is a table of the share of time in each (Hs bin, Tp bin) cell. The shipped
+example is the scatter table in the metocean-stats format (MET Norway's hindcast,
+``offshore_ocp/data/metocean/``): a header row ``HS/TP, "a-b | P%", ...`` with the Tp bins,
+then one row per Hs bin ``"lo-hi | P%", cell %, ...``, highest Hs first.
+
+Workability (DNV-ST-N001's weather-restricted operations): the share of time in the cells
+where the operation can go on, a cell counting when its Hs bin's upper edge does not
+exceed the operational limit alpha x limiting Hs at the bin's Tp centre. The upper edge is
+the conservative reading of a bin: every sea state in it is at most that high.
+"""
+import csv
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ScatterDiagram:
+    """Shares of time per (Hs, Tp) cell, Hs bins ascending along rows, Tp bins along columns."""
+
+    hs_edges_m: np.ndarray          # n_hs + 1 ascending bin edges, m
+    tp_edges_s: np.ndarray          # n_tp + 1 ascending bin edges, s
+    probability: np.ndarray         # n_hs x n_tp shares of time, as fractions (sum <= 1)
+    source: str = ""
+
+    @property
+    def tp_centres_s(self):
+        return (self.tp_edges_s[:-1] + self.tp_edges_s[1:]) / 2
+
+    @property
+    def total(self):
+        return float(self.probability.sum())
+
+
+def default_scatter_file():
+    return Path(str(resources.files("offshore_ocp") / "data" / "metocean" / "hs_tp_scatter_metno_hindcast.csv"))
+
+
+def _bin(label, path):
+    """(lo, hi) of a ``"lo-hi | P%"`` label."""
+    try:
+        lo, hi = label.split("|")[0].strip().split("-")
+        return float(lo), float(hi)
+    except ValueError:
+        raise ValueError(f"{path}: {label!r} is not a bin 'lo-hi | P%'") from None
+
+
+def _edges(bins, path, what):
+    lows, highs = np.array([b[0] for b in bins]), np.array([b[1] for b in bins])
+    if np.any(highs <= lows) or np.any(np.abs(lows[1:] - highs[:-1]) > 1e-9):
+        raise ValueError(f"{path}: the {what} bins are not contiguous and ascending")
+    return np.r_[lows, highs[-1]]
+
+
+def read_metocean_stats(path=None):
+    """The diagram of a scatter table in the metocean-stats format (default: the shipped one)."""
+    path = Path(path) if path is not None else default_scatter_file()
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = [r for r in csv.reader(f) if r]
+    if len(rows) < 2 or not rows[0] or rows[0][0].strip().upper() != "HS/TP":
+        raise ValueError(f"{path}: not a metocean-stats scatter table (first cell must be HS/TP)")
+    tp_bins = [_bin(c, path) for c in rows[0][1:]]
+    hs_bins, cells = [], []
+    for r in rows[1:]:
+        if len(r) != len(tp_bins) + 1:
+            raise ValueError(f"{path}: row {r[0]!r} has {len(r) - 1} cells, the header {len(tp_bins)} bins")
+        hs_bins.append(_bin(r[0], path))
+        cells.append([float(c) for c in r[1:]])
+    order = np.argsort([b[0] for b in hs_bins])
+    hs_bins = [hs_bins[i] for i in order]
+    probability = np.asarray(cells, dtype=float)[order] / 100.0
+    if not np.all(np.isfinite(probability)) or np.any(probability < 0) or probability.sum() > 1 + 1e-6:
+        raise ValueError(f"{path}: cell percentages must be finite, >= 0 and sum to at most 100")
+    return ScatterDiagram(_edges(hs_bins, path, "Hs"), _edges(tp_bins, path, "Tp"), probability, str(path))
+
+
+def workable(diagram, tp_s, limiting_hs_m, alpha=1.0):
+    """The n_hs x n_tp mask of cells below the operational limit alpha x limiting Hs.
+
+    ``tp_s``, ``limiting_hs_m``: the operability table's Tp values and limiting Hs there,
+    interpolated linearly in Tp and held constant beyond its ends.
+    """
+    limit = alpha * np.interp(diagram.tp_centres_s, np.asarray(tp_s, float), np.asarray(limiting_hs_m, float))
+    return diagram.hs_edges_m[1:, None] <= limit[None, :] + 1e-12
+
+
+def workability(diagram, tp_s, limiting_hs_m, alpha=1.0):
+    """The share of the diagram's time in workable cells, as a fraction of its total."""
+    mask = workable(diagram, tp_s, limiting_hs_m, alpha)
+    return float(diagram.probability[mask].sum() / diagram.total)
