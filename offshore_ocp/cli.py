@@ -7,9 +7,11 @@
     ocp sweep FILE [--out DIR] [--no-plot]        (reel lay: the Fig. 10.38 surfaces)
     ocp simulate FILE [--controller mpc|pid|open-loop|idle] [--solver ipopt|fatrop|sqp]
                  [--predictor autoregressive|perfect] [--out DIR] [--no-plot]   (A-frame, jib crane)
+    ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--fresh]
+                 [--no-plot] [--no-progress]        (the file's operability block, on Dask)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
-naming the key and the reason).
+naming the key and the reason), 130 interrupted.
 """
 import argparse
 import sys
@@ -24,6 +26,10 @@ class InputError(Exception):
 
 class SolveFailed(Exception):
     """The solver did not succeed: exit code 1."""
+
+
+class Interrupted(Exception):
+    """Stopped by the user (Ctrl-C): exit code 130, with what was kept."""
 
 
 def _load(path):
@@ -177,6 +183,11 @@ def cmd_simulate(args):
                   ("simulate.png", lambda path: device.plot(result, summary, path)))
 
 
+def cmd_operability(args):
+    from .cli_operability import run_operability
+    run_operability(args, _load, _device_offering, InputError, Interrupted)
+
+
 def cmd_solve(args):
     from .devices import device_of
     from .io.results import AtomicOutput, provenance, write_csv, write_json
@@ -307,6 +318,19 @@ def parser():
     m.add_argument("--no-plot", action="store_true", help="skip simulate.png")
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
     m.set_defaults(func=cmd_simulate)
+    o = sub.add_parser("operability", help="limiting Hs per Tp and heading, and workability, over the file's "
+                                           "operability grid (on Dask)")
+    o.add_argument("file")
+    o.add_argument("--out", default=None, help="output folder, also the store of finished cases "
+                                               "(default results/<file stem>_operability)")
+    o.add_argument("--workers", type=int, default=None,
+                   help="worker processes of the local Dask cluster (default: one per core; 0: run in this "
+                        "process, no Dask)")
+    o.add_argument("--scheduler", default=None, help="run on an existing Dask cluster, e.g. tcp://host:8786")
+    o.add_argument("--fresh", action="store_true", help="forget the stored cases and run everything")
+    o.add_argument("--no-plot", action="store_true", help="skip operability.png and polar.png")
+    o.add_argument("--no-progress", action="store_true", help="no progress bar")
+    o.set_defaults(func=cmd_operability)
     return ap
 
 
@@ -320,6 +344,9 @@ def main(argv=None):
     except SolveFailed as err:
         print(f"error: {err}", file=sys.stderr)
         return 1
+    except Interrupted as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 130
     except KeyboardInterrupt:
         print("error: interrupted; nothing written", file=sys.stderr)
         return 130

@@ -26,9 +26,12 @@ class ScatterDiagram:
     tp_edges_s: np.ndarray          # n_tp + 1 ascending bin edges, s
     probability: np.ndarray         # n_hs x n_tp shares of time, as fractions (sum <= 1)
     source: str = ""
+    tp_points_s: np.ndarray | None = None   # the Tp each column stands for (default: bin centres)
 
     @property
     def tp_centres_s(self):
+        if self.tp_points_s is not None:
+            return self.tp_points_s
         return (self.tp_edges_s[:-1] + self.tp_edges_s[1:]) / 2
 
     @property
@@ -76,6 +79,57 @@ def read_metocean_stats(path=None):
     if not np.all(np.isfinite(probability)) or np.any(probability < 0) or probability.sum() > 1 + 1e-6:
         raise ValueError(f"{path}: cell percentages must be finite, >= 0 and sum to at most 100")
     return ScatterDiagram(_edges(hs_bins, path, "Hs"), _edges(tp_bins, path, "Tp"), probability, str(path))
+
+
+LONG_COLUMNS = ("hs_m", "tp_s", "probability")
+
+
+def read_long_format(path):
+    """The diagram of a long table ``hs_m, tp_s, probability[, heading_deg]``, one row per
+    sea state (probabilities as fractions; several rows of one (Hs, Tp), e.g. one per
+    heading, add up). A row's Hs is read as its bin's upper edge (the bin reaching down to
+    the next lower Hs of the table, or 0), its Tp as the column's Tp; the Tp bins' edges
+    lie halfway between the table's Tp values."""
+    path = Path(path)
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = [r for r in csv.reader(f) if r]
+    header = [c.strip() for c in rows[0]] if rows else []
+    missing = [c for c in LONG_COLUMNS if c not in header]
+    if missing:
+        raise ValueError(f"{path}: a long-format scatter table needs the columns {', '.join(LONG_COLUMNS)} "
+                         f"(missing {missing[0]})")
+    idx = [header.index(c) for c in LONG_COLUMNS]
+    try:
+        data = np.array([[float(r[i]) for i in idx] for r in rows[1:]], dtype=float)
+    except (ValueError, IndexError):
+        raise ValueError(f"{path}: every row needs a number in {', '.join(LONG_COLUMNS)}") from None
+    if data.size == 0 or not np.all(np.isfinite(data)) or np.any(data[:, :2] <= 0) or np.any(data[:, 2] < 0):
+        raise ValueError(f"{path}: Hs and Tp must be finite and positive, probabilities >= 0 (and some rows)")
+    if data[:, 2].sum() > 1 + 1e-6:
+        raise ValueError(f"{path}: the probabilities sum to {data[:, 2].sum():.6g}, above 1")
+    hs, tp = np.unique(data[:, 0]), np.unique(data[:, 1])
+    probability = np.zeros((hs.size, tp.size))
+    np.add.at(probability, (np.searchsorted(hs, data[:, 0]), np.searchsorted(tp, data[:, 1])), data[:, 2])
+    mid = (tp[1:] + tp[:-1]) / 2
+    half = (tp[1] - tp[0]) / 2 if tp.size > 1 else 0.5
+    tail = (tp[-1] - tp[-2]) / 2 if tp.size > 1 else 0.5
+    tp_edges = np.r_[tp[0] - half, mid, tp[-1] + tail]
+    return ScatterDiagram(np.r_[0.0, hs], tp_edges, probability, str(path), tp_points_s=tp)
+
+
+def read_scatter(path=None):
+    """The diagram of ``path`` in either format (told by its first cell), or the shipped one."""
+    if path is None:
+        return read_metocean_stats()
+    path = Path(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            first = next(csv.reader(f), [""])
+    except (OSError, UnicodeDecodeError) as err:
+        raise ValueError(f"{path}: cannot read the scatter table ({type(err).__name__})") from None
+    if first and first[0].strip().upper() == "HS/TP":
+        return read_metocean_stats(path)
+    return read_long_format(path)
 
 
 def workable(diagram, tp_s, limiting_hs_m, alpha=1.0):

@@ -13,13 +13,14 @@ The modules a verb names, inside the device's package:
 - ``verify``: ``COLUMNS``, ``verify(cfg, traj, horizon)``, ``format_report``, ``plot``;
 - ``simulate``: ``simulate(cfg, controller, solver, predictor, progress)``, ``format_summary``,
   ``trajectory_table``, ``plot``, and ``CONTROLLERS``;
-- ``sweep``: ``sweep(cfg, lay)``, ``format_sweep``.
+- ``sweep``: ``sweep(cfg, lay)``, ``format_sweep``;
+- ``operability``: the cases of ``ocp operability`` (``analysis/cases.py`` says what it holds).
 """
 import importlib
 from dataclasses import dataclass, field
 from types import ModuleType
 
-VERBS = ("verify", "simulate", "sweep")
+VERBS = ("verify", "simulate", "sweep", "operability")
 
 
 @dataclass(frozen=True)

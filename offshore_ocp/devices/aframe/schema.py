@@ -14,6 +14,7 @@ from ...schema.common import (
     Strict,
     Vec3,
 )
+from ...schema.operability import OperabilityConfig, check_operability
 
 
 class RopeConfig(Strict):
@@ -170,6 +171,14 @@ class AFrameProblem(ProblemBase):
     full_model: FullAFrameConfig | None = Field(
         None, description="the RFEM frame that ocp verify replays the drive on; null: none (ocp verify needs it)")
     closed_loop: ClosedLoopConfig = Field(ClosedLoopConfig(), description="the closed loop of ocp simulate")
+    operability: OperabilityConfig | None = Field(
+        None, description="the sea states, controllers and criteria of ocp operability; null: none")
+
+    @model_validator(mode="after")
+    def _operability(self):
+        from .operability_names import CONTROLLERS, STATISTICS
+        check_operability(self.operability, CONTROLLERS, STATISTICS)
+        return self
 
     @model_validator(mode="after")
     def _pulley_on_top_beam(self):

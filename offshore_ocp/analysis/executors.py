@@ -1,0 +1,123 @@
+"""Where operability cases run: in this process, or on Dask (a local cluster or an existing one).
+
+A task is a batch of cases of one controller; :func:`evaluate` runs it on a worker and
+returns one record per case. Batching only changes how many cases share a call: a case's
+numbers do not depend on its batch (``analysis/cases.py``).
+"""
+import math
+import os
+import socket
+import time
+
+from ..devices import REGISTRY
+
+
+def worker_name():
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+def evaluate(device, cfg, cases):
+    """[(case, record)] of one batch: the device's statistics, or its error, the wall time
+    per case (a batch's time shared out) and the worker that ran it."""
+    start = time.perf_counter()
+    module = REGISTRY[device].module("operability")
+    try:
+        results = module.run_cases(cfg, cases)
+    except (RuntimeError, FloatingPointError, ValueError, ArithmeticError) as err:
+        text = str(err).splitlines()[0] if str(err) else type(err).__name__
+        results = [{"error": text} for _ in cases]
+    share = (time.perf_counter() - start) / len(cases)
+    name = worker_name()
+    out = []
+    for case, result in zip(cases, results):
+        record = {"statistics": {k: v for k, v in result.items() if k not in ("error", "run_time_s")},
+                  "error": result.get("error"), "wall_time_s": result.get("run_time_s", share), "worker": name}
+        out.append((case, record))
+    return out
+
+
+def batches(cases, compiled, workers, largest=16):
+    """Tasks for a list of cases: the compiled controllers' cases in batches (enough of them
+    to keep every worker busy, at most ``largest`` cases each), the others one per task."""
+    by_controller = {}
+    for case in cases:
+        by_controller.setdefault(case.controller, []).append(case)
+    tasks = []
+    for controller, group in sorted(by_controller.items()):
+        if controller in compiled:
+            size = max(1, min(largest, math.ceil(len(group) / (2 * max(workers, 1)))))
+            tasks += [group[i:i + size] for i in range(0, len(group), size)]
+        else:
+            tasks += [[c] for c in group]
+    return tasks
+
+
+class SerialExecutor:
+    """Every case in this process, one batch after another (no Dask)."""
+
+    workers = 0
+    description = "this process (serial)"
+
+    def run(self, device, cfg, tasks, on_done):
+        for batch in tasks:
+            for case, record in evaluate(device, cfg, batch):
+                on_done(case, record)
+
+    def close(self):
+        pass
+
+
+class DaskExecutor:
+    """Cases on Dask: a LocalCluster of ``workers`` processes (one thread each), or the
+    cluster whose scheduler is at ``scheduler`` (``tcp://host:8786``). A worker lost
+    mid-task has its task rerun elsewhere by the scheduler; ``retries`` more for a task
+    that raised."""
+
+    def __init__(self, workers=None, scheduler=None, retries=2):
+        import logging
+
+        from dask.distributed import Client, LocalCluster
+
+        self.retries = int(retries)
+        self.cluster, self._problem = None, None
+        if scheduler:
+            self.client = Client(scheduler, timeout="10s")
+            self.description = f"the Dask scheduler at {scheduler}"
+        else:
+            n = int(workers or os.cpu_count() or 1)
+            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                        dashboard_address=None, silence_logs=logging.ERROR)
+            self.client = Client(self.cluster)
+            self.description = f"a local Dask cluster of {n} worker processes"
+        self.workers = len(self.client.scheduler_info()["workers"])
+
+    def run(self, device, cfg, tasks, on_done):
+        from dask.distributed import as_completed
+
+        if not tasks:
+            return
+        if self._problem is None or self._problem[0] is not cfg:     # sent once, kept for every round
+            self._problem = (cfg, self.client.scatter(cfg, broadcast=True))
+        scattered = self._problem[1]
+        futures = {self.client.submit(evaluate, device, scattered, batch, pure=False, retries=self.retries): batch
+                   for batch in tasks}
+        finished = False
+        try:
+            for future in as_completed(futures):
+                try:
+                    done = future.result()
+                except Exception as err:    # the task's workers kept dying: its cases failed
+                    reason = f"lost on the cluster ({type(err).__name__}: {str(err).splitlines()[0][:200]})"
+                    done = [(c, {"statistics": {}, "error": reason, "wall_time_s": math.nan, "worker": ""})
+                            for c in futures[future]]
+                for case, record in done:
+                    on_done(case, record)
+            finished = True
+        finally:
+            if not finished:                # interrupted: stop what is still queued
+                self.client.cancel(list(futures))
+
+    def close(self):
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()

@@ -1,0 +1,164 @@
+"""The A-frame's operability cases: one realisation of one sea with one heave compensator.
+
+``idle`` (the drum at rest) and ``pid`` (:class:`~offshore_ocp.control.heave_controllers.FeedforwardPid`,
+written symbolically) run as one compiled loop Function per controller and duration,
+mapped over a batch of cases; ``mpc`` runs the receding horizon of ``ocp simulate``. Every
+case sees the plant, the MRU noise and the sea of ``ocp simulate`` with the case's Hs, Tp,
+heading and seed, for ``operability.duration_s``.
+
+The statistics are taken at the controller's samples over <settle_s, end>: the load's
+heave about its mean (std, significant amplitude 2 sigma, mean zero up-crossing period and
+the most probable maximum over ``operability.mpm_duration_s``, Rayleigh), the compensation
+efficiency 1 - std(load heave) / std(pulley heave), the rope tension against the static
+one (m_L g of the plant's load), the drive's peaks (rope speed, acceleration and power
+tension x rope speed) and the time it sat within 0.1 % of its speed or acceleration limit.
+"""
+import json
+import time
+
+import numpy as np
+
+from ...analysis.cases import with_sea_state
+from ...analysis.statistics import response_statistics
+from ...control.compiled_fed_loop import fed_loop_function, run_fed_cases
+from ...control.symbolic_heave_pid import SymbolicFeedforwardPid
+from ...motion.pulley_input import interval_inputs
+from .loop import plant_model
+from .model import STATE_NAMES
+from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
+from .problem import parameters
+from .simulate import mru_record, scenario, simulate
+
+SENSORS = tuple(f"pulley_{kind}{axis}" for kind in ("", "v", "a") for axis in "xyz")
+LIMIT_TOLERANCE = 1e-3
+_LOOPS = {}                         # compiled loops of this process, by what they depend on
+
+
+class _IdleSymbolic:
+    n_state = 0
+
+    def initial_state(self):
+        return []
+
+    def step(self, t, m, state):
+        import casadi as ca
+        return ca.SX(0.0), ca.SX(0, 1), ca.SX(0, 1)
+
+
+def _loop(cfg, controller, sc):
+    """The compiled loop of ``controller`` for the file's plant and the case's duration."""
+    key = json.dumps([cfg.model_dump(mode="json", exclude={"vessel", "operability"}), controller,
+                      sc.periods], sort_keys=True)
+    if key not in _LOOPS:
+        plant = plant_model(sc)
+        if controller == "pid":
+            p = cfg.closed_loop.pid
+            law = SymbolicFeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
+                                         sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
+                                         speed_gain=p.speed_gain)
+        else:
+            law = _IdleSymbolic()
+        n_inputs = len(plant.p) - 3
+        F = fed_loop_function(plant, law, sc.period_s, sc.substeps, STATE_NAMES, sc.periods, n_inputs,
+                              SENSORS, sc.delay_periods)
+        if len(_LOOPS) >= 4:            # a worker keeps the loops of one study, not of every one
+            _LOOPS.pop(next(iter(_LOOPS)))
+        _LOOPS[key] = (F, plant)
+    return _LOOPS[key]
+
+
+def _case_data(cfg, sc):
+    """The plant's motion inputs and the MRU's (noisy) channels of one case, as ``ocp simulate``."""
+    mru = mru_record(cfg, sc)
+    n, o = sc.periods, mru.offset
+    inputs = interval_inputs(mru.position[o:o + n + 1], mru.velocity[o:o + n + 1])
+    sensors = np.vstack([record[o:o + n].T for record in mru.measured])
+    return inputs, sensors
+
+
+def statistics(cfg, sc, y, u, solver_failures=0):
+    """The case's statistics from the outputs ``y`` (by name) and drum accelerations ``u`` at
+    the controller samples."""
+    op = cfg.operability
+    t = np.arange(y["load_z"].size) * sc.period_s
+    late = t >= sc.settle_s - 1e-9
+    load, pulley = y["load_z"][late], y["pulley_z"][late]
+    heave = response_statistics(t[late], load, op.mpm_duration_s)
+    tension = y["rope_tension"][late] / 1e3
+    static = sc.plant_params.load_mass * sc.plant_params.gravity / 1e3
+    speed, accel = np.abs(y["rope_speed"]), np.abs(y["rope_acceleration"])
+    at_limit = (speed >= sc.speed_max * (1 - LIMIT_TOLERANCE)) | (accel >= sc.accel_max * (1 - LIMIT_TOLERANCE))
+    return {
+        "load_heave_std_m": heave["std"], "load_heave_significant_m": heave["significant_amplitude"],
+        "load_heave_mpm_m": heave["most_probable_maximum"], "load_heave_tz_s": heave["zero_upcrossing_period_s"],
+        "load_heave_max_m": float(np.abs(load - load.mean()).max()),
+        "pulley_heave_std_m": float(pulley.std()),
+        "efficiency_pct": float(100.0 * (1.0 - load.std() / pulley.std())),
+        "static_rope_tension_kN": float(static), "min_rope_tension_kN": float(tension.min()),
+        "max_rope_tension_kN": float(tension.max()),
+        "min_rope_tension_fraction": float(tension.min() / static),
+        "max_rope_tension_fraction": float(tension.max() / static),
+        "peak_rope_speed_m_s": float(speed.max()), "peak_rope_acceleration_m_s2": float(accel.max()),
+        "peak_power_kW": float(np.abs(y["rope_tension"] * y["rope_speed"]).max() / 1e3),
+        "time_at_limits_s": float(np.count_nonzero(at_limit) * sc.period_s),
+        "solver_failures": float(solver_failures),
+    }
+
+
+def _run_compiled(cfg, cases):
+    out = [None] * len(cases)
+    configs = [with_sea_state(cfg, c, cfg.operability.duration_s) for c in cases]
+    scenarios = [scenario(c) for c in configs]
+    F, plant = _loop(cfg, cases[0].controller, scenarios[0])
+    data = [_case_data(c, s) for c, s in zip(configs, scenarios)]
+    start = time.perf_counter()
+    Y, U, _, X = run_fed_cases(F, plant.x0, plant.param_values[:3], [d[0] for d in data], [d[1] for d in data])
+    share = (time.perf_counter() - start) / len(cases)
+    for i, (c, sc) in enumerate(zip(configs, scenarios)):
+        bad = np.flatnonzero(~np.all(np.isfinite(X[i]), axis=0))
+        if bad.size:
+            out[i] = {"error": f"the closed loop diverged at t = {bad[0] * sc.period_s:.6g} s"}
+            continue
+        y = {name: Y[i, j] for j, name in enumerate(plant.output_names)}
+        out[i] = {**statistics(c, sc, y, U[i, 0]), "run_time_s": share}
+    return out
+
+
+def _run_mpc(cfg, case):
+    c = with_sea_state(cfg, case, cfg.operability.duration_s)
+    start = time.perf_counter()
+    try:
+        result, summary = simulate(c, "mpc")
+    except (FloatingPointError, RuntimeError, ValueError) as err:
+        return {"error": str(err).splitlines()[0] if str(err) else type(err).__name__}
+    sc = scenario(c)
+    S = sc.substeps
+    y = {name: np.asarray(v)[::S][:sc.periods] for name, v in result.y.items()}
+    y["pulley_z"] = result.pulley_z[::S][:sc.periods]
+    return {**statistics(c, sc, y, result.drum_acceleration, summary.get("failed_solves", 0)),
+            "run_time_s": time.perf_counter() - start}
+
+
+def run_cases(cfg, cases):
+    """The statistics of each case (all of one controller), in order (``analysis/cases.py``)."""
+    controller = cases[0].controller
+    if any(c.controller != controller for c in cases):
+        raise ValueError("run_cases takes the cases of one controller")
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller {controller!r}: expected one of {', '.join(CONTROLLERS)}")
+    if controller in COMPILED:
+        return _run_compiled(cfg, cases)
+    return [_run_mpc(cfg, c) for c in cases]
+
+
+def python_loop_case(cfg, case):
+    """One compiled-controller case run by the Python loop of ``ocp simulate`` (the
+    controller of ``heave_controllers``): the reference the compiled loop is tested against."""
+    c = with_sea_state(cfg, case, cfg.operability.duration_s)
+    result, _ = simulate(c, case.controller)
+    sc = scenario(c)
+    S = sc.substeps
+    y = {name: np.asarray(v)[::S][:sc.periods] for name, v in result.y.items()}
+    y["pulley_z"] = result.pulley_z[::S][:sc.periods]
+    return statistics(c, sc, y, result.drum_acceleration), y
+
