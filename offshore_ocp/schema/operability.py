@@ -18,6 +18,11 @@ class CriterionConfig(Strict):
     min: float | None = Field(None, description="the statistic must be at least this (its unit)")
     max: float | None = Field(None, description="the statistic must be at most this (its unit)")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _numbers(cls, data):
+        return _no_booleans(data, ("min", "max"))
+
     @model_validator(mode="after")
     def _bounds(self):
         for key in ("min", "max"):
@@ -37,6 +42,16 @@ class ScatterConfig(Strict):
     file: str | None = Field(None, description="a CSV scatter table (relative to the problem file): the "
                                                "metocean-stats format or the long format hs_m, tp_s, probability "
                                                "[, heading_deg]; null: the shipped MET Norway hindcast example")
+
+
+def _no_booleans(data, keys):
+    """YAML's true/false are not numbers here (pydantic would read them as 1 and 0)."""
+    if isinstance(data, dict):
+        for key in keys:
+            value = data.get(key)
+            if isinstance(value, bool) or (isinstance(value, list) and any(isinstance(v, bool) for v in value)):
+                raise ValueError(f"{key}: a number, not true/false")
+    return data
 
 
 def _ascending(name, values, low, high):
@@ -73,6 +88,12 @@ class OperabilityConfig(Strict):
                                                              "(DNV-ST-N001 weather-restricted operations), -")
     mpm_duration_s: float = Field(10800.0, gt=0, description="reference duration of the most probable "
                                                              "maximum (Rayleigh), s")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _numbers(cls, data):
+        return _no_booleans(data, ("hs_m", "tp_s", "headings_deg", "seeds", "duration_s", "alpha_factor",
+                                   "mpm_duration_s"))
 
     @field_validator("hs_m")
     @classmethod
