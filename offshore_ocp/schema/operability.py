@@ -142,3 +142,18 @@ def check_operability(block, controllers, statistics):
         if name not in statistics:
             raise ValueError(f"operability.criteria.{name}: not a statistic of a case (one of "
                              f"{', '.join(statistics)})")
+
+
+def check_closed_loop_duration(block, closed_loop):
+    """A device run in closed loop: the realisations hold whole controller periods and last
+    longer than the start-up the statistics leave out."""
+    if block is None:
+        return
+    duration, period = block.duration_s, closed_loop.period_s
+    n = duration / period
+    if abs(n - round(n)) > 1e-6 * max(n, 1):
+        raise ValueError(f"operability.duration_s: {duration} s is not a whole number of periods "
+                         f"(closed_loop.period_s = {period} s)")
+    if duration <= closed_loop.settle_s:
+        raise ValueError(f"operability.duration_s: must be longer than closed_loop.settle_s "
+                         f"({closed_loop.settle_s} s)")

@@ -14,7 +14,7 @@ from ...schema.common import (
     Strict,
     Vec3,
 )
-from ...schema.operability import OperabilityConfig, check_operability
+from ...schema.operability import OperabilityConfig, check_closed_loop_duration, check_operability
 
 
 class RopeConfig(Strict):
@@ -158,6 +158,13 @@ class ClosedLoopConfig(ClosedLoopBase):
     pid: PidConfig = Field(PidConfig(), description="the feedforward + PID controller (--controller pid)")
 
 
+def rope_limits_given(limits):
+    """Every operability case runs the drum in closed loop: it needs the drive's limits."""
+    for key in ("rope_speed", "rope_acceleration"):
+        if getattr(limits, key) is None:
+            raise ValueError(f"limits.{key}: ocp operability needs the drive limit (null switches it off)")
+
+
 class AFrameProblem(ProblemBase):
     """A problem file with ``device: aframe`` (section 10.2)."""
 
@@ -178,6 +185,9 @@ class AFrameProblem(ProblemBase):
     def _operability(self):
         from .operability_names import CONTROLLERS, STATISTICS
         check_operability(self.operability, CONTROLLERS, STATISTICS)
+        check_closed_loop_duration(self.operability, self.closed_loop)
+        if self.operability is not None:
+            rope_limits_given(self.limits)
         return self
 
     @model_validator(mode="after")

@@ -6,6 +6,7 @@ from pydantic import Field, model_validator
 
 from ...schema.closed_loop import ClosedLoopBase, MpcConfig
 from ...schema.common import BoxSectionConfig, MaterialConfig, OcpSolverConfig, ProblemBase, Strict, Vec3
+from ...schema.operability import OperabilityConfig, check_closed_loop_duration, check_operability
 
 
 class JibRopeConfig(Strict):
@@ -202,6 +203,16 @@ class JibCraneProblem(ProblemBase):
     full_model: FlexibleJibConfig | None = Field(
         None, description="the basic model that ocp verify replays the drives on; null: none (ocp verify needs it)")
     closed_loop: JibClosedLoopConfig = Field(JibClosedLoopConfig(), description="the closed loop of ocp simulate")
+    operability: OperabilityConfig | None = Field(
+        None, description="the sea states, controllers and criteria of ocp operability; null: none")
+
+    @model_validator(mode="after")
+    def _operability(self):
+        from .operability_names import CONTROLLERS, STATISTICS
+        check_operability(self.operability, CONTROLLERS, STATISTICS)
+        if self.operability is not None:
+            _check_operability_runs(self)
+        return self
 
     @model_validator(mode="after")
     def _load_below_jib(self):
@@ -210,3 +221,14 @@ class JibCraneProblem(ProblemBase):
         if j.load.depth >= tip_z - j.element_length:
             raise ValueError("jib_crane.load.depth: the load must hang below the auxiliary element's end")
         return self
+
+
+def _check_operability_runs(problem):
+    """What every case's closed loop needs, refused when the file is read rather than in
+    each case: the drive limits, and a duration of whole periods past the start-up."""
+    c = problem.closed_loop
+    for key in ("rope_speed", "rope_acceleration", "element_angle_deg", "element_rate_deg_s",
+                "element_acceleration_deg_s2"):
+        if getattr(problem.limits, key) is None:
+            raise ValueError(f"limits.{key}: ocp operability needs the drive limit (null switches it off)")
+    check_closed_loop_duration(problem.operability, c)

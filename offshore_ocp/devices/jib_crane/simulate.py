@@ -154,13 +154,18 @@ def mpc_controller(cfg, rec, model, params, solver=None, predictor=None, delay=N
                          STATE_NAMES, limiter_for(cfg, params), interval_inputs)
 
 
+def pid_gains(cfg):
+    """The feedforward + PID's loop gains by axis (z, radial, tangential), from ``closed_loop.pid``."""
+    g = cfg.closed_loop.pid
+    horizontal = LoopGains(g.horizontal_kp, g.horizontal_ki, g.horizontal_kd)
+    return {"z": LoopGains(g.z_kp, g.z_ki), "radial": horizontal, "tangential": horizontal}
+
+
 def pid_controller(cfg, rec, params):
     c, g = cfg.closed_loop, cfg.closed_loop.pid
-    gains = {"z": LoopGains(g.z_kp, g.z_ki), "radial": LoopGains(g.horizontal_kp, g.horizontal_ki, g.horizontal_kd),
-             "tangential": LoopGains(g.horizontal_kp, g.horizontal_ki, g.horizontal_kd)}
     return IkFeedforwardPid(params, DofInput(c.period_s), rec.measured, rec.offset, c.period_s,
                             int(round(c.delay_s / c.period_s)), limiter_for(cfg, params), STATE_NAMES,
-                            gains, g.z_filter_rad_s, g.servo_bandwidth_rad_s)
+                            pid_gains(cfg), g.z_filter_rad_s, g.servo_bandwidth_rad_s)
 
 
 def run(cfg, plant, rec, controller, delay, progress=False):
@@ -238,6 +243,8 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
                "plant": dataclasses.asdict(plant_params)}
     if controller == "mpc":
         summary.update(solver_summary(ctrl))
+    elif controller == "pid":
+        summary["newton_failures"] = ctrl.newton_failures     # IK iterates not finite, the last kept
     return result, summary
 
 

@@ -65,6 +65,8 @@ def test_the_compensator_beats_the_idle_drum_and_tension_stays_near_static():
     ({"alpha_factor": 1.5}, "operability.alpha_factor"),
     ({"duration_s": True}, "operability.duration_s"),
     ({"hs_m": [1.0], "typo": 1}, "operability.typo"),
+    ({"duration_s": 60.05}, "operability.duration_s"),
+    ({"duration_s": 10.0}, "operability.duration_s"),
 ])
 def test_bad_operability_keys_are_refused_naming_the_key(block, key):
     with pytest.raises(ConfigError) as err:
