@@ -89,6 +89,7 @@ def summary(cfg, run, diagram, executor, grid_cases):
                     "hs_edges_m": diagram.hs_edges_m, "tp_edges_s": diagram.tp_edges_s},
         "cases_total": len(run.records), "cases_computed": run.computed, "cases_reused": run.reused,
         "cases_failed": failed, "cases_of_the_full_grid": grid_cases, "rounds": run.rounds,
+        "cases_by_controller": {c: sum(1 for k in run.records if k.controller == c) for c in op.controllers},
         "wall_time_s": run.wall_time_s, "workers": executor.workers, "executor": executor.description,
         "per_case_wall_time_s": per_case_time(run),
     }

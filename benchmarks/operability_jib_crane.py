@@ -1,0 +1,83 @@
+"""Benchmark: the jib crane's operability, 8 Hs x 9 Tp x 4 headings x 3 seeds with the drives
+idle and the IK feedforward + PID, and the MPC on a sub-grid.
+
+    python benchmarks/operability_jib_crane.py [table|mpc|report ...] [--out-dir DIR]
+
+- table: problems/jib_crane_operability.yaml with the idle and PID controllers (bisect) on a
+  local Dask cluster of 2 workers; its files in results/operability_jib_crane/;
+- mpc: the three controllers on Tp 9 s, headings 150 and 90 deg, 3 seeds (bisect): the MPC's
+  column next to the others' and its cost per case (a 120 s MPC case is two orders of
+  magnitude dearer than a compiled one, so the full grid with MPC is left to a cluster).
+"""
+import argparse
+import shutil
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _environment import RESULTS, environment, header_lines, load_average  # noqa: E402
+from _operability import ROOT, limits_table, load_phases, run_study, save_phase, study_variant  # noqa: E402
+
+NAME = "operability_jib_crane"
+PROBLEM = ROOT / "problems/jib_crane_operability.yaml"
+PHASES = ("table", "mpc")
+
+
+def _phase(results, phase, folder, **block):
+    path = study_variant(PROBLEM, Path(results) / ".studies", f"{NAME}_{phase}", **block)
+    load0 = load_average()
+    wall, s = run_study(path, folder, "--workers", "2", "--fresh")
+    (folder / "cases.jsonl").unlink(missing_ok=True)
+    shutil.rmtree(Path(results) / ".studies", ignore_errors=True)
+    return {"wall_time_s": wall, "summary": {k: v for k, v in s.items() if k != "problem"},
+            "environment": environment(f"python benchmarks/{NAME}.py {phase}", load0, load_average())}
+
+
+def _section(s, title):
+    lines = [f"## {title}", "",
+             f"{len(s['hs_m'])} Hs x {len(s['tp_s'])} Tp x {len(s['headings_deg'])} headings x {len(s['seeds'])} "
+             f"seeds; {s['duration_s']:g} s per realisation; search {s['search']}; criteria "
+             + ", ".join(f"{k} {v}" for k, v in s["criteria"].items()) + ".", "",
+             f"Cases run: {s['cases_total']} of the full grid's {s['cases_of_the_full_grid']} "
+             f"({s['cases_failed']} failed to run) in {s['wall_time_s']:.0f} s on {s['executor']}; median wall "
+             "time per case: " + ", ".join(f"{c} {v:.2f} s" for c, v in s["per_case_wall_time_s"].items()) + ".",
+             ""]
+    for c in s["controllers"]:
+        lines += [f"### {c}: limiting Hs [m] and workability", ""] + limits_table(s, c) + [""]
+    return lines
+
+
+def report(results):
+    phases = load_phases(results, NAME, PHASES)
+    lines = [f"# Operability of the jib crane's load stabilisation ({PROBLEM.relative_to(ROOT)})", ""]
+    if "table" in phases:
+        lines += header_lines(phases["table"]["environment"], phases["table"]["wall_time_s"]) + [""]
+        lines += _section(phases["table"]["summary"], "idle and PID over the whole grid")
+        lines += ["![Hs-Tp maps](operability_jib_crane/operability.png)", "",
+                  "![limiting Hs against heading](operability_jib_crane/polar.png)", ""]
+    if "mpc" in phases:
+        m = phases["mpc"]
+        lines += [f"- MPC phase: load average at start {m['environment']['load_average_1_5_15_min_at_start']}, "
+                  f"at end {m['environment']['load_average_1_5_15_min_at_end']}", ""]
+        lines += _section(m["summary"], "idle, PID and MPC on a sub-grid")
+    (Path(results) / f"{NAME}.md").write_text("\n".join(lines))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("phases", nargs="*", choices=PHASES + ("report",), default=list(PHASES))
+    ap.add_argument("--out-dir", default=str(RESULTS))
+    args = ap.parse_args()
+    results = Path(args.out_dir)
+    for phase in args.phases:
+        if phase == "table":
+            save_phase(results, NAME, "table", _phase(results, "table", results / NAME,
+                                                      controllers=["idle", "pid"]))
+        elif phase == "mpc":
+            save_phase(results, NAME, "mpc", _phase(results, "mpc", results / f"{NAME}_mpc", tp_s=[9.0],
+                                                    headings_deg=[150.0, 90.0]))
+    report(results)
+
+
+if __name__ == "__main__":
+    main()

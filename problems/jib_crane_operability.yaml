@@ -1,0 +1,72 @@
+# Operability of the jib crane's load stabilisation (issue 15): `ocp operability`.
+# The set-up of problems/jib_crane_mpc.yaml (the crane of section 10.3 over the side of the
+# shipped 83 m supply vessel, a mismatched plant, a delayed, noisy and filtered MRU) over a
+# grid of sea states with the drives idle, the IK feedforward + PID and the MPC. duration_s is
+# short for a quick table (docs/operability.md states the sampling error); a study for a real
+# operation runs 1200 s or more.
+device: jib_crane
+name: Jib crane with its auxiliary system on a supply vessel, operability
+horizon_s: 20.0
+interval_s: 0.05
+steps_per_interval: 2
+
+vessel:
+  sea_state: {hs: 2.5, tp: 9.0, heading_deg: 150.0, seed: 1}
+
+jib_crane:
+  jib_length: 14.0           # d
+  luffing_angle_deg: 50.0    # psi
+  slewing_angle_deg: 90.0    # phi: over the side
+  pedestal: [10.0, 7.0, 6.0]
+  element_length: 5.0        # L_D
+  drum_radius: 0.5
+  rope: {EA: 1.0e8, damping_ratio: 0.05}
+  load: {mass: 1.0e4, depth: -20.0}
+  drag: 1.6e4
+
+limits:
+  drives_start_at_rest: false
+  rope_speed: 2.5                 # m/s
+  rope_acceleration: 2.5          # m/s^2
+  element_angle_deg: 30.0
+  element_rate_deg_s: 20.0
+  element_acceleration_deg_s2: 20.0
+  min_tension_fraction: 0.1
+
+closed_loop:
+  duration_s: 600.0          # 10 minutes
+  period_s: 0.1              # 10 Hz
+  substeps: 10               # plant RK4 at 10 ms
+  delay_s: 0.1
+  history_s: 120.0
+  settle_s: 20.0
+  plant: {rope_stiffness_factor: 0.8, load_mass_factor: 1.1}
+  mru_noise: {position_m: 0.01, velocity_m_s: 0.01, angle_rad: 0.0005, angle_rate_rad_s: 0.0005}
+  mru_filter_s: 1.0          # MRU values fused with its rates (complementary filter)
+  mpc:
+    horizon_s: 2.0
+    steps_per_interval: 1    # RK4 at 0.1 s: stable for the 2.6 Hz rope-load mode (h w = 1.65 < 2.8)
+    solver: sqp
+    hessian: gauss-newton
+    predictor: autoregressive
+    ar_order: 24
+    ar_window_s: 120.0
+    ar_refit_s: 10.0
+
+solver:
+  method: ipopt
+
+operability:
+  hs_m: [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
+  tp_s: [5, 6, 7, 8, 9, 10, 11, 12, 14]
+  headings_deg: [180, 150, 120, 90]
+  seeds: [1, 2, 3]
+  duration_s: 120.0
+  controllers: [idle, pid, mpc]
+  search: bisect
+  criteria:
+    rms_load_error_3d_m: {max: 0.25}     # the load held within a quarter metre (RMS, 3D)
+    min_rope_tension_fraction: {min: 0.1}  # DNV slack criterion
+    max_rope_tension_fraction: {max: 1.5}
+  scatter: {file: null}
+  alpha_factor: 1.0
