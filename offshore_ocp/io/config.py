@@ -63,13 +63,15 @@ def load_config(path):
 
 
 def _resolve_rao_file(data, path):
-    """A relative vessel.sea_state.rao_file is relative to the problem file; it must exist."""
-    sea = data.get("vessel", {}).get("sea_state") if isinstance(data, dict) and \
-        isinstance(data.get("vessel"), dict) else None
-    if isinstance(sea, dict) and isinstance(sea.get("rao_file"), str):
-        rao = Path(sea["rao_file"])
-        if not rao.is_absolute():
-            rao = path.parent / rao
-        if not rao.is_file():
-            raise ConfigError(f"{path}: vessel.sea_state.rao_file: no such file {rao}")
-        sea["rao_file"] = str(rao)
+    """A relative RAO file (``vessel.sea_state.rao_file``, the reel's
+    ``vessel_swaying.sea.rao_file``) is relative to the problem file; it must exist."""
+    for outer, inner in (("vessel", "sea_state"), ("vessel_swaying", "sea")):
+        block = data.get(outer) if isinstance(data, dict) else None
+        sea = block.get(inner) if isinstance(block, dict) else None
+        if isinstance(sea, dict) and isinstance(sea.get("rao_file"), str):
+            rao = Path(sea["rao_file"])
+            if not rao.is_absolute():
+                rao = path.parent / rao
+            if not rao.is_file():
+                raise ConfigError(f"{path}: {outer}.{inner}.rao_file: no such file {rao}")
+            sea["rao_file"] = str(rao)

@@ -215,3 +215,22 @@ def test_bad_files_and_folders_exit_2_in_one_line(tmp_path, write_problem, capsy
         code, _, err = run(["operability", path, "--out", tmp_path / "o2"], capsys)
         assert code == 2 and "operability.scatter.file" in err and why in err and err.count("\n") == 1, err
         assert not (tmp_path / "o2").exists()
+
+
+def test_the_reel_lay_study_passive_against_active(tmp_path, write_problem, capsys):
+    block = {"hs_m": [1.0, 2.0, 3.0], "tp_s": [8.0], "headings_deg": [180.0], "seeds": [1], "duration_s": 30.0,
+             "controllers": ["passive", "active"], "search": "grid",
+             "criteria": {"delta_U_F_kN": {"max": 100.0}}}
+    path = write_problem(problem_data("reel_lay.yaml", operability=block,
+                                      **{"vessel_swaying.sea": {"n_components": 200}}))
+    code, out, err = run(["operability", path, "--out", tmp_path / "o", "--workers", "0", "--no-progress",
+                          "--no-plot"], capsys)
+    assert code == 0, err
+    s = summary(tmp_path / "o")
+    rows = cases(tmp_path / "o")
+    force = {(r["controller"], float(r["hs_m"])): float(r["delta_U_F_kN"]) for r in rows}
+    # the active drive takes the pipe's tension swings off the passive brake in every sea
+    assert all(force[("active", h)] < force[("passive", h)] for h in block["hs_m"])
+    assert force[("passive", 3.0)] > force[("passive", 1.0)]
+    limit = s["limiting_hs_m"]
+    assert (limit["active"]["180"]["8"] or 0.0) >= (limit["passive"]["180"]["8"] or 0.0)

@@ -29,9 +29,10 @@ class ReelLaySetup:
     model_lay: ReelLay          # the optimisation model's lay (smoothed seabed contact, or the plant)
 
 
-def lay_from_config(cfg, contact_smoothing=None):
+def lay_from_config(cfg, contact_smoothing=None, swaying_components=0):
     """The :class:`~offshore_ocp.models.reel.ReelLay` a validated file describes;
-    ``contact_smoothing`` [m] replaces the seabed contact's (the optimal drive's model)."""
+    ``contact_smoothing`` [m] replaces the seabed contact's (the optimal drive's model);
+    ``swaying_components`` K > 0 gives the model K swaying components (an irregular sea)."""
     p, sb, pl, r = cfg.pipe, cfg.seabed, cfg.pipeline, cfg.reel
     pipe = PipeProperties(outer_diameter=p.outer_diameter, wall=p.wall, youngs_modulus=p.youngs_modulus,
                           steel_density=p.steel_density, extra_mass_per_length=p.extra_mass_per_length,
@@ -51,15 +52,17 @@ def lay_from_config(cfg, contact_smoothing=None):
                           brake_slip_speed=r.brake_slip_speed)
     limits = DriveLimits(power=cfg.drive.power_kW * 1e3, force=cfg.drive.force_kN * 1e3,
                          reading=cfg.drive.reading)
-    return ReelLay(reel, Pipeline(config), limits=limits)
+    return ReelLay(reel, Pipeline(config), limits=limits, swaying_components=swaying_components)
 
 
-def loop_from_config(cfg, lay=None):
+def loop_from_config(cfg, lay=None, t_end=None):
+    """The file's closed loops over ``t_end`` [s] (default ``horizon_s``)."""
     c = cfg.controller
     gains = SpeedGains(bandwidth=c.bandwidth_rad_s, integral_ratio=c.integral_ratio,
                        payout_gain=c.payout_gain)
-    return ReelLoop(lay or lay_from_config(cfg), t_end=cfg.horizon_s, dt=1.0 / c.rate_hz,
-                    gains=gains, threads=cfg.solver.threads, min_speed_ratio=c.min_speed_ratio)
+    return ReelLoop(lay or lay_from_config(cfg), t_end=cfg.horizon_s if t_end is None else t_end,
+                    dt=1.0 / c.rate_hz, gains=gains, threads=cfg.solver.threads,
+                    min_speed_ratio=c.min_speed_ratio)
 
 
 def knowledge_from_config(cfg):

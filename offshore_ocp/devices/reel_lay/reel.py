@@ -50,6 +50,9 @@ Modelling choices (stated explicitly):
   is ``tip_aft`` (30 m) aft and ``tip_above`` (15 m) above the rotation centre; the centre is
   placed so that the tip sits at the pipeline's static top for ``psi = 0``. The default tip
   is at ``z = -3 m`` so that it stays submerged (the pipeline model assumes it).
+  In an irregular sea (``swaying_components = K > 0``) ``psi`` is the vessel's pitch, a sum
+  of K harmonic components held in the parameter vector (:mod:`.irregular_swaying`),
+  ramped in the same way and added to the harmonic term (whose ``A`` is then 0).
 * **Steady state without waves** (brake+drive reading): ``M_b = r_R T0`` gives
   ``omega0 = v_lay / r_R``, ``delta = 0`` and the static pipeline as an exact equilibrium.
 
@@ -65,6 +68,7 @@ import casadi as ca
 import numpy as np
 
 from ...models.model import Model
+from .irregular_swaying import swaying_sum
 from .pipeline import Pipeline, nominal_config
 
 READINGS = ("brake+drive", "all-electric")
@@ -119,6 +123,13 @@ def wave_ramp(t, ramp_s):
     dr = 30.0 * s ** 2 * (1.0 - s) ** 2 / ramp_s
     ddr = 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / ramp_s ** 2
     return r, dr, ddr
+
+
+def ramped(t, series, ramp_s):
+    """(psi, psi', psi'') of ``r(t) S(t)`` from ``series = (S, S', S'')`` (product rule)."""
+    S, dS, ddS = series
+    r, dr, ddr = wave_ramp(t, ramp_s)
+    return r * S, dr * S + r * dS, ddr * S + 2.0 * dr * dS + r * ddS
 
 
 def vessel_motion(t, amplitude_deg=4.0, period=8.0, ramp_s=0.0):
@@ -178,11 +189,16 @@ def tip_kinematics(psi, psi_dot, centre, aft=30.0, above=15.0, psi_ddot=None):
 
 
 class ReelLay:
-    """Reel (rigid drum) + pipeline (lumped mass) + vessel swaying; see module docstring."""
+    """Reel (rigid drum) + pipeline (lumped mass) + vessel swaying; see module docstring.
+    ``swaying_components`` K > 0 adds K harmonic components of the swaying (an irregular
+    sea's pitch) to the parameter vector; K = 0 is the harmonic swaying alone."""
 
     def __init__(self, reel=None, pipeline=None, n_segments=8, top_tension=1.3e6,
-                 top_z=-3.0, limits=None):
+                 top_z=-3.0, limits=None, swaying_components=0):
         self.reel = reel or ReelProperties()
+        self.swaying_components = int(swaying_components)
+        if self.swaying_components < 0:
+            raise ValueError(f"swaying_components must be >= 0, not {swaying_components}")
         self.limits = limits or DriveLimits()
         if pipeline is None:
             cfg, _ = nominal_config(n_segments, top_tension=top_tension, top_z=top_z)
@@ -233,16 +249,29 @@ class ReelLay:
                     power=self.T0 * r.radius * omega0,
                     x0=np.r_[self.static["q"], np.zeros_like(self.static["q"]), 0.0, omega0, 0.0])
 
-    def parameters(self, amplitude_deg=None, period=None, limits=None, M_brake=None):
+    def parameters(self, amplitude_deg=None, period=None, limits=None, M_brake=None, swaying=None):
         """Parameter vector [M_brake, A_deg, period_s, P_max, F_max] of :meth:`casadi_model`
         for a reading: "brake+drive" keeps the operator's brake at ``r_R T0``,
-        "all-electric" sets it to zero."""
+        "all-electric" sets it to zero. With K swaying components it goes on with
+        ``swaying`` (:class:`~.irregular_swaying.SwayingComponents`; None: none) padded to K."""
         r, lim = self.reel, limits or self.limits
         if M_brake is None:
             M_brake = self.passive_steady_state()["M_brake"] if lim.reading == "brake+drive" else 0.0
-        return np.array([M_brake,
-                         r.amplitude_deg if amplitude_deg is None else amplitude_deg,
-                         r.period if period is None else period, lim.power, lim.force], float)
+        p = np.array([M_brake,
+                      r.amplitude_deg if amplitude_deg is None else amplitude_deg,
+                      r.period if period is None else period, lim.power, lim.force], float)
+        k = self.swaying_components
+        if swaying is not None and not k:
+            raise ValueError("this ReelLay has no swaying components (swaying_components = 0)")
+        if not k:
+            return p
+        return np.r_[p, np.zeros(3 * k) if swaying is None else swaying.parameters(k)]
+
+    def swaying_parameter_names(self):
+        """Names of the swaying components' parameters (after the five of the harmonic model)."""
+        k = range(1, self.swaying_components + 1)
+        return ([f"swaying_amplitude_{i}" for i in k] + [f"swaying_omega_{i}" for i in k]
+                + [f"swaying_phase_{i}" for i in k])
 
     # ------------------------------------------------------------------ symbolic
     def _build(self):
@@ -253,9 +282,13 @@ class ReelLay:
         q, v = x[:n2], x[n2:2 * n2]
         omega, delta = x[2 * n2 + 1], x[2 * n2 + 2]
         M_cmd = ca.SX.sym("M_drive")
-        p = ca.SX.sym("p", 5)
+        k = self.swaying_components
+        p = ca.SX.sym("p", 5 + 3 * k)
         M_b, A, period, P_max, F_max = (p[i] for i in range(5))
         psi, dpsi, ddpsi = vessel_motion(t, A, period, r.ramp_s)
+        if k:
+            sea = ramped(t, swaying_sum(t, p[5:5 + k], p[5 + k:5 + 2 * k], p[5 + 2 * k:]), r.ramp_s)
+            psi, dpsi, ddpsi = psi + sea[0], dpsi + sea[1], ddpsi + sea[2]
         tx, tz, tvx, tvz = tip_kinematics(psi, dpsi, self.centre, r.tip_aft, r.tip_above)
         excess = r.radius * omega - r.lay_speed
         t0 = self.t0
@@ -287,7 +320,8 @@ class ReelLay:
     def casadi_model(self, limiter=True, moment_unit=1.0):
         """:class:`Model`: states [q, v, theta, omega, delta], control ``M_drive`` (the
         commanded drive moment; applied through the converter's limits if ``limiter``),
-        parameters M_brake, A_deg, period_s, power_max, force_max. ``moment_unit`` (e.g.
+        parameters M_brake, A_deg, period_s, power_max, force_max (and the swaying
+        components', :meth:`swaying_parameter_names`). ``moment_unit`` (e.g.
         1e6) makes the control the moment in that unit (``M_drive_MNm``), which an
         optimiser needs: in N m its steps are a million times the states'."""
         names = [f"{c}{i}" for i in range(1, self.pipe.nfree + 1) for c in ("x", "z")]
@@ -300,7 +334,8 @@ class ReelLay:
             xdot = ca.substitute(xdot, self._u, moment_unit * u)
             outputs = {k: ca.substitute(v, self._u, moment_unit * u) for k, v in outputs.items()}
         return Model("reel_lay", self._t, self._x, u, self._p, xdot, states,
-                     [control], ["M_brake", "A_deg", "period_s", "power_max", "force_max"],
+                     [control], ["M_brake", "A_deg", "period_s", "power_max", "force_max"]
+                     + self.swaying_parameter_names(),
                      self.parameters(), outputs=outputs, x0=self.passive_steady_state()["x0"])
 
     # ------------------------------------------------------------------ simulation

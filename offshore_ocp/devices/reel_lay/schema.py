@@ -4,6 +4,8 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from ...schema.common import IpoptConfig, ProblemBase, Strict, VesselConfig
+from ...schema.operability import OperabilityConfig, check_operability
+from .operability_names import CONTROLLERS, STATISTICS
 
 
 class PipeConfig(Strict):
@@ -65,12 +67,32 @@ class RampTipConfig(Strict):
     above: float = Field(15.0, description="tip above the vessel's rotation centre, m")
 
 
+class SwayingSeaConfig(Strict):
+    """The swaying in an irregular sea (ocp operability): the vessel's pitch from its RAO
+    table in a JONSWAP sea (DNV-RP-C205); Hs, Tp, heading and seed are each case's. The
+    reel file has no vessel block, so the other sea-state keys are here."""
+
+    n_components: int = Field(200, ge=200, le=2000, description="wave components, each a harmonic component of "
+                                                               "the swaying in the model's parameters, -")
+    gamma: float | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor, -; null: DNV's "
+                                                              "Tp/sqrt(Hs) rule")
+    rao_file: str | None = Field(None, description="RAO table, a CSV file with the shipped table's columns "
+                                                   "(absolute, or relative to the working directory); null: the "
+                                                   "shipped 83 m supply vessel")
+    rao_axes: Literal["mss", "fwd-port-up"] = Field(
+        "mss", description="axes of rao_file: mss (x forward, y starboard, z down) or fwd-port-up (x forward, "
+                           "y port, z up)")
+
+
 class SwayingConfig(Strict):
-    """psi = A sin(2 pi t / T), ramped in over ramp_s."""
+    """psi = A sin(2 pi t / T), ramped in over ramp_s; in an irregular sea (ocp
+    operability) psi is the vessel's pitch instead, ramped in the same way."""
 
     amplitude_deg: float = Field(4.0, ge=0, le=15, description="swaying amplitude A, deg")
     period_s: float = Field(8.0, ge=2, le=30, description="swaying period T, s")
     ramp_s: float = Field(10.0, ge=0, description="wave ramped in over this time, s")
+    sea: SwayingSeaConfig = Field(SwayingSeaConfig(), description="the swaying in an irregular sea (ocp "
+                                                                   "operability)")
 
 
 class ReelDriveConfig(Strict):
@@ -192,6 +214,14 @@ class ReelLayProblem(ProblemBase):
     controller: ControllerConfig = Field(ControllerConfig(), description="the active drive's controller")
     sweep: SweepConfig = Field(SweepConfig(), description="the seas of ocp sweep")
     solver: ReelSolverConfig = Field(ReelSolverConfig(), description="the solver")
+    operability: OperabilityConfig | None = Field(
+        None, description="the sea states, controllers (passive, active) and criteria of ocp operability; "
+                          "null: none")
+
+    @model_validator(mode="after")
+    def _operability(self):
+        check_operability(self.operability, CONTROLLERS, STATISTICS)
+        return self
 
     @model_validator(mode="after")
     def _no_vessel(self):
