@@ -20,7 +20,7 @@ import numpy as np
 
 from ...analysis.cases import with_sea_state
 from ...analysis.statistics import response_statistics
-from ...control.compiled_fed_loop import fed_loop_function, run_fed_cases
+from ...control.compiled_fed_loop import SymbolicIdle, fed_loop_function, run_fed_cases
 from ...control.symbolic_heave_pid import SymbolicFeedforwardPid
 from ...motion.pulley_input import interval_inputs
 from .loop import plant_model
@@ -32,17 +32,6 @@ from .simulate import mru_record, scenario, simulate
 SENSORS = tuple(f"pulley_{kind}{axis}" for kind in ("", "v", "a") for axis in "xyz")
 LIMIT_TOLERANCE = 1e-3
 _LOOPS = {}                         # compiled loops of this process, by what they depend on
-
-
-class _IdleSymbolic:
-    n_state = 0
-
-    def initial_state(self):
-        return []
-
-    def step(self, t, m, state):
-        import casadi as ca
-        return ca.SX(0.0), ca.SX(0, 1), ca.SX(0, 1)
 
 
 def _loop(cfg, controller, sc):
@@ -57,7 +46,7 @@ def _loop(cfg, controller, sc):
                                          sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
                                          speed_gain=p.speed_gain)
         else:
-            law = _IdleSymbolic()
+            law = SymbolicIdle(1)
         n_inputs = len(plant.p) - 3
         F = fed_loop_function(plant, law, sc.period_s, sc.substeps, STATE_NAMES, sc.periods, n_inputs,
                               SENSORS, sc.delay_periods)

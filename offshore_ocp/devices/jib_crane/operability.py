@@ -22,12 +22,11 @@ import json
 import math
 import time
 
-import casadi as ca
 import numpy as np
 
 from ...analysis.cases import with_sea_state
 from ...analysis.statistics import response_statistics
-from ...control.compiled_fed_loop import fed_loop_function, run_fed_cases
+from ...control.compiled_fed_loop import SymbolicIdle, fed_loop_function, run_fed_cases
 from ...motion.dof_input import DofInput, interval_inputs
 from .model import PARAM_NAMES, STATE_NAMES, rest_geometry
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
@@ -40,19 +39,9 @@ LIMIT_TOLERANCE = 1e-3
 _LOOPS = {}                         # compiled loops of this process, by what they depend on
 
 
-class _IdleSymbolic:
-    n_state = 0
-
-    def initial_state(self):
-        return []
-
-    def step(self, t, m, state):
-        return ca.SX.zeros(3), ca.SX(0, 1), ca.SX(0, 1)
-
-
 def _law(cfg, controller, nominal):
     if controller == "idle":
-        return _IdleSymbolic()
+        return SymbolicIdle(3)
     c, g = cfg.closed_loop, cfg.closed_loop.pid
     return SymbolicIkFeedforwardPid(nominal, DofInput(c.period_s), c.period_s, _delay(cfg),
                                     SymbolicLimiter(cfg, nominal), pid_gains(cfg), g.z_filter_rad_s,
