@@ -7,7 +7,7 @@ import offshore_ocp
 
 PACKAGE = Path(offshore_ocp.__file__).resolve().parent
 CORE = ("ocp", "models", "drives", "motion", "rfem", "control", "schema")
-FRONT = ("cli", "io", "analysis", "__init__")
+FRONT = ("cli", "cli_operability", "io", "analysis", "__init__")
 REGISTRY_MODULES = {"offshore_ocp.devices", "offshore_ocp.devices.base"}
 
 
@@ -70,6 +70,12 @@ def violations(root=PACKAGE):
 
 def test_the_package_keeps_the_import_rule():
     assert violations() == []
+
+
+def test_every_module_is_core_front_or_device():
+    tops = {p.stem if p.is_file() else p.name for p in PACKAGE.iterdir()
+            if (p.suffix == ".py") or (p / "__init__.py").is_file()}
+    assert tops - set(CORE) - set(FRONT) - {"devices"} == set()
 
 
 def test_every_device_package_is_registered():
