@@ -75,6 +75,7 @@ class DaskExecutor:
 
     def __init__(self, workers=None, scheduler=None, retries=2):
         import logging
+        import warnings
 
         from dask.distributed import Client, LocalCluster
 
@@ -85,8 +86,10 @@ class DaskExecutor:
             self.description = f"the Dask scheduler at {scheduler}"
         else:
             n = int(workers or os.cpu_count() or 1)
-            self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                        dashboard_address=None, silence_logs=logging.ERROR)
+            with warnings.catch_warnings():         # e.g. "port 8787 in use": not the user's business
+                warnings.simplefilter("ignore")
+                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                            dashboard_address=":0", silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
             self.description = f"a local Dask cluster of {n} worker processes"
         self.workers = len(self.client.scheduler_info()["workers"])
