@@ -50,42 +50,51 @@ def judge(record, criteria):
     return check(record["statistics"], criteria)
 
 
+def _estimate_total(op, columns):
+    """Cases the study will run at most (bisect: ceil(log2(n + 1)) cells a column)."""
+    per_column = len(op.hs_m) if op.search == "grid" else math.ceil(math.log2(len(op.hs_m) + 1))
+    return len(columns) * per_column * len(op.seeds)
+
+
+def _run_round(cfg, device, executor, store, run, cases, identity, progress):
+    """Run the cases of one round that the store does not hold, keeping each as it finishes."""
+    keys = {case: case_key(identity, case.parameters()) for case in cases}
+    missing = [case for case in cases if keys[case] not in store]
+    for case in cases:
+        if keys[case] in store:
+            run.records[case] = store.cases[keys[case]]
+    run.reused += len(cases) - len(missing)
+    if progress is not None:
+        progress.update(len(cases) - len(missing))
+
+    def on_done(case, record):
+        store.add(keys[case], {**record, "case": case.parameters()})
+        run.records[case] = store.cases[keys[case]]
+        run.computed += 1
+        if progress is not None:
+            progress.update(1)
+
+    compiled = device.module("operability").COMPILED
+    executor.run(device.name, cfg, batches(missing, compiled, executor.workers), on_done)
+
+
 def run_study(cfg, device, executor, store, progress=None):
     """Search every column of ``cfg.operability`` on ``executor``; ``progress`` (a tqdm-like
     bar or None) is told of each case done and of the estimated total."""
     op = cfg.operability
-    identity = problem_identity(cfg)
-    criteria = criteria_of(op)
-    compiled = device.module("operability").COMPILED
+    identity, criteria = problem_identity(cfg), criteria_of(op)
     columns = [(c, float(h), float(t)) for c in op.controllers for h in op.headings_deg for t in op.tp_s]
     searches = {col: column_search(op.hs_m, op.search) for col in columns}
     requests = {col: next(gen) for col, gen in searches.items()}
     run = StudyRun()
     start = time.perf_counter()
-    if progress is not None:            # bisect: at most ceil(log2(n + 1)) cells a column
-        per_column = len(op.hs_m) if op.search == "grid" else math.ceil(math.log2(len(op.hs_m) + 1))
-        progress.total = len(columns) * per_column * len(op.seeds)
+    if progress is not None:
+        progress.total = _estimate_total(op, columns)
         progress.refresh()
     while requests:
         run.rounds += 1
         cases = [case for col, hss in requests.items() for hs in hss for case in cell_cases((*col, hs), op.seeds)]
-        keys = {case: case_key(identity, case.parameters()) for case in cases}
-        missing = [case for case in cases if keys[case] not in store]
-        for case in cases:
-            if keys[case] in store:
-                run.records[case] = store.cases[keys[case]]
-        run.reused += len(cases) - len(missing)
-        if progress is not None:
-            progress.update(len(cases) - len(missing))
-
-        def on_done(case, record):
-            store.add(keys[case], {**record, "case": case.parameters()})
-            run.records[case] = store.cases[keys[case]]
-            run.computed += 1
-            if progress is not None:
-                progress.update(1)
-
-        executor.run(device.name, cfg, batches(missing, compiled, executor.workers), on_done)
+        _run_round(cfg, device, executor, store, run, cases, identity, progress)
         answered = {}
         for col, hss in requests.items():
             verdict = {hs: all(judge(run.records[c], criteria)[0] for c in cell_cases((*col, hs), op.seeds))
@@ -95,8 +104,8 @@ def run_study(cfg, device, executor, store, progress=None):
             except StopIteration as stop:
                 run.searches[col] = stop.value
         requests = answered
-        if progress is not None and not requests:
-            progress.total = progress.n
-            progress.refresh()
+    if progress is not None:
+        progress.total = progress.n
+        progress.refresh()
     run.wall_time_s = time.perf_counter() - start
     return run
