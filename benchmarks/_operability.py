@@ -50,12 +50,14 @@ def load_phases(results, name, phases):
 
 
 def limits_table(summary, controller):
-    """Markdown rows: heading x Tp of the limiting Hs."""
+    """Markdown rows: heading x Tp of the limiting Hs (">= top": every cell of the column passed)."""
     tp = summary["tp_s"]
     lines = ["| heading [deg] | " + " | ".join(f"Tp {t:g} s" for t in tp) + " | workability |",
              "|---|" + "---|" * (len(tp) + 1)]
     for h, row in summary["limiting_hs_m"][controller].items():
-        cells = ["< " + f"{summary['hs_m'][0]:g}" if v is None else f"{v:g}" for v in row.values()]
+        top = max(summary["hs_m"])
+        cells = ["< " + f"{summary['hs_m'][0]:g}" if v is None else (f">= {v:g}" if v == top else f"{v:g}")
+                 for v in row.values()]
         lines.append(f"| {h} | " + " | ".join(cells) + f" | {summary['workability_pct'][controller][h]:.1f} % |")
     lines.append("| best heading | " + " | " * (len(tp) - 1) +
                  f" | {summary['workability_pct'][controller]['best_heading']:.1f} % |")

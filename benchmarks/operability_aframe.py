@@ -9,8 +9,9 @@ and the summary benchmarks/results/operability_aframe.md is rewritten from those
   files (cases.csv, operability.json, operability.png, polar.png) in results/operability_aframe/;
 - grid: the idle and PID columns again with ``search: grid`` (every cell): the same limiting Hs,
   and how many more cases that takes;
-- speedup: a sub-study (every controller, 2 Tp x 2 headings x 3 seeds, grid) with 1 and with 2
-  workers, run 1 2 1 2: the wall time of the command and the speed-up (target >= 1.8x).
+- speedup: a sub-study (every controller, Hs 2 and 4 m, Tp 9 s, headings 180 and 120 deg, 3 seeds,
+  grid: 36 cases, 12 of them MPC) with 1 and with 2 workers, run 1 2 1 2: the wall time of the
+  command and the speed-up (target >= 1.8x). The whole study on 1 worker would take hours.
 """
 import argparse
 import shutil
@@ -52,8 +53,8 @@ def speedup(results):
     runs = []
     load0 = load_average()
     with tempfile.TemporaryDirectory() as tmp:
-        path = study_variant(PROBLEM, Path(tmp), "sub", tp_s=[7.0, 11.0], headings_deg=[180.0, 120.0],
-                             hs_m=[1.0, 2.0, 3.0, 4.0], search="grid")
+        path = study_variant(PROBLEM, Path(tmp), "sub", tp_s=[9.0], headings_deg=[180.0, 120.0],
+                             hs_m=[2.0, 4.0], search="grid")
         for workers in ("1", "2", "1", "2"):
             out = Path(tmp) / f"w{workers}"
             wall, s = run_study(path, out, "--workers", workers, "--fresh", "--no-plot")
@@ -98,8 +99,8 @@ def report(results):
     if "speedup" in phases:
         p = phases["speedup"]
         met = "met" if p["speedup_median"] >= p["target"] else "NOT MET"
-        lines += ["## 1 against 2 workers (a sub-study: every controller, Tp 7 and 11 s, headings 180 and "
-                  "120 deg, Hs 1-4 m, 3 seeds, grid)", "",
+        lines += ["## 1 against 2 workers (a sub-study: every controller, Hs 2 and 4 m, Tp 9 s, headings 180 "
+                  "and 120 deg, 3 seeds, grid: 36 cases, 12 of them MPC)", "",
                   f"- load average at start {p['environment']['load_average_1_5_15_min_at_start']}, at end "
                   f"{p['environment']['load_average_1_5_15_min_at_end']}",
                   "- wall time of the whole command (cluster start included), runs in the order 1 2 1 2: "
