@@ -15,6 +15,7 @@ and the summary benchmarks/results/operability_aframe.md is rewritten from those
 """
 import argparse
 import shutil
+import statistics
 import sys
 import tempfile
 from pathlib import Path
@@ -65,7 +66,7 @@ def speedup(results):
     two = sorted(r["wall_time_s"] for r in runs if r["workers"] == 2)
     ratio = [a / b for a, b in zip([r["wall_time_s"] for r in runs if r["workers"] == 1],
                                    [r["wall_time_s"] for r in runs if r["workers"] == 2])]
-    return {"runs": runs, "speedup_per_pair": ratio, "speedup_median": sorted(ratio)[len(ratio) // 2],
+    return {"runs": runs, "speedup_per_pair": ratio, "speedup_median": statistics.median(ratio),
             "target": SPEEDUP_TARGET, "one_worker_s": one, "two_workers_s": two,
             "environment": environment(f"python benchmarks/{NAME}.py speedup", load0, load_average())}
 
@@ -95,7 +96,17 @@ def report(results):
         lines += ["## bisect against grid (idle and PID columns)", "",
                   f"- grid: {g['grid_cases']} cases; bisect: {g['bisect_cases_idle_pid']} cases of idle and PID "
                   f"in the table's study -> {g['saving']:.2f}x fewer",
-                  f"- the same limiting Hs in every column: {g['same_limiting_hs']}", ""]
+                  f"- the same limiting Hs in every column: {g['same_limiting_hs']}"]
+        if "table" in phases:
+            s = phases["table"]["summary"]
+            per_controller = s["cases_of_the_full_grid"] // len(s["controllers"])
+            lines += [f"- the whole study (bisect): {s['cases_total']} cases of the grid's "
+                      f"{s['cases_of_the_full_grid']} ({s['cases_of_the_full_grid'] / s['cases_total']:.2f}x fewer); "
+                      "per controller " + ", ".join(f"{c} {n} of {per_controller}"
+                                                    for c, n in s["cases_by_controller"].items())
+                      + " (the MPC's full grid was not run: at the measured cost per case it would take about "
+                      f"{per_controller * s['per_case_wall_time_s']['mpc'] / 2 / 3600:.1f} h on 2 workers)"]
+        lines += [""]
     if "speedup" in phases:
         p = phases["speedup"]
         met = "met" if p["speedup_median"] >= p["target"] else "NOT MET"

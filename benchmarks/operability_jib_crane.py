@@ -10,8 +10,8 @@ idle and the IK feedforward + PID, and the MPC on a sub-grid.
   magnitude dearer than a compiled one, so the full grid with MPC is left to a cluster).
 """
 import argparse
-import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -24,11 +24,11 @@ PHASES = ("table", "mpc")
 
 
 def _phase(results, phase, folder, **block):
-    path = study_variant(PROBLEM, Path(results) / ".studies", f"{NAME}_{phase}", **block)
-    load0 = load_average()
-    wall, s = run_study(path, folder, "--workers", "2", "--fresh")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = study_variant(PROBLEM, Path(tmp), f"{NAME}_{phase}", **block)
+        load0 = load_average()
+        wall, s = run_study(path, folder, "--workers", "2", "--fresh")
     (folder / "cases.jsonl").unlink(missing_ok=True)
-    shutil.rmtree(Path(results) / ".studies", ignore_errors=True)
     return {"wall_time_s": wall, "summary": {k: v for k, v in s.items() if k != "problem"},
             "environment": environment(f"python benchmarks/{NAME}.py {phase}", load0, load_average())}
 
