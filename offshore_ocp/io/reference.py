@@ -71,13 +71,16 @@ def _is_model(t):
 
 
 def _block(annotation):
-    """(the block model, whether it is a list of them) of a field, or (None, False)."""
+    """(the block model, the suffix its keys take: "" one block, "[]" a list of them,
+    ".<name>" a mapping of names the user chooses to them) of a field, or (None, "")."""
     inner, _ = _optional(annotation)
     if _is_model(inner):
-        return inner, False
+        return inner, ""
     if typing.get_origin(inner) is list and _is_model(typing.get_args(inner)[0]):
-        return typing.get_args(inner)[0], True
-    return None, False
+        return typing.get_args(inner)[0], "[]"
+    if typing.get_origin(inner) is dict and _is_model(typing.get_args(inner)[1]):
+        return typing.get_args(inner)[1], ".<name>"
+    return None, ""
 
 
 def _type_name(annotation):
@@ -91,6 +94,8 @@ def _type_name(annotation):
         name = "[" + ", ".join(_type_name(a) for a in args) + "]"
     elif origin is list:
         name = "list of " + ("blocks" if _is_model(args[0]) else _type_name(args[0]))
+    elif origin is dict:
+        name = "name -> " + ("block" if _is_model(args[1]) else _type_name(args[1]))
     elif isinstance(inner, type):
         name = inner.__name__
     else:
@@ -171,10 +176,9 @@ def _walk(model, path, defaults, parent, out):
         text = field.description or ""
         description, _, null = text.partition(NULL_MARK)
         rows.append(Row(key, _type_name(field.annotation), shown, _range(field), description, null))
-        block, many = _block(field.annotation)
+        block, suffix = _block(field.annotation)
         if block is not None and not text.startswith(UNUSED_MARK):
-            children.append((block, key + ("[]" if many else ""),
-                             value if isinstance(value, BaseModel) else None))
+            children.append((block, key + suffix, value if isinstance(value, BaseModel) else None))
     out.append(Table(path, _purpose(model), tuple(rows), parent))
     for block, key, value in children:
         _walk(block, key, value, path, out)
@@ -191,11 +195,11 @@ def leaf_fields(schema):
     def walk(model, path):
         for name, field in model.model_fields.items():
             key = f"{path}.{name}" if path else name
-            block, many = _block(field.annotation)
+            block, suffix = _block(field.annotation)
             if block is None:
                 yield key, field
             else:
-                yield from walk(block, key + ("[]" if many else ""))
+                yield from walk(block, key + suffix)
     yield from walk(schema, "")
 
 

@@ -15,8 +15,10 @@ from .common import Strict
 class CriterionConfig(Strict):
     """Bounds on one statistic of a case; at least one of min and max."""
 
-    min: float | None = Field(None, description="the statistic must be at least this (its unit)")
-    max: float | None = Field(None, description="the statistic must be at most this (its unit)")
+    min: float | None = Field(None, description="the statistic must be at least this, in the unit its name "
+                                                "ends in: m, s, kN, kW, deg, % or -")
+    max: float | None = Field(None, description="the statistic must be at most this, in the unit its name "
+                                                "ends in: m, s, kN, kW, deg, % or -")
 
     @model_validator(mode="before")
     @classmethod

@@ -101,5 +101,9 @@ def _page_keys():
 def test_every_key_of_a_shipped_problem_is_in_the_page(problem):
     data = yaml.safe_load(problem.read_text())
     listed = _page_keys()[data["device"]]
-    absent = [key for key in _file_keys(data) if key not in listed]
+    # a mapping of names the user chooses (operability.criteria.<name>) matches any name
+    patterns = {k[:k.index("<name>") + len("<name>")] for k in listed if "<name>" in k} | \
+        {k for k in listed if "<name>" in k}
+    named = [re.compile(re.escape(k).replace(re.escape("<name>"), r"[^.]+") + "$") for k in patterns]
+    absent = [key for key in _file_keys(data) if key not in listed and not any(p.match(key) for p in named)]
     assert not absent, f"{problem.name}: keys not in {DEFAULT_PATH}: {', '.join(absent)} (run {REGENERATE})"
