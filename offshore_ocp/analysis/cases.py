@@ -40,6 +40,16 @@ class Case:
         return asdict(self)
 
 
+def batch_controller(cases, controllers):
+    """The one controller of a batch handed to ``run_cases``, checked against the device's."""
+    controller = cases[0].controller
+    if any(c.controller != controller for c in cases):
+        raise ValueError("run_cases takes the cases of one controller")
+    if controller not in controllers:
+        raise ValueError(f"controller {controller!r}: expected one of {', '.join(controllers)}")
+    return controller
+
+
 def cell_cases(cell, seeds):
     controller, heading, tp, hs = cell
     return [Case(controller, float(heading), float(tp), float(hs), int(s)) for s in seeds]

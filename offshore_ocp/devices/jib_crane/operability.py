@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from ...analysis.cases import with_sea_state
+from ...analysis.cases import batch_controller, with_sea_state
 from ...analysis.statistics import response_statistics
 from ...control.compiled_fed_loop import SymbolicIdle, fed_loop_function, run_fed_cases
 from ...motion.dof_input import DofInput, interval_inputs
@@ -169,11 +169,6 @@ def _run_python(cfg, case):
 
 def run_cases(cfg, cases):
     """The statistics of each case (all of one controller), in order (``analysis/cases.py``)."""
-    controller = cases[0].controller
-    if any(c.controller != controller for c in cases):
-        raise ValueError("run_cases takes the cases of one controller")
-    if controller not in CONTROLLERS:
-        raise ValueError(f"controller {controller!r}: expected one of {', '.join(CONTROLLERS)}")
-    if controller in COMPILED:
+    if batch_controller(cases, CONTROLLERS) in COMPILED:
         return _run_compiled(cfg, cases)
     return [_run_python(cfg, c) for c in cases]
