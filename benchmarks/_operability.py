@@ -62,3 +62,19 @@ def limits_table(summary, controller):
     lines.append("| best heading | " + " | " * (len(tp) - 1) +
                  f" | {summary['workability_pct'][controller]['best_heading']:.1f} % |")
     return lines
+
+
+def study_lines(s, level="##"):
+    """Markdown of one study: its grid, criteria, cases and per-case times, then per
+    controller the limiting-Hs table (headings at ``level``)."""
+    lines = [f"{len(s['hs_m'])} Hs x {len(s['tp_s'])} Tp x {len(s['headings_deg'])} headings x {len(s['seeds'])} "
+             f"seeds x {', '.join(s['controllers'])}; {s['duration_s']:g} s per realisation; search {s['search']}; "
+             "criteria " + ", ".join(f"{k} {v}" for k, v in s["criteria"].items()) + ".", "",
+             f"Cases run: {s['cases_total']} of the full grid's {s['cases_of_the_full_grid']} "
+             f"({s['cases_failed']} failed to run) in {s['wall_time_s']:.0f} s on {s['executor']}; median wall "
+             "time per case: " + ", ".join(f"{c} {v:.2f} s" for c, v in s["per_case_wall_time_s"].items()) + ".",
+             ""]
+    for c in s["controllers"]:
+        lines += [f"{level} {c}: limiting Hs [m] and workability (scatter: {Path(s['scatter']['source']).name})",
+                  ""] + limits_table(s, c) + [""]
+    return lines

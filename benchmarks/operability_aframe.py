@@ -22,7 +22,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _environment import RESULTS, environment, header_lines, load_average  # noqa: E402
-from _operability import ROOT, limits_table, load_phases, run_study, save_phase, study_variant  # noqa: E402
+from _operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant  # noqa: E402
 
 NAME = "operability_aframe"
 PROBLEM = ROOT / "problems/aframe_operability.yaml"
@@ -77,18 +77,7 @@ def report(results):
     if "table" in phases:
         t = phases["table"]
         s = t["summary"]
-        lines += header_lines(t["environment"], t["wall_time_s"]) + ["",
-                  f"{len(s['hs_m'])} Hs x {len(s['tp_s'])} Tp x {len(s['headings_deg'])} headings x "
-                  f"{len(s['seeds'])} seeds x {', '.join(s['controllers'])}; {s['duration_s']:g} s per "
-                  f"realisation; search {s['search']}; criteria "
-                  + ", ".join(f"{k} {v}" for k, v in s["criteria"].items()) + ".", "",
-                  f"Cases run: {s['cases_total']} of the full grid's {s['cases_of_the_full_grid']} "
-                  f"({s['cases_failed']} failed to run) in {s['wall_time_s']:.0f} s on {s['executor']}; "
-                  "median wall time per case: "
-                  + ", ".join(f"{c} {v:.2f} s" for c, v in s["per_case_wall_time_s"].items()) + ".", ""]
-        for c in s["controllers"]:
-            lines += [f"## {c}: limiting Hs [m] and workability (scatter: shipped MET Norway hindcast)", ""]
-            lines += limits_table(s, c) + [""]
+        lines += header_lines(t["environment"], t["wall_time_s"]) + [""] + study_lines(s)
         lines += ["![Hs-Tp maps](operability_aframe/operability.png)", "",
                   "![limiting Hs against heading](operability_aframe/polar.png)", ""]
     if "grid" in phases:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _environment import RESULTS, environment, header_lines, load_average  # noqa: E402
-from _operability import ROOT, limits_table, load_phases, run_study, save_phase, study_variant  # noqa: E402
+from _operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant  # noqa: E402
 
 NAME = "operability_jib_crane"
 PROBLEM = ROOT / "problems/jib_crane_operability.yaml"
@@ -34,17 +34,7 @@ def _phase(results, phase, folder, **block):
 
 
 def _section(s, title):
-    lines = [f"## {title}", "",
-             f"{len(s['hs_m'])} Hs x {len(s['tp_s'])} Tp x {len(s['headings_deg'])} headings x {len(s['seeds'])} "
-             f"seeds; {s['duration_s']:g} s per realisation; search {s['search']}; criteria "
-             + ", ".join(f"{k} {v}" for k, v in s["criteria"].items()) + ".", "",
-             f"Cases run: {s['cases_total']} of the full grid's {s['cases_of_the_full_grid']} "
-             f"({s['cases_failed']} failed to run) in {s['wall_time_s']:.0f} s on {s['executor']}; median wall "
-             "time per case: " + ", ".join(f"{c} {v:.2f} s" for c, v in s["per_case_wall_time_s"].items()) + ".",
-             ""]
-    for c in s["controllers"]:
-        lines += [f"### {c}: limiting Hs [m] and workability", ""] + limits_table(s, c) + [""]
-    return lines
+    return [f"## {title}", ""] + study_lines(s, "###")
 
 
 def report(results):

@@ -1,4 +1,4 @@
-# Operability of the A-frame heave compensation (issue 15): `ocp operability`.
+# Operability of the A-frame heave compensation: `ocp operability`.
 # The set-up of problems/aframe_mpc.yaml (the A-frame on the stern of the shipped 83 m supply
 # vessel, a mismatched plant, a delayed and noisy MRU) run over a grid of sea states with
 # three compensators; the limiting Hs per Tp and heading and the workability on the shipped

@@ -1,4 +1,4 @@
-# Operability of the jib crane's load stabilisation (issue 15): `ocp operability`.
+# Operability of the jib crane's load stabilisation: `ocp operability`.
 # The set-up of problems/jib_crane_mpc.yaml (the crane of section 10.3 over the side of the
 # shipped 83 m supply vessel, a mismatched plant, a delayed, noisy and filtered MRU) over a
 # grid of sea states with the drives idle, the IK feedforward + PID and the MPC. duration_s is

@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 from ...analysis.cases import batch_controller, with_sea_state
+from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
 from ...control.compiled_fed_loop import SymbolicIdle, fed_loop_function, run_fed_cases
 from ...control.symbolic_heave_pid import SymbolicFeedforwardPid
@@ -31,29 +32,29 @@ from .simulate import mru_record, scenario, simulate
 
 SENSORS = tuple(f"pulley_{kind}{axis}" for kind in ("", "v", "a") for axis in "xyz")
 LIMIT_TOLERANCE = 1e-3
-_LOOPS = {}                         # compiled loops of this process, by what they depend on
+_LOOPS = LoopCache(4)               # compiled loops of this process, by what they depend on
+
+
+def _build(cfg, controller, sc):
+    plant = plant_model(sc)
+    if controller == "pid":
+        p = cfg.closed_loop.pid
+        law = SymbolicFeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
+                                     sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
+                                     speed_gain=p.speed_gain)
+    else:
+        law = SymbolicIdle(1)
+    n_inputs = len(plant.p) - 3
+    F = fed_loop_function(plant, law, sc.period_s, sc.substeps, STATE_NAMES, sc.periods, n_inputs,
+                          SENSORS, sc.delay_periods)
+    return F, plant
 
 
 def _loop(cfg, controller, sc):
     """The compiled loop of ``controller`` for the file's plant and the case's duration."""
     key = json.dumps([cfg.model_dump(mode="json", exclude={"vessel", "operability"}), controller,
                       sc.periods], sort_keys=True)
-    if key not in _LOOPS:
-        plant = plant_model(sc)
-        if controller == "pid":
-            p = cfg.closed_loop.pid
-            law = SymbolicFeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
-                                         sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
-                                         speed_gain=p.speed_gain)
-        else:
-            law = SymbolicIdle(1)
-        n_inputs = len(plant.p) - 3
-        F = fed_loop_function(plant, law, sc.period_s, sc.substeps, STATE_NAMES, sc.periods, n_inputs,
-                              SENSORS, sc.delay_periods)
-        if len(_LOOPS) >= 4:            # a worker keeps the loops of one study, not of every one
-            _LOOPS.pop(next(iter(_LOOPS)))
-        _LOOPS[key] = (F, plant)
-    return _LOOPS[key]
+    return _LOOPS.get(key, lambda: _build(cfg, controller, sc))
 
 
 def _case_data(cfg, sc):
@@ -114,18 +115,12 @@ def _run_compiled(cfg, cases):
 
 
 def _run_mpc(cfg, case):
-    c = with_sea_state(cfg, case, cfg.operability.duration_s)
     start = time.perf_counter()
     try:
-        result, summary = simulate(c, "mpc")
+        stats, _ = python_loop_case(cfg, case)
     except (FloatingPointError, RuntimeError, ValueError) as err:
         return {"error": str(err).splitlines()[0] if str(err) else type(err).__name__}
-    sc = scenario(c)
-    S = sc.substeps
-    y = {name: np.asarray(v)[::S][:sc.periods] for name, v in result.y.items()}
-    y["pulley_z"] = result.pulley_z[::S][:sc.periods]
-    return {**statistics(c, sc, y, result.drum_acceleration, summary.get("failed_solves", 0)),
-            "run_time_s": time.perf_counter() - start}
+    return {**stats, "run_time_s": time.perf_counter() - start}
 
 
 def run_cases(cfg, cases):
@@ -136,13 +131,13 @@ def run_cases(cfg, cases):
 
 
 def python_loop_case(cfg, case):
-    """One compiled-controller case run by the Python loop of ``ocp simulate`` (the
-    controller of ``heave_controllers``): the reference the compiled loop is tested against."""
+    """One case run by the Python loop of ``ocp simulate`` (the controllers of
+    ``heave_controllers``): the MPC's cases, and the reference the compiled loops are tested
+    against. Returns (statistics, outputs at the controller samples)."""
     c = with_sea_state(cfg, case, cfg.operability.duration_s)
-    result, _ = simulate(c, case.controller)
+    result, summary = simulate(c, case.controller)
     sc = scenario(c)
     S = sc.substeps
     y = {name: np.asarray(v)[::S][:sc.periods] for name, v in result.y.items()}
     y["pulley_z"] = result.pulley_z[::S][:sc.periods]
-    return statistics(c, sc, y, result.drum_acceleration), y
-
+    return statistics(c, sc, y, result.drum_acceleration, summary.get("failed_solves", 0)), y

@@ -25,6 +25,7 @@ import time
 import numpy as np
 
 from ...analysis.cases import batch_controller, with_sea_state
+from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
 from ...control.compiled_fed_loop import SymbolicIdle, fed_loop_function, run_fed_cases
 from ...motion.dof_input import DofInput, interval_inputs
@@ -36,7 +37,7 @@ from .symbolic_feedforward import SENSORS, SymbolicIkFeedforwardPid
 from .symbolic_limiter import SymbolicLimiter
 
 LIMIT_TOLERANCE = 1e-3
-_LOOPS = {}                         # compiled loops of this process, by what they depend on
+_LOOPS = LoopCache(4)               # compiled loops of this process, by what they depend on
 
 
 def _law(cfg, controller, nominal):
@@ -60,14 +61,15 @@ def _loop(cfg, controller, n):
     """(compiled loop, plant) of ``controller`` for the file's crane and ``n`` periods."""
     key = json.dumps([cfg.model_dump(mode="json", exclude={"vessel", "operability"}), controller, n],
                      sort_keys=True)
-    if key not in _LOOPS:
-        _, plant, nominal, _ = models(cfg)
-        c = cfg.closed_loop
-        F = fed_loop_function(plant, _law(cfg, controller, nominal), c.period_s, c.substeps, STATE_NAMES,
-                              n, len(DofInput.names), SENSORS, _delay(cfg))
-        _LOOPS.clear()                  # one file's loops at a time: a worker keeps little
-        _LOOPS[key] = (F, plant)
-    return _LOOPS[key]
+    return _LOOPS.get(key, lambda: _build(cfg, controller, n))
+
+
+def _build(cfg, controller, n):
+    _, plant, nominal, _ = models(cfg)
+    c = cfg.closed_loop
+    F = fed_loop_function(plant, _law(cfg, controller, nominal), c.period_s, c.substeps, STATE_NAMES,
+                          n, len(DofInput.names), SENSORS, _delay(cfg))
+    return F, plant
 
 
 def _case_data(cfg, plant):

@@ -24,6 +24,8 @@ sea is at its full strength (a check of the sea against the RAO x JONSWAP predic
 """
 import numpy as np
 
+from ...analysis.cases import batch_controller
+from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import significant_amplitude
 from ...control import sampled_loop
 from ...motion.rao import load_rao
@@ -36,22 +38,21 @@ __all__ = ["CONTROLLERS", "STATISTICS", "COMPILED", "run_cases", "run_seas", "ca
 
 COMPILED = frozenset({"passive", "active"})
 BATCH = 8               # cases per mapped call: bounds the memory of the recorded states
-_LOOPS = {}             # (problem, duration) -> ReelLoop with its compiled loops
-_LOOPS_KEPT = 2         # loops kept per process (a few hundred MB each at 1200 s)
+_LOOPS = LoopCache(2)   # (problem, duration) -> ReelLoop; a few hundred MB each at 1200 s
 
 
 def _loop(cfg, duration_s):
     """The file's ReelLoop over ``duration_s`` on a lay with K swaying components, kept per
     process (building the lay solves the static catenary; a loop compiles per controller)."""
     key = (cfg.model_dump_json(exclude={"operability"}), float(duration_s))
-    if key not in _LOOPS:
-        if len(_LOOPS) >= _LOOPS_KEPT:
-            _LOOPS.pop(next(iter(_LOOPS)))
-        lay = lay_from_config(cfg, swaying_components=cfg.vessel_swaying.sea.n_components)
-        loop = loop_from_config(cfg, lay, t_end=duration_s)
-        loop.threads = 1            # a Dask worker is one process of one thread: no map threads
-        _LOOPS[key] = loop
-    return _LOOPS[key]
+    return _LOOPS.get(key, lambda: _build(cfg, duration_s))
+
+
+def _build(cfg, duration_s):
+    lay = lay_from_config(cfg, swaying_components=cfg.vessel_swaying.sea.n_components)
+    loop = loop_from_config(cfg, lay, t_end=duration_s)
+    loop.threads = 1            # a Dask worker is one process of one thread: no map threads
+    return loop
 
 
 def _knowledge(cfg, controller):
@@ -117,9 +118,7 @@ def run_cases(cfg, cases):
         return []
     if cfg.operability is None:
         raise ValueError("operability: the file has no operability block")
-    controller = cases[0].controller
-    if controller not in CONTROLLERS or any(c.controller != controller for c in cases):
-        raise ValueError(f"run_cases: the cases must all have one controller of {', '.join(CONTROLLERS)}")
+    controller = batch_controller(cases, CONTROLLERS)
     sea, rao = cfg.vessel_swaying.sea, _rao(cfg)
     outcomes, drawn = [None] * len(cases), {}
     for i, c in enumerate(cases):
