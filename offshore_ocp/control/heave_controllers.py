@@ -135,6 +135,7 @@ class MpcController:
         self.fallbacks = 0                  # failed solves answered by the last plan
         self._plan, self._plan_age = None, 0
         self.largest_clamp = 0.0
+        self.record = None                  # a ControllerRecord (control/compiled_mpc.py), when asked
         nu = horizon.model.nu
         self._zero = np.zeros(nu)
 
@@ -148,17 +149,22 @@ class MpcController:
         for j in range(k - seen):                            # carry the delayed state to now
             u = self.applied[seen + j] if seen + j < len(self.applied) else self._zero
             x = np.asarray(self.step_model(x, u, self.horizon.model_params(pf, inputs[:, j]))).ravel()
-        u, info = self.horizon.solve(x, inputs[:, k - seen:k - seen + N])
+        motion = inputs[:, k - seen:k - seen + N]
+        u, info = self.horizon.solve(x, motion)
         if info["success"]:
             self._plan, self._plan_age = self.horizon.predicted()[1], 0
         else:
             # a failed solve: follow the last converged plan, one interval on, while it lasts
             self.failures += 1
-            if self._plan is not None and self._plan_age + 1 < self._plan.shape[1]:
+            if info.get("fell_back"):           # the horizon applied its prepared plan itself
+                self.fallbacks += 1
+            elif self._plan is not None and self._plan_age + 1 < self._plan.shape[1]:
                 self._plan_age += 1
                 u = self._plan[:, self._plan_age]
                 self.fallbacks += 1
         limited = np.asarray(self.limiter(x, u), dtype=float).reshape(-1)
         self.largest_clamp = max(self.largest_clamp, float(np.abs(limited - u).max()))
         self.applied.append(limited)
+        if self.record is not None:
+            self.record.append(x, motion, limited)
         return limited

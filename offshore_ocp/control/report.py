@@ -3,17 +3,33 @@ figures, the solve-time table and the summary's first and last lines."""
 import numpy as np
 
 
+def time_statistics(times_s):
+    """Median, 99th percentile, maximum and mean of per-step times, in ms."""
+    t = np.asarray(times_s) * 1e3
+    return {"median": float(np.median(t)), "p99": float(np.percentile(t, 99)), "max": float(t.max()),
+            "mean": float(t.mean())}
+
+
 def solver_summary(ctrl):
-    """Per-step solve times, iterations, failures and options of an MpcController's run."""
+    """Per-step solve times, iterations, failures and options of an MpcController's run;
+    for the real-time iteration the preparation and feedback phases apart (the feedback is
+    the latency from the measurement to the command)."""
     h = ctrl.horizon
-    times = np.asarray(h.solve_times) * 1e3
     its = np.asarray(h.iterations)
-    return {"solve_time_ms": {"median": float(np.median(times)), "p99": float(np.percentile(times, 99)),
-                              "max": float(times.max()), "mean": float(times.mean())},
-            "iterations": {"median": float(np.median(its)), "max": int(its.max())},
-            "failed_solves": int(ctrl.failures), "fallbacks_to_last_plan": int(ctrl.fallbacks),
-            "largest_limiter_correction": float(ctrl.largest_clamp),
-            "hessian": h.hessian, "solver_options": h.options}       # write_json makes it JSON (results._plain)
+    out = {"solve_time_ms": time_statistics(h.solve_times),
+           "iterations": {"median": float(np.median(its)), "max": int(its.max())},
+           "failed_solves": int(ctrl.failures), "fallbacks_to_last_plan": int(ctrl.fallbacks),
+           "budget_cuts": int(h.budget_cuts),
+           "largest_limiter_correction": float(ctrl.largest_clamp),
+           "hessian": h.hessian, "solver_options": h.options}       # write_json makes it JSON (results._plain)
+    if hasattr(h, "feedback_times"):
+        out["preparation_time_ms"] = time_statistics(h.preparation_times)
+        out["feedback_time_ms"] = time_statistics(h.feedback_times)
+        out["qp_solver"] = h.qp_solver
+        out["compiled"] = bool(getattr(h, "compiled", False))
+    elif h.solver_name == "sqp":
+        out["qp_solver"] = h.options["qpsol"]
+    return out
 
 
 def solve_time_table(result, period):
@@ -30,5 +46,13 @@ def solve_time_lines(s):
     if "solve_time_ms" not in s:
         return []
     t = s["solve_time_ms"]
-    return [f"solve time per step: median {t['median']:.2f} ms, p99 {t['p99']:.2f} ms, "
-            f"max {t['max']:.1f} ms; {s['failed_solves']} failed solves"]
+    lines = [f"solve time per step: median {t['median']:.2f} ms, p99 {t['p99']:.2f} ms, "
+             f"max {t['max']:.1f} ms; {s['failed_solves']} failed solves"]
+    if "feedback_time_ms" in s:
+        f, p = s["feedback_time_ms"], s["preparation_time_ms"]
+        lines.append(f"feedback phase: median {f['median']:.3f} ms, p99 {f['p99']:.3f} ms, max {f['max']:.2f} ms; "
+                     f"preparation median {p['median']:.3f} ms ({s['qp_solver']}"
+                     f"{', compiled' if s['compiled'] else ''})")
+    if s.get("budget_cuts"):
+        lines.append(f"the step budget cut in {s['budget_cuts']} times")
+    return lines

@@ -14,13 +14,15 @@ The modules a verb names, inside the device's package:
 - ``simulate``: ``simulate(cfg, controller, solver, predictor, progress)``, ``format_summary``,
   ``trajectory_table``, ``plot``, and ``CONTROLLERS``;
 - ``sweep``: ``sweep(cfg, lay)``, ``format_sweep``;
-- ``operability``: the cases of ``ocp operability`` (``analysis/cases.py`` says what it holds).
+- ``operability``: the cases of ``ocp operability`` (``analysis/cases.py`` says what it holds);
+- ``codegen``: ``controller(cfg, qp_solver) -> (RealTimeIteration, limiter Function)``, the
+  MPC step ``ocp codegen`` writes as C.
 """
 import importlib
 from dataclasses import dataclass, field
 from types import ModuleType
 
-VERBS = ("verify", "simulate", "sweep", "operability")
+VERBS = ("verify", "simulate", "sweep", "operability", "codegen")
 
 
 @dataclass(frozen=True)

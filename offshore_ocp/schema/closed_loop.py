@@ -32,9 +32,18 @@ class MpcConfig(Strict):
     horizon_s: float = Field(3.0, gt=0, le=60, description="prediction horizon, a whole number of controller "
                                                           "periods, s")
     steps_per_interval: int = Field(2, ge=1, le=20, description="RK4 steps per controller period, -")
-    solver: Literal["ipopt", "fatrop", "sqp"] = Field(
-        "sqp", description="NLP solver: ipopt, fatrop (structure-exploiting interior point) or sqp (CasADi "
-                           "sqpmethod with the qrqp QP solver)")
+    solver: Literal["sqp", "sqp-rti", "fatrop", "ipopt"] = Field(
+        "sqp", description="sqp (CasADi's sqpmethod, SQP to convergence every sample), sqp-rti (one Gauss-Newton "
+                           "SQP iteration per sample, prepared before the measurement: the real-time iteration), "
+                           "fatrop (structure-exploiting interior point) or ipopt")
+    qp_solver: Literal["hpipm", "qrqp", "osqp", "daqp"] | None = Field(
+        None, description="QP solver of sqp and sqp-rti: hpipm (Riccati interior point, sqp-rti only), qrqp, "
+                          "osqp or daqp; null: hpipm for sqp-rti, qrqp for sqp")
+    qp_max_iter: int = Field(100, ge=1, le=10000, description="iteration limit of sqp-rti's QP solver, -")
+    max_step_ms: float | None = Field(
+        None, gt=0, le=60000, description="per-step time budget: ipopt and sqp stop at the iteration that would "
+                                          "overrun it, sqp-rti applies its prepared plan when the feedback phase "
+                                          "overruns it; null: no budget (not with fatrop), ms")
     predictor: Literal["autoregressive", "perfect"] = Field(
         "autoregressive", description="the motion over the horizon: autoregressive (an AR model per MRU channel, "
                                       "fitted to the measured record) or perfect (the true future, an upper bound)")
@@ -78,6 +87,13 @@ class ClosedLoopBase(Strict):
                              f"periods (period_s = {self.period_s} s)")
         if self.settle_s >= self.duration_s:
             raise ValueError("settle_s: must be shorter than duration_s")
+        m = self.mpc
+        if m.qp_solver is not None and m.solver not in ("sqp", "sqp-rti"):
+            raise ValueError(f"mpc.qp_solver: applies to solver sqp or sqp-rti, not {m.solver}")
+        if m.qp_solver == "hpipm" and m.solver == "sqp":
+            raise ValueError("mpc.qp_solver: hpipm needs the stage layout of sqp-rti's QPs; use solver sqp-rti")
+        if m.max_step_ms is not None and m.solver == "fatrop":
+            raise ValueError("mpc.max_step_ms: fatrop cannot be stopped at a deadline; use sqp, sqp-rti or ipopt")
         if self.mpc.ar_window_s / self.period_s <= 2 * self.mpc.ar_order:
             raise ValueError(f"mpc.ar_window_s: {self.mpc.ar_window_s} s holds too few samples "
                              f"for an AR({self.mpc.ar_order}) fit")

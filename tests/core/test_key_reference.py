@@ -16,7 +16,7 @@ PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
 REGENERATE = f"python -m offshore_ocp.io.reference --write {DEFAULT_PATH}"
 
 # the words a unit is made of ("N s/m per m", "kg m^2", "1/(m s)", "m or rad", "-")
-UNIT_WORDS = {"-", "m", "s", "kg", "N", "kN", "Pa", "rad", "deg", "Hz", "kW", "h", "samples", "per", "or"}
+UNIT_WORDS = {"-", "m", "s", "ms", "kg", "N", "kN", "Pa", "rad", "deg", "Hz", "kW", "h", "samples", "per", "or"}
 
 
 def test_checked_in_page_is_what_the_generator_writes():

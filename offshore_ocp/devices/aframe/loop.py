@@ -81,6 +81,7 @@ class HeaveRun:
     metrics: dict
     solve_times_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     stats: dict = field(default_factory=dict)
+    controller_record: object = None     # the MPC's inputs and commands per sample, when asked
 
 
 def plant_model(scenario):

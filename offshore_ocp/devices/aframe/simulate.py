@@ -11,9 +11,11 @@ replayed on the real plant without feedback.
 import dataclasses
 
 import casadi as ca
+import numpy as np
 
+from ...control.compiled_mpc import ControllerRecord
 from ...control.heave_controllers import FeedforwardPid, Idle, MpcController, OpenLoopDrive, clamp_acceleration
-from ...control.mpc import RecedingHorizon, interval_function, solver_hessian
+from ...control.mpc import horizon_from_config, interval_function
 from ...control.predictor import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary
 from ...motion.pulley_input import NAMES, PulleyInput, interval_inputs
@@ -54,8 +56,9 @@ def controller_model(cfg):
     return aframe_model(params, PulleyInput(params.pulley, cfg.closed_loop.period_s)), params
 
 
-def receding_horizon(cfg, solver=None):
-    """The MPC's horizon problem on the nominal model (``solver`` overrides the file's)."""
+def receding_horizon(cfg, solver=None, qp_solver=None, compiled=None):
+    """The MPC's horizon problem on the nominal model (``solver``, ``qp_solver`` override
+    the file's)."""
     c, m = cfg.closed_loop, cfg.closed_loop.mpc
     model, params = controller_model(cfg)
     y, w = model.y, m.weights
@@ -65,11 +68,9 @@ def receding_horizon(cfg, solver=None):
     speed, accel = rope_limits(cfg)
     r = params.drum_radius
     N = int(round(m.horizon_s / c.period_s))
-    return RecedingHorizon(model, N, c.period_s, residual, NAMES, steps=m.steps_per_interval,
-                           state_bounds={"drum_speed": (-speed / r, speed / r)},
-                           control_bounds={"drum_acceleration": (-accel / r, accel / r)},
-                           solver=solver or m.solver, max_iter=m.max_iter, tol=m.tol, jit=m.jit,
-                           hessian=solver_hessian(solver or m.solver, m.hessian))
+    return horizon_from_config(m, model, N, c.period_s, residual, NAMES,
+                               {"drum_speed": (-speed / r, speed / r)},
+                               {"drum_acceleration": (-accel / r, accel / r)}, solver, qp_solver, compiled)
 
 
 def mru_record(cfg, sc):
@@ -77,14 +78,18 @@ def mru_record(cfg, sc):
     return MruRecord.of(sc, margin_s=cfg.closed_loop.mpc.horizon_s + 10.0)
 
 
-def mpc_controller(cfg, sc, mru, solver=None, predictor=None):
-    horizon = receding_horizon(cfg, solver)
+def mpc_controller(cfg, sc, mru, solver=None, predictor=None, qp_solver=None, compiled=None):
+    horizon = receding_horizon(cfg, solver, qp_solver, compiled)
     model = horizon.model
     r = parameters(cfg).drum_radius
     speed = STATE_NAMES.index("drum_speed")      # exact after the carry-forward (drum kinematics)
 
     def limiter(x, u):
         return [clamp_acceleration(float(u[0]), x[speed], sc.period_s, sc.speed_max / r, sc.accel_max / r)]
+
+    if compiled is not None:                   # the generated limiter, as on the crane
+        def limiter(x, u):
+            return np.asarray(compiled["limit"](x, u)).ravel()
 
     m = cfg.closed_loop.mpc
     pred = predictor_from_config(m, sc.period_s, (mru.position, mru.velocity), mru.measured, mru.offset, predictor)
@@ -108,15 +113,19 @@ def open_loop_controller(cfg, sc, mru, solver=None, progress=False):
     return OpenLoopDrive(planned.drum_acceleration), planned
 
 
-def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, mru=None):
-    """(run, summary) of one closed-loop simulation."""
+def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, mru=None, qp_solver=None,
+             compiled=None, keep_record=False):
+    """(run, summary) of one closed-loop simulation; ``compiled``: the MPC's generated
+    phases (``control/compiled_mpc.py``); ``keep_record``: keep the MPC's inputs and commands per
+    sample in ``run.controller_record``."""
     if controller not in CONTROLLERS:
         raise ValueError(f"controller {controller!r}: expected one of {', '.join(CONTROLLERS)}")
     sc = scenario(cfg)
     mru = mru or mru_record(cfg, sc)
     extra = {}
     if controller == "mpc":
-        ctrl = mpc_controller(cfg, sc, mru, solver, predictor)
+        ctrl = mpc_controller(cfg, sc, mru, solver, predictor, qp_solver, compiled)
+        ctrl.record = ControllerRecord(ctrl.horizon.layout) if keep_record else None
         extra = {"solver": ctrl.horizon.solver_name, "predictor": predictor or cfg.closed_loop.mpc.predictor,
                  "build_time_s": ctrl.horizon.build_time_s,
                  "horizon_intervals": ctrl.horizon.N}
@@ -129,6 +138,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
         extra = {"planned_on_nominal_plant": planned.metrics, "solver": solver or cfg.closed_loop.mpc.solver,
                  "planning_solve_time_s": float(planned.solve_times_s.sum())}
     result = run(sc, ctrl, mru, progress=progress)
+    result.controller_record = getattr(ctrl, "record", None)
     summary = {"controller": controller, **extra, **result.metrics,
                "wall_time_s": result.stats["wall_time_s"], "periods": result.stats["periods"],
                "delay_periods": sc.delay_periods, "plant": dataclasses.asdict(sc.plant_params)}

@@ -22,9 +22,10 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ...control.compiled_mpc import ControllerRecord
 from ...control.fed_loop import run_fed_loop
 from ...control.heave_controllers import Idle, MpcController, OpenLoopDrive, clamp_acceleration
-from ...control.mpc import RecedingHorizon, interval_function, solver_hessian
+from ...control.mpc import horizon_from_config, interval_function
 from ...control.mru_filter import complementary_filter
 from ...control.predictor import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary
@@ -48,6 +49,7 @@ class JibRun:
     y: dict
     idle_y: dict
     solve_times_s: np.ndarray
+    controller_record: list | None = None
 
 
 @dataclass
@@ -106,7 +108,7 @@ def models(cfg):
             nominal, plant)
 
 
-def receding_horizon(cfg, model, params, solver=None, hessian=None):
+def receding_horizon(cfg, model, params, solver=None, qp_solver=None, compiled=None):
     c, m = cfg.closed_loop, cfg.closed_loop.mpc
     w, y = m.weights, model.y
     r_L0 = model.rest.r_L0
@@ -123,11 +125,8 @@ def receding_horizon(cfg, model, params, solver=None, hessian=None):
     states.update({"theta": (-angle, angle), "gamma": (-angle, angle)})
     controls = {acc: (-lim[1], lim[1]) for (acc, _), lim in zip(DRIVES, limits)}
     N = int(round(m.horizon_s / c.period_s))
-    solver = solver or m.solver
-    hessian = hessian or solver_hessian(solver, m.hessian)      # recorded in the summary
-    return RecedingHorizon(model, N, c.period_s, residual, NAMES, steps=m.steps_per_interval,
-                           state_bounds=states, control_bounds=controls, solver=solver,
-                           max_iter=m.max_iter, tol=m.tol, jit=m.jit, hessian=hessian)
+    return horizon_from_config(m, model, N, c.period_s, residual, NAMES, states, controls, solver, qp_solver,
+                               compiled)
 
 
 def limiter_for(cfg, params):
@@ -145,13 +144,18 @@ def limiter_for(cfg, params):
     return limiter
 
 
-def mpc_controller(cfg, rec, model, params, solver=None, predictor=None, delay=None):
+def mpc_controller(cfg, rec, model, params, solver=None, predictor=None, delay=None, qp_solver=None,
+                   compiled=None):
     m, c = cfg.closed_loop.mpc, cfg.closed_loop
-    horizon = receding_horizon(cfg, model, params, solver)
+    horizon = receding_horizon(cfg, model, params, solver, qp_solver, compiled)
     pred = predictor_from_config(m, c.period_s, (rec.values, rec.rates), rec.measured, rec.offset, predictor)
     d = int(round(c.delay_s / c.period_s)) if delay is None else delay
+    limiter = limiter_for(cfg, params)
+    if compiled is not None:                   # the generated limiter, as on the crane
+        def limiter(x, u):
+            return np.asarray(compiled["limit"](x, u)).ravel()
     return MpcController(horizon, pred, interval_function(model, c.period_s, m.steps_per_interval), d,
-                         STATE_NAMES, limiter_for(cfg, params), interval_inputs)
+                         STATE_NAMES, limiter, interval_inputs)
 
 
 def pid_gains(cfg):
@@ -206,7 +210,11 @@ def metrics(cfg, plant, t, y, idle=None):
     return out
 
 
-def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, rec=None):
+def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, rec=None, qp_solver=None,
+             compiled=None, keep_record=False):
+    """(run, summary) of one closed-loop simulation; ``compiled``: the MPC's generated
+    phases (``control/compiled_mpc.py``); ``keep_record``: keep the MPC's inputs and commands per
+    sample in ``run.controller_record``."""
     if controller not in CONTROLLERS:
         raise ValueError(f"controller {controller!r}: the jib crane takes one of {', '.join(CONTROLLERS)}")
     c = cfg.closed_loop
@@ -225,7 +233,8 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
         extra = {"gains": {a: ctrl.gains[a].as_dict() for a in ("z", "radial", "tangential")},
                  "servo_bandwidth_rad_s": ctrl.ws}
     elif controller == "mpc":
-        ctrl = mpc_controller(cfg, rec, model, nominal, solver, predictor)
+        ctrl = mpc_controller(cfg, rec, model, nominal, solver, predictor, qp_solver=qp_solver, compiled=compiled)
+        ctrl.record = ControllerRecord(ctrl.horizon.layout) if keep_record else None
         extra = {"solver": ctrl.horizon.solver_name, "predictor": predictor or c.mpc.predictor,
                  "build_time_s": ctrl.horizon.build_time_s, "horizon_intervals": ctrl.horizon.N}
     else:
@@ -237,7 +246,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
                  "solver": solver or c.mpc.solver}
     t, U, y, wall = idle_run if ctrl is None else run(cfg, plant, rec, ctrl, delay, progress)
     times = np.asarray(ctrl.horizon.solve_times if controller == "mpc" else [], dtype=float)
-    result = JibRun(t, y, y_idle, times)
+    result = JibRun(t, y, y_idle, times, getattr(ctrl, "record", None))
     summary = {"controller": controller, **extra, **metrics(cfg, plant, t, y, idle),
                "idle": idle, "wall_time_s": wall, "periods": U.shape[0], "delay_periods": delay,
                "plant": dataclasses.asdict(plant_params)}

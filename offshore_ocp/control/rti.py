@@ -1,0 +1,217 @@
+"""The real-time iteration (SQP-RTI, Diehl, Bock, Schloeder 2005; acados' ``SQP_RTI``): one
+Gauss-Newton SQP iteration of the horizon problem per sample, split in two.
+
+- **Preparation** (before the measurement): linearise the horizon around the previous plan
+  shifted by one interval, with the previous motion prediction shifted likewise: the
+  Jacobians of the stage residuals r and of the continuity gaps c, and the Gauss-Newton
+  Hessian 2 J_r^T J_r.
+- **Feedback** (when the measurement and the new motion prediction arrive): the residuals
+  and gaps at the new motion, then one QP in the step dw,
+
+      min  1/2 dw^T H dw + (2 J_r^T r)^T dw
+      s.t. dx_0 = x_hat - xbar_0,  A_k dx_k + B_k du_k - dx_{k+1} = -c_k,
+           w_lo - wbar <= dw <= w_hi - wbar,
+
+  whose first control is applied. The QP's stage structure is kept, so hpipm solves it by a
+  Riccati recursion. A QP whose answer is not finite or breaks its own constraints by more
+  than ``FEASIBILITY_TOL`` leaves the plan as prepared (the shifted one): its first control
+  is applied, as the NLP controller falls back to its last plan.
+
+Every phase is a CasADi Function (``functions``: start, prepare, feedback, fallback), so the
+same graphs run in CasADi's virtual machine here and as generated C (``control/codegen.py``).
+The controller's memory between samples is explicit: the linearisation point, the QP's
+multipliers and the motion prediction, each shifted one interval.
+"""
+import time
+
+import casadi as ca
+import numpy as np
+
+from .horizon import HorizonLayout
+from .qp_solvers import OcpStructure, qp_solver_options
+
+FEASIBILITY_TOL = 1e-6
+
+
+def _shift_columns(M):
+    """Columns one on, the last repeated."""
+    return ca.horzcat(M[:, 1:], M[:, -1])
+
+
+def rti_functions(layout, residual, qp_solver, qp_max_iter):
+    """The start, prepare, feedback and fallback Functions of the RTI on ``layout``, and
+    the QP solver (a conic Function) that feedback calls."""
+    model, N, nx, nu, nd, nw = layout.model, layout.N, layout.nx, layout.nu, layout.nd, layout.nw
+    nf = layout.fixed_index.size
+    cost = model.function("residual", ca.vec(residual))
+    # MX around the mapped interval Functions: one copy of the interval's code (and of its
+    # Jacobian) called N times, where SX would inline N copies into the generated C. The
+    # Python controller evaluates these same graphs: an interior-point QP solver turns a
+    # rounding difference in its data into one at its tolerance (measured 2e-5 in the
+    # command with the SX-expanded graphs), so only the same graphs give equal commands.
+    w, D, pf = ca.MX.sym("w", nw), ca.MX.sym("D", nd, N), ca.MX.sym("pf", nf)
+    X, U = layout.split(w)
+    P = layout.parameter_matrix(D, pf)
+    gaps = ca.vec(layout.F.map(N)(X[:, :-1], U, P) - X[:, 1:])
+    R = cost.map(N)(0, X[:, :-1], U, P)
+    r = ca.vertcat(ca.vec(R), cost(0, X[:, -1], ca.DM.zeros(nu), P[:, -1]))
+    Jr, Jg = ca.jacobian(r, w), ca.jacobian(gaps, w)
+    H = 2 * ca.mtimes(Jr.T, Jr)
+    prepare = ca.Function("mpc_prepare", [w, D, pf], [Jr, Jg, H], ["w", "D", "pf"], ["Jr", "Jg", "H"])
+    values = ca.Function("values", [w, D, pf], [r, gaps])
+
+    x_hat = ca.MX.sym("x_hat", nx)
+    roll = layout.F.mapaccum("rollout", N)(x_hat, ca.DM.zeros(nu, N), P)
+    w0 = ca.vertcat(x_hat, ca.vec(ca.vertcat(ca.DM.zeros(nu, N), roll)))
+    start = ca.Function("mpc_start", [x_hat, D, pf], [w0], ["x_hat", "D", "pf"], ["w"])
+
+    structure = OcpStructure(N, nx, nu)
+    qp = ca.conic("qp", qp_solver, {"h": H.sparsity(), "a": Jg.sparsity()},
+                  qp_solver_options(qp_solver, structure, qp_max_iter))
+    feedback, qp_data, finish = _feedback_function(layout, values, qp, Jr.sparsity(), Jg.sparsity(), H.sparsity())
+    return {"start": start, "prepare": prepare, "feedback": feedback, "fallback": _fallback_function(layout),
+            "qp_data": qp_data, "qp": qp, "finish": finish}
+
+
+def _memory_outputs(layout, w, lam_x, lam_a, D):
+    """u_0 and the memory for the next sample: the plan, its multipliers and the motion
+    one interval on."""
+    nx, nu, s = layout.nx, layout.nu, layout.stride
+    return [w[nx:nx + nu], w, ca.vertcat(w[s:], w[-s:]), ca.vertcat(lam_x[s:], lam_x[-s:]),
+            ca.vertcat(lam_a[nx:], lam_a[-nx:]), _shift_columns(D)]
+
+
+OUT_NAMES = ["u", "ok", "w", "w_next", "lam_x_next", "lam_a_next", "D_next"]
+
+
+def _feedback_function(layout, values, qp, jr_sp, jg_sp, h_sp):
+    """feedback = finish(qp(qp_data(...))): the pieces are Functions of their own so that
+    the QP solver's statistics can be read when they are called one by one."""
+    nx, N, nd, nw = layout.nx, layout.N, layout.nd, layout.nw
+    x_hat, D = ca.MX.sym("x_hat", nx), ca.MX.sym("D", nd, N)
+    pf, wbar = ca.MX.sym("pf", layout.fixed_index.size), ca.MX.sym("wbar", nw)
+    lam_x, lam_a = ca.MX.sym("lam_x", nw), ca.MX.sym("lam_a", N * nx)
+    Jr, Jg, H = ca.MX.sym("Jr", jr_sp), ca.MX.sym("Jg", jg_sp), ca.MX.sym("H", h_sp)
+    r, c = values(wbar, D, pf)
+    lo, hi = ca.DM(layout.lbw) - wbar, ca.DM(layout.ubw) - wbar
+    lo[:nx] = x_hat - wbar[:nx]
+    hi[:nx] = x_hat - wbar[:nx]
+    qp_data = ca.Function("qp_data", [x_hat, D, pf, wbar, Jr], [2 * ca.mtimes(Jr.T, r), -c, lo, hi],
+                          ["x_hat", "D", "pf", "wbar", "Jr"], ["g", "b", "lbx", "ubx"])
+    b, dw, lx_qp, la_qp = ca.MX.sym("b", N * nx), ca.MX.sym("dw", nw), ca.MX.sym("lx", nw), ca.MX.sym("la", N * nx)
+    lo_in, hi_in = ca.MX.sym("lbx", nw), ca.MX.sym("ubx", nw)
+    worst = ca.mmax(ca.vertcat(ca.fabs(ca.mtimes(Jg, dw) - b), lo_in - dw, dw - hi_in, ca.DM(0)))
+    ok = ca.logic_and(worst <= FEASIBILITY_TOL, worst == worst)     # NaN compares unequal
+    w_new = ca.if_else(ok, wbar + dw, wbar)
+    lx, la = ca.if_else(ok, lx_qp, lam_x), ca.if_else(ok, la_qp, lam_a)
+    u, w_out, w_next, lx_next, la_next, D_next = _memory_outputs(layout, w_new, lx, la, D)
+    finish = ca.Function("finish", [wbar, D, lam_x, lam_a, Jg, b, lo_in, hi_in, dw, lx_qp, la_qp],
+                         [u, ok, w_out, w_next, lx_next, la_next, D_next],
+                         ["wbar", "D", "lam_x", "lam_a", "Jg", "b", "lbx", "ubx", "dw", "lx", "la"], OUT_NAMES)
+    g, b_, lo_, hi_ = qp_data(x_hat, D, pf, wbar, Jr)
+    sol = qp(h=H, g=g, a=Jg, lba=b_, uba=b_, lbx=lo_, ubx=hi_, x0=ca.DM.zeros(nw), lam_x0=lam_x, lam_a0=lam_a)
+    outs = finish(wbar, D, lam_x, lam_a, Jg, b_, lo_, hi_, sol["x"], sol["lam_x"], sol["lam_a"])
+    feedback = ca.Function("mpc_feedback", [x_hat, D, pf, wbar, lam_x, lam_a, Jr, Jg, H], outs,
+                           ["x_hat", "D", "pf", "wbar", "lam_x", "lam_a", "Jr", "Jg", "H"], OUT_NAMES)
+    return feedback, qp_data, finish
+
+
+def _fallback_function(layout):
+    nx, N, nd, nw = layout.nx, layout.N, layout.nd, layout.nw
+    wbar, D = ca.SX.sym("wbar", nw), ca.SX.sym("D", nd, N)
+    lam_x, lam_a = ca.SX.sym("lam_x", nw), ca.SX.sym("lam_a", N * nx)
+    u, w_out, w_next, lx, la, D_next = _memory_outputs(layout, wbar, lam_x, lam_a, D)
+    return ca.Function("mpc_fallback", [wbar, lam_x, lam_a, D], [u, ca.SX(0), w_out, w_next, lx, la, D_next],
+                       ["wbar", "lam_x", "lam_a", "D"], OUT_NAMES)
+
+
+class RealTimeIteration:
+    """One SQP-RTI step per sample on the horizon problem of
+    :class:`~offshore_ocp.control.mpc.RecedingHorizon` (same arguments, the Hessian always
+    Gauss-Newton); ``solve(x_hat, d)`` returns the first control.
+
+    ``qp_solver``: one of :data:`~offshore_ocp.control.qp_solvers.QP_SOLVERS`;
+    ``max_step_ms``: the per-step budget: a feedback phase that ends after it is answered by
+    the prepared plan's first control (the command a real-time system applies when the
+    deadline passes), counted in ``budget_cuts``.
+    ``functions``: the phases' Functions to evaluate instead of building them (the compiled
+    controller's, loaded by ``control/compiled_mpc.py``).
+    """
+
+    solver_name = "sqp-rti"
+    hessian = "gauss-newton"
+
+    def __init__(self, model, intervals, interval, residual, stage_inputs, steps=1,
+                 state_bounds=None, control_bounds=None, qp_solver="hpipm", qp_max_iter=100,
+                 max_step_ms=None, functions=None):
+        t0 = time.perf_counter()
+        self.layout = HorizonLayout(model, intervals, interval, stage_inputs, steps, state_bounds,
+                                    control_bounds)
+        self.model, self.N, self.h = model, self.layout.N, self.layout.h
+        self.fixed_values, self.model_params = self.layout.fixed_values, self.layout.model_params
+        self.qp_solver = qp_solver
+        if functions is None:
+            functions = rti_functions(self.layout, residual, qp_solver, qp_max_iter)
+        self.functions = functions
+        self.max_step_s = None if max_step_ms is None else max_step_ms / 1e3
+        self.options = {"qp_solver": qp_solver, "qp_max_iter": int(qp_max_iter),
+                        "max_step_ms": max_step_ms, "feasibility_tol": FEASIBILITY_TOL}
+        self.memory = None
+        self._w = None
+        self.build_time_s = time.perf_counter() - t0
+        self.solve_times, self.iterations, self.statuses = [], [], []
+        self.preparation_times, self.feedback_times, self.budget_cuts = [], [], 0
+
+    def solve(self, x_hat, stage_values, fixed_values=None):
+        """Prepare, then feed back the measured x_hat and the motion per interval
+        (nd x N); returns (u_0, dict with times, QP iterations, status, success)."""
+        f = self.functions
+        x_hat = np.asarray(x_hat, dtype=float).reshape(-1)
+        d = self.layout.check_stage_values(stage_values)
+        pf = self.fixed_values if fixed_values is None else np.asarray(fixed_values, dtype=float)
+        if self.memory is None:
+            self.memory = (f["start"](x_hat, d, pf), np.zeros(self.layout.nw), np.zeros(self.N * self.layout.nx), d)
+        wbar, lam_x, lam_a, d_bar = self.memory
+        t0 = time.perf_counter()
+        jacobians = f["prepare"](wbar, d_bar, pf)
+        t1 = time.perf_counter()
+        try:
+            out = self._feedback(x_hat, d, pf, wbar, lam_x, lam_a, jacobians)
+        except RuntimeError:                   # a generated QP solver signals its failure by raising
+            out = f["fallback"](wbar, lam_x, lam_a, d)
+        t2 = time.perf_counter()
+        cut = self.max_step_s is not None and t2 - t1 > self.max_step_s
+        if cut:
+            self.budget_cuts += 1
+            out = f["fallback"](wbar, lam_x, lam_a, d)
+        u, ok, w, w_next, lx, la, d_next = out
+        self.memory = (w_next, lx, la, d_next)
+        self._w = np.asarray(w).ravel()
+        success = bool(float(ok)) and not cut
+        stats = self._qp_stats
+        self.preparation_times.append(t1 - t0)
+        self.feedback_times.append(t2 - t1)
+        self.solve_times.append(t2 - t0)
+        self.iterations.append(int(stats.get("iter_count", -1)))
+        status = "budget_cut" if cut else ("solved" if success else "qp_failed")
+        self.statuses.append(status)
+        return np.asarray(u).ravel(), {"time_s": t2 - t1, "preparation_s": t1 - t0,
+                                       "iterations": self.iterations[-1], "status": status,
+                                       "success": success, "budget_cut": cut, "fell_back": not success}
+
+    def _feedback(self, x_hat, d, pf, wbar, lam_x, lam_a, jacobians):
+        """The feedback phase: in pieces when they are at hand (the QP's statistics kept),
+        else the whole generated Function."""
+        f = self.functions
+        self._qp_stats = {}
+        if "qp" not in f:
+            return f["feedback"](x_hat, d, pf, wbar, lam_x, lam_a, *jacobians)
+        Jr, Jg, H = jacobians
+        g, b, lo, hi = f["qp_data"](x_hat, d, pf, wbar, Jr)
+        sol = f["qp"](h=H, g=g, a=Jg, lba=b, uba=b, lbx=lo, ubx=hi, x0=0, lam_x0=lam_x, lam_a0=lam_a)
+        self._qp_stats = f["qp"].stats()
+        return f["finish"](wbar, d, lam_x, lam_a, Jg, b, lo, hi, sol["x"], sol["lam_x"], sol["lam_a"])
+
+    def predicted(self):
+        """The last plan: states (nx x N+1) and controls (nu x N)."""
+        return self.layout.trajectories(self._w)
