@@ -157,6 +157,7 @@ class RealTimeIteration:
         self.options = {"qp_solver": qp_solver, "qp_max_iter": int(qp_max_iter),
                         "max_step_ms": max_step_ms, "feasibility_tol": FEASIBILITY_TOL}
         self.memory = None
+        self.qp_log = None                   # a list: each sample's QP appended (the conic's inputs)
         self._w = None
         self.build_time_s = time.perf_counter() - t0
         self.solve_times, self.iterations, self.statuses = [], [], []
@@ -208,7 +209,10 @@ class RealTimeIteration:
             return f["feedback"](x_hat, d, pf, wbar, lam_x, lam_a, *jacobians)
         Jr, Jg, H = jacobians
         g, b, lo, hi = f["qp_data"](x_hat, d, pf, wbar, Jr)
-        sol = f["qp"](h=H, g=g, a=Jg, lba=b, uba=b, lbx=lo, ubx=hi, x0=0, lam_x0=lam_x, lam_a0=lam_a)
+        qp = {"h": H, "g": g, "a": Jg, "lba": b, "uba": b, "lbx": lo, "ubx": hi, "lam_x0": lam_x, "lam_a0": lam_a}
+        if self.qp_log is not None:
+            self.qp_log.append({k: ca.DM(v) for k, v in qp.items()})
+        sol = f["qp"](x0=0, **qp)
         self._qp_stats = f["qp"].stats()
         return f["finish"](wbar, d, lam_x, lam_a, Jg, b, lo, hi, sol["x"], sol["lam_x"], sol["lam_a"])
 
