@@ -88,7 +88,7 @@ class SwappedSolver:
         sol = self.solver(**kw)
         st = self.solver.stats()
         self._finite = bool(np.all(np.isfinite(np.asarray(sol["x"]))))
-        self.max_iter_exits += int(not st["success"] and st.get("unified_return_status") == "SOLVER_RET_LIMITED")
+        self.max_iter_exits += int(st.get("fatrop", {}).get("return_flag") == 1)     # fatrop's MaxIterExceeded
         self.timing.append(dict(st.get("fatrop", {})))
         if self.calls is not None:
             self.calls.append(({k: np.array(v) for k, v in kw.items()}, {k: np.array(v) for k, v in sol.items()}))
@@ -199,8 +199,11 @@ def iteration_rows(text):
     return rows
 
 
-def logged_solve(nlp, options, kw, sol, start):
-    solver = ca.nlpsol("log", "fatrop", nlp, with_fatrop(options, {"print_level": 5}))
+def logging_solver(nlp, options):
+    return ca.nlpsol("log", "fatrop", nlp, with_fatrop(options, {"print_level": 5}))
+
+
+def logged_solve(solver, kw, sol, start):
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):      # CasADi writes fatrop's output to sys.stdout
         solve_as(solver, kw, sol, start)
@@ -211,8 +214,9 @@ def barrier_levels(nlp, options, calls, start="shift"):
     """Mean number of iterations spent at each barrier parameter over the sampled
     problems; row i of fatrop's table shows the mu step i was taken with."""
     counts, n = {}, 0
+    solver = logging_solver(nlp, options)
     for kw, sol in calls[1::REPEAT_EVERY]:
-        for r in logged_solve(nlp, options, kw, sol, start)[1:]:
+        for r in logged_solve(solver, kw, sol, start)[1:]:
             counts[r["lg_mu"]] = counts.get(r["lg_mu"], 0) + 1
         n += 1
     return {f"{lg:g}": c / n for lg, c in sorted(counts.items(), reverse=True)}
@@ -243,6 +247,8 @@ def offline(h, calls, iterations, best_over):
     ipopt = ca.nlpsol("r", "ipopt", nlp, {"expand": True, "print_time": False,
                                           "ipopt": {**IPOPT_WARM, "tol": today["fatrop"]["tol"]}})
     kw, sol = calls[LOG_STEP]
+    log_today, log_best = logging_solver(nlp, today), logging_solver(nlp, with_fatrop(today, best_over))
+    unbounded = {**kw, "lbx": -np.inf, "ubx": np.inf}
     return {
         "replays": {
             "fatrop today, shifted start (as in the loop)": replay(fatrop({}), calls, "shift"),
@@ -256,11 +262,10 @@ def offline(h, calls, iterations, best_over):
                                barrier_levels(nlp, with_fatrop(today, {"mu_init": 1e-7, **PUSH}), calls)},
         "activity": activity_changes(calls, iterations),
         "iteration_log": {"step": LOG_STEP,
-                          "today, shifted start": logged_solve(nlp, today, kw, sol, "shift"),
-                          "today, own solution": logged_solve(nlp, today, kw, sol, "exact"),
-                          "today, shifted start, no bounds": logged_solve(nlp, today, {**kw, "lbx": -np.inf,
-                                                                                       "ubx": np.inf}, sol, "shift"),
-                          "best, shifted start": logged_solve(nlp, with_fatrop(today, best_over), kw, sol, "shift")},
+                          "today, shifted start": logged_solve(log_today, kw, sol, "shift"),
+                          "today, own solution": logged_solve(log_today, kw, sol, "exact"),
+                          "today, shifted start, no bounds": logged_solve(log_today, unbounded, sol, "shift"),
+                          "recommended, shifted start": logged_solve(log_best, kw, sol, "shift")},
         "ipopt_options": IPOPT_WARM,
     }
 
@@ -272,9 +277,11 @@ def repeat_iterations(h, calls, over):
 
 def recommend(rows):
     """Today's options unless another variant keeps the efficiency within 0.2 points and
-    the limits, and needs fewer iterations (mean over the warm steps) and less time."""
+    the limits, and needs fewer iterations (mean over the warm steps) and less time; only
+    variants the controller runs unchanged (a max_iter exit applied needs a code change)."""
     today = rows[0]
-    ok = [r for r in rows[1:] if r["efficiency"] >= today["efficiency"] - 0.002 and not r["limits_violated"]
+    ok = [r for r in rows[1:] if not r["accept_iterate"] and r["efficiency"] >= today["efficiency"] - 0.002
+          and not r["limits_violated"]
           and r["iterations"]["mean"] < today["iterations"]["mean"]
           and r["solve_time_ms"]["median"] < today["solve_time_ms"]["median"]]
     return min(ok, key=lambda r: r["iterations"]["mean"]) if ok else today
@@ -293,14 +300,15 @@ def variant_line(r, today):
             + (f"{rep['median']:g} / {rep['max']:g} | " if rep else "- | ")
             + f"{t['median']:.1f} / {t['p99']:.1f} / {t['max']:.0f} | {r['time_split']['per_iteration_ms']:.2f} | "
             f"{r['max_iter_exits']} | {r['failed_solves']}/{r['fallbacks_to_last_plan']} | "
-            f"{100 * r['load_heave_max_m']:.1f} | {'VIOLATED' if r['limits_violated'] else 'kept'} |")
+            f"{100 * r['load_heave_max_m']:.1f} | {r['peak_rope_acceleration_m_s2']:.2f} | "
+            f"{'VIOLATED' if r['limits_violated'] else 'kept'} |")
 
 
 def variants_table(rows):
     lines = ["| variant | efficiency | vs today [points] | iterations median / mean / max (warm steps) / first solve | "
              "repeat on same data: iterations median / max | solve [ms] median / p99 / max | ms per iteration | "
-             "max_iter exits | failed solves / fallbacks | load heave max [cm] | limits |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "max_iter exits | failed solves / fallbacks | load heave max [cm] | peak rope acc. [m/s^2] | limits |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     return lines + [variant_line(r, rows[0]) for r in rows]
 
 
@@ -329,12 +337,9 @@ def log_lines(log):
     return lines
 
 
-def markdown(env, total, cfg, version, probe, reference, rows, off, best):
+def intro_lines(cfg, today, reference):
     c = cfg.closed_loop
-    today = rows[0]
-    lines = [f"# fatrop in the A-frame heave-compensation MPC: iterations per step ({c.duration_s:g} s, "
-             f"{1 / c.period_s:g} Hz)", ""] + header_lines(env, total) + [
-        f"- fatrop {version} (the library CasADi {ca.__version__} ships)", "",
+    return [
         f"Closed loop of problems/aframe_mpc.yaml (autoregressive predictor, horizon {c.mpc.horizon_s:g} s, "
         f"{c.mpc.steps_per_interval} RK4 steps per interval), MPC solver fatrop on the exact Hessian; each variant "
         f"replaces the controller's solver by one with today's options {today['fatrop_options']} updated as named. "
@@ -342,21 +347,49 @@ def markdown(env, total, cfg, version, probe, reference, rows, off, best):
         f"{c.settle_s:g} s. `ocp simulate`'s own path with today's options gave efficiency "
         f"{100 * reference['efficiency']:.2f} %, iterations median {reference['iterations']['median']:g}, "
         f"solve median {reference['solve_time_ms']['median']:.1f} ms (the swapped-solver run: "
-        f"{100 * today['efficiency']:.2f} %, {today['iterations']['median']:g}).", "",
-        "## Options", "",
-        "| option | in this fatrop |", "|---|---|"] + [f"| {k} | {v} |" for k, v in probe.items()] + [
-        "", "## Closed loop per variant", ""] + variants_table(rows) + [
-        "", "'iterate applied': a solve stopped by max_iter is taken as converged, so its iterate drives the "
-        "drum (real-time use); 'controller's fallback': the controller treats it as failed and follows its last "
-        "converged plan. 'repeat on same data': the problems of today's run solved again from their own solution.",
-        "", "## Where the iterations go (problems of today's run, solved offline)", ""] + offline_lines(off) + [
-        "", *log_lines(off["iteration_log"]), "",
-        f"Recommended: **{best['name']}** ({best['fatrop_options']}): efficiency {100 * best['efficiency']:.2f} % "
-        f"({100 * (best['efficiency'] - today['efficiency']):+.2f} points), iterations mean "
-        f"{best['iterations']['mean']:.1f} (today {today['iterations']['mean']:.1f}), solve median "
+        f"{100 * today['efficiency']:.2f} %, {today['iterations']['median']:g})."]
+
+
+def finding_lines(rows, best):
+    today = rows[0]
+    t = today["time_split"]
+    lines = [f"Per solve with today's options (medians): fatrop {t['fatrop_total_ms']:.1f} ms, of which the Hessian "
+             f"evaluations {t['hessian_eval_ms']:.1f} ms, the Jacobians {t['jacobian_eval_ms']:.1f} ms and fatrop's "
+             f"search directions {t['search_direction_ms']:.1f} ms; {t['per_iteration_ms']:.2f} ms per iteration.", ""]
+    lines += [f"- {r['name']}: {r['iterations']['max']:g} iterations per step" for r in rows
+              if "max_iter" in r["over"]]
+    lines += ["(fatrop 1.x checks max_iter after counting the next iteration: max_iter k stops after k + 1 "
+              "iterations, k >= 1; 0 returns the start.)" if any("max_iter" in r["over"] for r in rows) else "", ""]
+    rti = [r for r in rows if r["accept_iterate"] and not r["limits_violated"]]
+    if rti:
+        r = max(rti, key=lambda r: r["efficiency"])
+        lines += [f"Real-time use (needs the controller to apply a max_iter exit): best {r['name']}, efficiency "
+                  f"{100 * r['efficiency']:.2f} % ({100 * (r['efficiency'] - today['efficiency']):+.2f} points), "
+                  f"solve median {r['solve_time_ms']['median']:.1f} ms, p99 {r['solve_time_ms']['p99']:.1f} ms.", ""]
+    lines.append(
+        f"Recommended (controller unchanged): **{best['name']}** ({best['fatrop_options']}): efficiency "
+        f"{100 * best['efficiency']:.2f} % ({100 * (best['efficiency'] - today['efficiency']):+.2f} points), "
+        f"iterations mean {best['iterations']['mean']:.1f} (today {today['iterations']['mean']:.1f}), solve median "
         f"{best['solve_time_ms']['median']:.1f} ms (today {today['solve_time_ms']['median']:.1f})."
-        + (" No variant cut the iterations with the efficiency within 0.2 points." if best is today else "")]
+        + (" No variant cut the iterations with the efficiency within 0.2 points." if best is today else ""))
     return lines
+
+
+def markdown(env, total, cfg, version, probe, reference, rows, off, best):
+    c = cfg.closed_loop
+    return ([f"# fatrop in the A-frame heave-compensation MPC: iterations per step ({c.duration_s:g} s, "
+             f"{1 / c.period_s:g} Hz)", ""] + header_lines(env, total)
+            + [f"- fatrop {version} (the library CasADi {ca.__version__} ships)", ""]
+            + intro_lines(cfg, rows[0], reference)
+            + ["", "## Options", "", "| option | in this fatrop |", "|---|---|"]
+            + [f"| {k} | {v} |" for k, v in probe.items()]
+            + ["", "## Closed loop per variant", ""] + variants_table(rows)
+            + ["", "'iterate applied': a solve stopped by max_iter is taken as converged, so its iterate drives the "
+               "drum (real-time use); 'controller's fallback': the controller treats it as failed and follows its "
+               "last converged plan. 'repeat on same data': the problems of today's run solved again from their own "
+               "solution.", "", *finding_lines(rows, best), "",
+               "## Where the iterations go (problems of today's run, solved offline)", ""]
+            + offline_lines(off) + ["", *log_lines(off["iteration_log"])])
 
 
 def main():
@@ -372,7 +405,7 @@ def main():
         row, rec, horizon = run_variant(cfg, sc, mru, over, accept, record=not rows)
         if rec is not None:
             calls, h, iterations = rec, horizon, horizon.iterations
-        rows.append({"name": name, "over": over, **row})
+        rows.append({"name": name, "over": over, "accept_iterate": accept, **row})
         print(f"{name}: efficiency {100 * row['efficiency']:.2f} %, iterations median {row['iterations']['median']:g}"
               f", solve median {row['solve_time_ms']['median']:.1f} ms", file=sys.stderr, flush=True)
     for r in rows:

@@ -41,9 +41,12 @@ def qp_solver_options(name, structure=None, max_iter=100):
         if structure is None:
             raise ValueError("qp_solver 'hpipm' needs the OCP structure (N, nx, nu, ng per stage): "
                              "without it CasADi's hpipm can return a wrong step and report success")
-        # speed_abs: the fastest of hpipm's modes; on the recorded A-frame QPs it reaches the
-        # same optimum as "robust" in fewer iterations (benchmarks/results/mpc_aframe.md)
-        return {**common, **structure.hpipm_options(), "hpipm": {"iter_max": int(max_iter), "mode": "speed_abs"}}
+        # speed_abs, the fastest of hpipm's modes, to residuals of 1e-6: one QP per sample of
+        # a linearisation needs no more (the A-frame's loop keeps its efficiency, one
+        # iteration fewer than at hpipm's 1e-8: benchmarks/results/mpc_aframe.md)
+        tol = {f"res_{k}_max": 1e-6 for k in "gbdm"}
+        return {**common, **structure.hpipm_options(),
+                "hpipm": {"iter_max": int(max_iter), "mode": "speed_abs", **tol}}
     if name == "qrqp":
         return {**common, "print_iter": False, "print_header": False, "print_info": False,
                 "max_iter": int(max_iter)}

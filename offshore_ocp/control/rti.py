@@ -2,11 +2,12 @@
 Gauss-Newton SQP iteration of the horizon problem per sample, split in two.
 
 - **Preparation** (before the measurement): linearise the horizon around the previous plan
-  shifted by one interval, with the previous motion prediction shifted likewise: the
-  Jacobians of the stage residuals r and of the continuity gaps c, and the Gauss-Newton
-  Hessian 2 J_r^T J_r.
-- **Feedback** (when the measurement and the new motion prediction arrive): the residuals
-  and gaps at the new motion, then one QP in the step dw,
+  shifted by one interval, with the previous motion prediction shifted likewise: the stage
+  residuals r and continuity gaps c there, their Jacobians in the plan (J_r, A_k, B_k) and in
+  the motion (R_d, G_d), and the Gauss-Newton Hessian 2 J_r^T J_r.
+- **Feedback** (when the measurement and the new motion prediction D arrive): r and c
+  carried to D to first order (r + R_d dD, c + G_d dD: sparse products, no model run), then
+  one QP in the step dw,
 
       min  1/2 dw^T H dw + (2 J_r^T r)^T dw
       s.t. dx_0 = x_hat - xbar_0,  A_k dx_k + B_k du_k - dx_{k+1} = -c_k,
@@ -38,9 +39,12 @@ def _shift_columns(M):
     return ca.horzcat(M[:, 1:], M[:, -1])
 
 
+PREPARED = ["Jr", "Jg", "H", "r", "c", "Rd", "Gd"]
+
+
 def rti_functions(layout, residual, qp_solver, qp_max_iter):
     """The start, prepare, feedback and fallback Functions of the RTI on ``layout``, and
-    the QP solver (a conic Function) that feedback calls."""
+    the pieces of feedback (qp_data, the QP solver, finish) to call one by one."""
     model, N, nx, nu, nd, nw = layout.model, layout.N, layout.nx, layout.nu, layout.nd, layout.nw
     nf = layout.fixed_index.size
     cost = model.function("residual", ca.vec(residual))
@@ -52,25 +56,52 @@ def rti_functions(layout, residual, qp_solver, qp_max_iter):
     w, D, pf = ca.MX.sym("w", nw), ca.MX.sym("D", nd, N), ca.MX.sym("pf", nf)
     X, U = layout.split(w)
     P = layout.parameter_matrix(D, pf)
-    gaps = ca.vec(layout.F.map(N)(X[:, :-1], U, P) - X[:, 1:])
-    R = cost.map(N)(0, X[:, :-1], U, P)
-    r = ca.vertcat(ca.vec(R), cost(0, X[:, -1], ca.DM.zeros(nu), P[:, -1]))
-    Jr, Jg = ca.jacobian(r, w), ca.jacobian(gaps, w)
-    H = 2 * ca.mtimes(Jr.T, Jr)
-    prepare = ca.Function("mpc_prepare", [w, D, pf], [Jr, Jg, H], ["w", "D", "pf"], ["Jr", "Jg", "H"])
-    values = ca.Function("values", [w, D, pf], [r, gaps])
+    prepared = _linearisation(layout, cost, X, U, P)
+    prepare = ca.Function("mpc_prepare", [w, D, pf], prepared, ["w", "D", "pf"], PREPARED)
 
     x_hat = ca.MX.sym("x_hat", nx)
     roll = layout.F.mapaccum("rollout", N)(x_hat, ca.DM.zeros(nu, N), P)
     w0 = ca.vertcat(x_hat, ca.vec(ca.vertcat(ca.DM.zeros(nu, N), roll)))
     start = ca.Function("mpc_start", [x_hat, D, pf], [w0], ["x_hat", "D", "pf"], ["w"])
 
-    structure = OcpStructure(N, nx, nu)
-    qp = ca.conic("qp", qp_solver, {"h": H.sparsity(), "a": Jg.sparsity()},
-                  qp_solver_options(qp_solver, structure, qp_max_iter))
-    feedback, qp_data, finish = _feedback_function(layout, values, qp, Jr.sparsity(), Jg.sparsity(), H.sparsity())
+    qp = ca.conic("qp", qp_solver, {"h": prepared[2].sparsity(), "a": prepared[1].sparsity()},
+                  qp_solver_options(qp_solver, OcpStructure(N, nx, nu), qp_max_iter))
+    feedback, qp_data, finish = _feedback_function(layout, qp, [v.sparsity() for v in prepared])
     return {"start": start, "prepare": prepare, "feedback": feedback, "fallback": _fallback_function(layout),
             "qp_data": qp_data, "qp": qp, "finish": finish}
+
+
+def _stage_derivatives(layout, cost):
+    """SX Function of one interval (x, u, p) -> (F, dF/dx, dF/du, dF/dd, r, dr/dx, dr/du,
+    dr/dd), d the motion inputs among p: the blocks the horizon's Jacobians are made of."""
+    nx, nu = layout.nx, layout.nu
+    x, u, p = ca.SX.sym("x", nx), ca.SX.sym("u", nu), ca.SX.sym("p", layout.n_params)
+    f, r = layout.F(x, u, p), cost(0, x, u, p)
+    blocks = [f, ca.jacobian(f, x), ca.jacobian(f, u), ca.jacobian(f, p)[:, layout.stage_index.tolist()],
+              r, ca.jacobian(r, x), ca.jacobian(r, u), ca.jacobian(r, p)[:, layout.stage_index.tolist()]]
+    return ca.Function("stage", [x, u, p], [ca.densify(b) for b in blocks])
+
+
+def _linearisation(layout, cost, X, U, P):
+    """[J_r, J_g, H, r, c, R_d, G_d] of the horizon at (X, U) with the stage parameters P,
+    assembled from the intervals' blocks (one mapped SX Function: its code once in C)."""
+    N, nx, nu, nd, nw = layout.N, layout.nx, layout.nu, layout.nd, layout.nw
+    f, A, B, Fd, r, Rx, Ru, Rd = _stage_derivatives(layout, cost).map(N)(X[:, :-1], U, P)
+    end = _stage_derivatives(layout, cost)(X[:, -1], ca.DM.zeros(nu), P[:, -1])
+    nr = r.shape[0]
+    blocks = lambda M, width, k: M[:, k * width:(k + 1) * width]          # noqa: E731
+    Jr = ca.diagcat(*[ca.horzcat(blocks(Rx, nx, k), blocks(Ru, nu, k)) for k in range(N)], end[5])
+    shift = ca.DM(ca.Sparsity.triplet(N * nx, nw, list(range(N * nx)),
+                                      [nx + k * layout.stride + nu + i for k in range(N) for i in range(nx)]),
+                  -1.0)                                                  # -x_{k+1} in gap k
+    Jg = ca.horzcat(ca.diagcat(*[ca.horzcat(blocks(A, nx, k), blocks(B, nu, k)) for k in range(N)]),
+                    ca.MX(N * nx, nx)) + shift
+    Rd_all = ca.vertcat(ca.diagcat(*[blocks(Rd, nd, k) for k in range(N)]),
+                        ca.horzcat(ca.MX(nr, (N - 1) * nd), end[7]))
+    Gd = ca.diagcat(*[blocks(Fd, nd, k) for k in range(N)])
+    residuals = ca.vertcat(ca.vec(r), end[4])
+    gaps = ca.vec(f - X[:, 1:])
+    return [Jr, Jg, 2 * ca.mtimes(Jr.T, Jr), residuals, gaps, Rd_all, Gd]
 
 
 def _memory_outputs(layout, w, lam_x, lam_a, D):
@@ -82,37 +113,40 @@ def _memory_outputs(layout, w, lam_x, lam_a, D):
 
 
 OUT_NAMES = ["u", "ok", "w", "w_next", "lam_x_next", "lam_a_next", "D_next"]
+FEEDBACK_IN = ["x_hat", "D", "wbar", "lam_x", "lam_a", "D_bar"] + PREPARED
 
 
-def _feedback_function(layout, values, qp, jr_sp, jg_sp, h_sp):
+def _feedback_function(layout, qp, sparsities):
     """feedback = finish(qp(qp_data(...))): the pieces are Functions of their own so that
     the QP solver's statistics can be read when they are called one by one."""
     nx, N, nd, nw = layout.nx, layout.N, layout.nd, layout.nw
-    x_hat, D = ca.MX.sym("x_hat", nx), ca.MX.sym("D", nd, N)
-    pf, wbar = ca.MX.sym("pf", layout.fixed_index.size), ca.MX.sym("wbar", nw)
+    x_hat, D, D_bar = ca.MX.sym("x_hat", nx), ca.MX.sym("D", nd, N), ca.MX.sym("D_bar", nd, N)
+    wbar = ca.MX.sym("wbar", nw)
     lam_x, lam_a = ca.MX.sym("lam_x", nw), ca.MX.sym("lam_a", N * nx)
-    Jr, Jg, H = ca.MX.sym("Jr", jr_sp), ca.MX.sym("Jg", jg_sp), ca.MX.sym("H", h_sp)
-    r, c = values(wbar, D, pf)
+    Jr, Jg, H, r0, c0, Rd, Gd = prepared = [ca.MX.sym(n, sp) for n, sp in zip(PREPARED, sparsities)]
+    dD = ca.vec(D - D_bar)
+    r, c = r0 + ca.mtimes(Rd, dD), c0 + ca.mtimes(Gd, dD)
     lo, hi = ca.DM(layout.lbw) - wbar, ca.DM(layout.ubw) - wbar
     lo[:nx] = x_hat - wbar[:nx]
     hi[:nx] = x_hat - wbar[:nx]
-    qp_data = ca.Function("qp_data", [x_hat, D, pf, wbar, Jr], [2 * ca.mtimes(Jr.T, r), -c, lo, hi],
-                          ["x_hat", "D", "pf", "wbar", "Jr"], ["g", "b", "lbx", "ubx"])
+    data_in = [x_hat, D, D_bar, wbar, Jr, r0, c0, Rd, Gd]
+    qp_data = ca.Function("qp_data", data_in, [2 * ca.mtimes(Jr.T, r), -c, lo, hi],
+                          ["x_hat", "D", "D_bar", "wbar", "Jr", "r", "c", "Rd", "Gd"], ["g", "b", "lbx", "ubx"])
     b, dw, lx_qp, la_qp = ca.MX.sym("b", N * nx), ca.MX.sym("dw", nw), ca.MX.sym("lx", nw), ca.MX.sym("la", N * nx)
-    lo_in, hi_in = ca.MX.sym("lbx", nw), ca.MX.sym("ubx", nw)
-    worst = ca.mmax(ca.vertcat(ca.fabs(ca.mtimes(Jg, dw) - b), lo_in - dw, dw - hi_in, ca.DM(0)))
+    lo_in, hi_in, Jg_in = ca.MX.sym("lbx", nw), ca.MX.sym("ubx", nw), ca.MX.sym("Jg", Jg.sparsity())
+    worst = ca.mmax(ca.vertcat(ca.fabs(ca.mtimes(Jg_in, dw) - b), lo_in - dw, dw - hi_in, ca.DM(0)))
     ok = ca.logic_and(worst <= FEASIBILITY_TOL, worst == worst)     # NaN compares unequal
     w_new = ca.if_else(ok, wbar + dw, wbar)
     lx, la = ca.if_else(ok, lx_qp, lam_x), ca.if_else(ok, la_qp, lam_a)
-    u, w_out, w_next, lx_next, la_next, D_next = _memory_outputs(layout, w_new, lx, la, D)
-    finish = ca.Function("finish", [wbar, D, lam_x, lam_a, Jg, b, lo_in, hi_in, dw, lx_qp, la_qp],
-                         [u, ok, w_out, w_next, lx_next, la_next, D_next],
+    u, *memory = _memory_outputs(layout, w_new, lx, la, D)
+    finish = ca.Function("finish", [wbar, D, lam_x, lam_a, Jg_in, b, lo_in, hi_in, dw, lx_qp, la_qp],
+                         [u, ok, *memory],
                          ["wbar", "D", "lam_x", "lam_a", "Jg", "b", "lbx", "ubx", "dw", "lx", "la"], OUT_NAMES)
-    g, b_, lo_, hi_ = qp_data(x_hat, D, pf, wbar, Jr)
+    g, b_, lo_, hi_ = qp_data(*data_in)
     sol = qp(h=H, g=g, a=Jg, lba=b_, uba=b_, lbx=lo_, ubx=hi_, x0=ca.DM.zeros(nw), lam_x0=lam_x, lam_a0=lam_a)
     outs = finish(wbar, D, lam_x, lam_a, Jg, b_, lo_, hi_, sol["x"], sol["lam_x"], sol["lam_a"])
-    feedback = ca.Function("mpc_feedback", [x_hat, D, pf, wbar, lam_x, lam_a, Jr, Jg, H], outs,
-                           ["x_hat", "D", "pf", "wbar", "lam_x", "lam_a", "Jr", "Jg", "H"], OUT_NAMES)
+    feedback = ca.Function("mpc_feedback", [x_hat, D, wbar, lam_x, lam_a, D_bar, *prepared], outs,
+                           FEEDBACK_IN, OUT_NAMES)
     return feedback, qp_data, finish
 
 
@@ -174,10 +208,10 @@ class RealTimeIteration:
             self.memory = (f["start"](x_hat, d, pf), np.zeros(self.layout.nw), np.zeros(self.N * self.layout.nx), d)
         wbar, lam_x, lam_a, d_bar = self.memory
         t0 = time.perf_counter()
-        jacobians = f["prepare"](wbar, d_bar, pf)
+        prepared = f["prepare"](wbar, d_bar, pf)
         t1 = time.perf_counter()
         try:
-            out = self._feedback(x_hat, d, pf, wbar, lam_x, lam_a, jacobians)
+            out = self._feedback(x_hat, d, wbar, lam_x, lam_a, d_bar, prepared)
         except RuntimeError:                   # a generated QP solver signals its failure by raising
             out = f["fallback"](wbar, lam_x, lam_a, d)
         t2 = time.perf_counter()
@@ -200,15 +234,15 @@ class RealTimeIteration:
                                        "iterations": self.iterations[-1], "status": status,
                                        "success": success, "budget_cut": cut, "fell_back": not success}
 
-    def _feedback(self, x_hat, d, pf, wbar, lam_x, lam_a, jacobians):
+    def _feedback(self, x_hat, d, wbar, lam_x, lam_a, d_bar, prepared):
         """The feedback phase: in pieces when they are at hand (the QP's statistics kept),
         else the whole generated Function."""
         f = self.functions
         self._qp_stats = {}
         if "qp" not in f:
-            return f["feedback"](x_hat, d, pf, wbar, lam_x, lam_a, *jacobians)
-        Jr, Jg, H = jacobians
-        g, b, lo, hi = f["qp_data"](x_hat, d, pf, wbar, Jr)
+            return f["feedback"](x_hat, d, wbar, lam_x, lam_a, d_bar, *prepared)
+        Jr, Jg, H, r, c, Rd, Gd = prepared
+        g, b, lo, hi = f["qp_data"](x_hat, d, d_bar, wbar, Jr, r, c, Rd, Gd)
         qp = {"h": H, "g": g, "a": Jg, "lba": b, "uba": b, "lbx": lo, "ubx": hi, "lam_x0": lam_x, "lam_a0": lam_a}
         if self.qp_log is not None:
             self.qp_log.append({k: ca.DM(v) for k, v in qp.items()})

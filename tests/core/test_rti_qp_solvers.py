@@ -76,10 +76,11 @@ def references(recorded_qps):
 
 
 # (relative objective difference, first-control difference in rad/s^2) each solver holds,
-# ten times the worst measured here: hpipm stops at its residual tolerance on KKT systems of
-# condition ~1e9 (worst 1.7e-3 rad/s^2 in the first control, median 2e-10), daqp's proximal
-# iterations leave a little (1.6e-5), osqp's polished step is the active set's KKT solution
-TOLERANCES = {"hpipm": (2e-5, 2e-2), "osqp": (2e-5, 1e-5), "daqp": (2e-5, 2e-4)}
+# about ten times the worst measured here: hpipm stops at residuals of 1e-6 on KKT systems
+# of condition ~1e9 (worst 1e-4 in the objective and 7.7e-3 rad/s^2 in the first control,
+# median 4e-7), daqp's proximal iterations leave a little (1.6e-5), osqp's polished step is
+# the active set's KKT solution
+TOLERANCES = {"hpipm": (1e-3, 5e-2), "osqp": (1e-5, 1e-5), "daqp": (1e-5, 2e-4)}
 
 
 @pytest.mark.slow

@@ -100,8 +100,9 @@ int main(int argc, char **argv) {
     double x_hat[MPC_NX], D[MPC_ND * MPC_N], u_python[MPC_NU], command[MPC_NU];
     double *w = vec(mpc_start_sparsity_out, 0), *lam_x = calloc(MPC_NW, sizeof(double));
     double *lam_a = calloc(MPC_N * MPC_NX, sizeof(double)), *d_bar = calloc(MPC_ND * MPC_N, sizeof(double));
-    double *jr = vec(mpc_prepare_sparsity_out, 0), *jg = vec(mpc_prepare_sparsity_out, 1);
-    double *h = vec(mpc_prepare_sparsity_out, 2);
+    int n_prepared = (int)mpc_prepare_n_out();
+    double **prepared = malloc(n_prepared * sizeof(double *));
+    for (int i = 0; i < n_prepared; ++i) prepared[i] = vec(mpc_prepare_sparsity_out, i);
     double u[MPC_NU], ok, *w_now = calloc(MPC_NW, sizeof(double));
     double *t_prepare = malloc(steps * sizeof(double)), *t_feedback = malloc(steps * sizeof(double));
     double worst = 0.0;
@@ -118,16 +119,17 @@ int main(int argc, char **argv) {
         }
         double t0 = now_us();
         prepare.arg[0] = w; prepare.arg[1] = d_bar; prepare.arg[2] = pf;
-        prepare.res[0] = jr; prepare.res[1] = jg; prepare.res[2] = h;
+        for (int i = 0; i < n_prepared; ++i) prepare.res[i] = prepared[i];
         prepare.eval(prepare.arg, prepare.res, prepare.iw, prepare.w, 0);
         double t1 = now_us();
         /* the memory is overwritten in place: the outputs are written after the inputs are read */
-        const double *fb_in[9] = {x_hat, D, pf, w, lam_x, lam_a, jr, jg, h};
-        double *outs[7] = {u, &ok, w_now, w, lam_x, lam_a, d_bar};
-        static double w_in[MPC_NW], lx_in[MPC_NW], la_in[MPC_N * MPC_NX];
+        static double w_in[MPC_NW], lx_in[MPC_NW], la_in[MPC_N * MPC_NX], d_in[MPC_ND * MPC_N];
         memcpy(w_in, w, sizeof w_in); memcpy(lx_in, lam_x, sizeof lx_in); memcpy(la_in, lam_a, sizeof la_in);
-        fb_in[3] = w_in; fb_in[4] = lx_in; fb_in[5] = la_in;
-        for (int i = 0; i < 9; ++i) feedback.arg[i] = fb_in[i];
+        memcpy(d_in, d_bar, sizeof d_in);
+        const double *fb_in[6] = {x_hat, D, w_in, lx_in, la_in, d_in};
+        double *outs[7] = {u, &ok, w_now, w, lam_x, lam_a, d_bar};
+        for (int i = 0; i < 6; ++i) feedback.arg[i] = fb_in[i];
+        for (int i = 0; i < n_prepared; ++i) feedback.arg[6 + i] = prepared[i];
         for (int i = 0; i < 7; ++i) feedback.res[i] = outs[i];
         if (feedback.eval(feedback.arg, feedback.res, feedback.iw, feedback.w, mem_f)) {
             const double *fa_in[4] = {w_in, lx_in, la_in, D};
