@@ -13,16 +13,20 @@ import sys
 import time
 from pathlib import Path
 
+from offshore_ocp.devices.aframe import codegen as aframe_codegen
 from offshore_ocp.devices.aframe import simulate as aframe_simulate
 from offshore_ocp.io.config import load_config
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from _realtime import run_cases, section  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"
 TARGETS = {"efficiency": 0.95, "median_ms": 10.0, "p99_ms": 30.0}
+# the real-time iteration's feedback phase (the latency from measurement to command)
+RT_TARGETS = {"compiled": (0.5, 2.0), "python": (1.0, 3.0), "within": 0.002}   # 0.2 points
 CASES = [("pid", None, None), ("open-loop", "sqp", None)] + [
     ("mpc", solver, predictor) for predictor in ("autoregressive", "perfect")
     for solver in ("sqp", "fatrop", "ipopt")]
@@ -49,10 +53,13 @@ def main():
         print(f"{controller} {solver or ''} {predictor or ''}: efficiency {100 * row['efficiency']:.2f} %"
               + solve_time_note(row),
               file=sys.stderr, flush=True)
+    rt_rows = run_cases(realtime_run(cfg, mru), lambda qp: aframe_codegen.controller(cfg, qp),
+                        lambda s: s["efficiency"], cfg.closed_loop.duration_s,
+                        lambda line: print(line, file=sys.stderr, flush=True))
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
     out = write_results(args.out_dir, "mpc_aframe" + ("_quick" if args.quick else ""), env,
-                        str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows)
+                        str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows + rt_rows)
     c = cfg.closed_loop
     lines = [f"# Closed-loop heave compensation, A-frame on the supply vessel's stern "
              f"({c.duration_s:g} s, {1 / c.period_s:g} Hz)", ""]
@@ -75,9 +82,29 @@ def main():
             f"{r['peak_rope_speed_m_s']:.2f} | {r['peak_rope_acceleration_m_s2']:.2f} | "
             f"{'VIOLATED' if r['limits_violated'] else 'kept'} | "
             + solver_cells(r, TARGETS))
-    lines += [""] + NOTES
+    lines += [""] + NOTES + [""] + realtime_lines(rows, rt_rows, cfg)
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
+
+
+def realtime_run(cfg, mru):
+    def run(solver, qp_solver, predictor, compiled=None, keep_record=False, max_step_ms=None, duration_s=None):
+        c = cfg.closed_loop
+        c = c.model_copy(update={"duration_s": duration_s or c.duration_s,
+                                 "mpc": c.mpc.model_copy(update={"max_step_ms": max_step_ms})})
+        return aframe_simulate.simulate(cfg.model_copy(update={"closed_loop": c}), "mpc", solver, predictor,
+                                        mru=mru, qp_solver=qp_solver, compiled=compiled, keep_record=keep_record)
+    return run
+
+
+def _efficiency(value, signed=False):
+    return f"{100 * value:+.2f} points" if signed else f"{100 * value:.2f} %"
+
+
+def realtime_lines(rows, rt_rows, cfg):
+    sqp = {(r["predictor"], round(cfg.closed_loop.duration_s)): r["efficiency"] for r in rows
+           if r["controller"] == "mpc" and r["solver"] == "sqp"}
+    return section(rt_rows, sqp, "efficiency", _efficiency, RT_TARGETS)
 
 
 if __name__ == "__main__":

@@ -4,7 +4,8 @@ interior-point iterations per 10 Hz step, and whether fatrop's own options cut t
     python benchmarks/mpc_fatrop.py [--quick] [--out-dir DIR]
 
 The closed loop of benchmarks/mpc_aframe.py (problems/aframe_mpc.yaml, autoregressive
-predictor) over 60 s (``--quick``: 30 s and four variants), once per set of fatrop options:
+predictor) over 60 s (``--quick``: 30 s and four variants), once per set of fatrop options
+(today's and the real-time use once more over 10 minutes, not with ``--quick``):
 the controller is built as ``ocp simulate`` builds it and its solver replaced by one made
 with the variant's options. The problems the run with today's options solved are then
 solved again offline: repeated on the same data from their own solution (what restarting
@@ -55,6 +56,8 @@ VARIANTS = [
     ("max_iter 2, controller's fallback", {"max_iter": 2}, False),
 ]
 QUICK = ("today", "mu_init 1e-7, bound_push/frac 1e-8", "tol 1e-4", "max_iter 1, iterate applied")
+LONG = ("today", "max_iter 1, iterate applied")     # run again over 10 minutes: does the real-time use stay stable
+DURATION_S, QUICK_DURATION_S, LONG_DURATION_S = 60.0, 30.0, 600.0    # settle_s is 20 s
 # Names tried on the fatrop CasADi ships: IPOPT's warm-start options, fatrop 0.x's (the
 # brief's list) and the 1.x ones the variants use; values are the solvers' defaults.
 PROBE = {"warm_start_init_point": True, "warm_start_bound_push": 1e-9, "warm_start_mult_bound_push": 1e-9,
@@ -101,10 +104,9 @@ class SwappedSolver:
         return st
 
 
-def closed_loop_config(quick):
+def closed_loop_config(duration_s):
     cfg = load_config(PROBLEM)
-    duration = 30.0 if quick else 60.0       # settle_s is 20 s: the efficiency needs data after it
-    return cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": duration})})
+    return cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": duration_s})})
 
 
 def with_fatrop(options, over):
@@ -264,7 +266,10 @@ def offline(h, calls, iterations, best_over):
         "iteration_log": {"step": LOG_STEP,
                           "today, shifted start": logged_solve(log_today, kw, sol, "shift"),
                           "today, own solution": logged_solve(log_today, kw, sol, "exact"),
-                          "today, shifted start, no bounds": logged_solve(log_today, unbounded, sol, "shift"),
+                          # a solver of its own: CasADi rebuilds fatrop when the bounds' structure changes
+                          # and the rebuilt one runs on fatrop's default options
+                          "today, shifted start, no bounds": logged_solve(logging_solver(nlp, today), unbounded, sol,
+                                                                          "shift"),
                           "recommended, shifted start": logged_solve(log_best, kw, sol, "shift")},
         "ipopt_options": IPOPT_WARM,
     }
@@ -278,9 +283,11 @@ def repeat_iterations(h, calls, over):
 def recommend(rows):
     """Today's options unless another variant keeps the efficiency within 0.2 points and
     the limits, and needs fewer iterations (mean over the warm steps) and less time; only
-    variants the controller runs unchanged (a max_iter exit applied needs a code change)."""
+    variants the controller runs unchanged and whose solves all converge (a max_iter exit
+    is a failed solve to the controller; applying it needs a code change)."""
     today = rows[0]
-    ok = [r for r in rows[1:] if not r["accept_iterate"] and r["efficiency"] >= today["efficiency"] - 0.002
+    ok = [r for r in rows[1:] if not r["accept_iterate"] and r["failed_solves"] == 0
+          and r["efficiency"] >= today["efficiency"] - 0.002
           and not r["limits_violated"]
           and r["iterations"]["mean"] < today["iterations"]["mean"]
           and r["solve_time_ms"]["median"] < today["solve_time_ms"]["median"]]
@@ -350,7 +357,32 @@ def intro_lines(cfg, today, reference):
         f"{100 * today['efficiency']:.2f} %, {today['iterations']['median']:g})."]
 
 
-def finding_lines(rows, best):
+def rti_lines(rows, long_rows):
+    today = rows[0]
+    lines = []
+    rti = [r for r in rows if r["accept_iterate"] and not r["limits_violated"]]
+    if rti:
+        r = max(rti, key=lambda r: r["efficiency"])
+        lines += [f"Real-time use (needs the controller to apply a max_iter exit): best {r['name']}, efficiency "
+                  f"{100 * r['efficiency']:.2f} % ({100 * (r['efficiency'] - today['efficiency']):+.2f} points), "
+                  f"solve median {r['solve_time_ms']['median']:.1f} ms, p99 {r['solve_time_ms']['p99']:.1f} ms.", ""]
+    if any(not r["accept_iterate"] and r["failed_solves"] and not r["fallbacks_to_last_plan"] for r in rows):
+        lines += ["With the controller's own handling every max_iter exit is a failed solve, but as none ever "
+                  "converged there is no plan to fall back on and the controller applies the iterate all the same: "
+                  "the same loop as 'iterate applied', by accident of the fallback rule (one converged solve would "
+                  "make the failures after it follow that plan for up to the horizon).", ""]
+    if long_rows:
+        lines += [f"Over {LONG_DURATION_S:g} s:", "", "| variant | efficiency | iterations median / max | "
+                  "solve [ms] median / p99 / max | load heave max [cm] | limits |", "|---|---|---|---|---|---|"]
+        lines += [f"| {r['name']} | {100 * r['efficiency']:.2f} % | {r['iterations']['median']:g} / "
+                  f"{r['iterations']['max']:g} | {r['solve_time_ms']['median']:.1f} / "
+                  f"{r['solve_time_ms']['p99']:.1f} / {r['solve_time_ms']['max']:.0f} | "
+                  f"{100 * r['load_heave_max_m']:.1f} | "
+                  f"{'VIOLATED' if r['limits_violated'] else 'kept'} |" for r in long_rows] + [""]
+    return lines
+
+
+def finding_lines(rows, best, long_rows):
     today = rows[0]
     t = today["time_split"]
     lines = [f"Per solve with today's options (medians): fatrop {t['fatrop_total_ms']:.1f} ms, of which the Hessian "
@@ -360,12 +392,7 @@ def finding_lines(rows, best):
               if "max_iter" in r["over"]]
     lines += ["(fatrop 1.x checks max_iter after counting the next iteration: max_iter k stops after k + 1 "
               "iterations, k >= 1; 0 returns the start.)" if any("max_iter" in r["over"] for r in rows) else "", ""]
-    rti = [r for r in rows if r["accept_iterate"] and not r["limits_violated"]]
-    if rti:
-        r = max(rti, key=lambda r: r["efficiency"])
-        lines += [f"Real-time use (needs the controller to apply a max_iter exit): best {r['name']}, efficiency "
-                  f"{100 * r['efficiency']:.2f} % ({100 * (r['efficiency'] - today['efficiency']):+.2f} points), "
-                  f"solve median {r['solve_time_ms']['median']:.1f} ms, p99 {r['solve_time_ms']['p99']:.1f} ms.", ""]
+    lines += rti_lines(rows, long_rows)
     lines.append(
         f"Recommended (controller unchanged): **{best['name']}** ({best['fatrop_options']}): efficiency "
         f"{100 * best['efficiency']:.2f} % ({100 * (best['efficiency'] - today['efficiency']):+.2f} points), "
@@ -375,7 +402,7 @@ def finding_lines(rows, best):
     return lines
 
 
-def markdown(env, total, cfg, version, probe, reference, rows, off, best):
+def markdown(env, total, cfg, version, probe, reference, rows, off, best, long_rows):
     c = cfg.closed_loop
     return ([f"# fatrop in the A-frame heave-compensation MPC: iterations per step ({c.duration_s:g} s, "
              f"{1 / c.period_s:g} Hz)", ""] + header_lines(env, total)
@@ -387,34 +414,41 @@ def markdown(env, total, cfg, version, probe, reference, rows, off, best):
             + ["", "'iterate applied': a solve stopped by max_iter is taken as converged, so its iterate drives the "
                "drum (real-time use); 'controller's fallback': the controller treats it as failed and follows its "
                "last converged plan. 'repeat on same data': the problems of today's run solved again from their own "
-               "solution.", "", *finding_lines(rows, best), "",
+               "solution.", "", *finding_lines(rows, best, long_rows), "",
                "## Where the iterations go (problems of today's run, solved offline)", ""]
             + offline_lines(off) + ["", *log_lines(off["iteration_log"])])
 
 
-def main():
-    args, command = arguments("mpc_fatrop.py", __doc__, "30 s and four variants")
-    cfg = closed_loop_config(args.quick)
+def variant_rows(cfg, names):
+    """The closed loop per variant; the first one's calls are kept for the offline analyses."""
     sc = S.scenario(cfg)
     mru = S.mru_record(cfg, sc)
-    load0, start = load_average(), time.perf_counter()
-    rows, calls, h, iterations = [], None, None, None
+    rows, kept = [], None
     for name, over, accept in VARIANTS:
-        if args.quick and name not in QUICK:
+        if name not in names:
             continue
         row, rec, horizon = run_variant(cfg, sc, mru, over, accept, record=not rows)
-        if rec is not None:
-            calls, h, iterations = rec, horizon, horizon.iterations
+        kept = kept or (rec, horizon)
         rows.append({"name": name, "over": over, "accept_iterate": accept, **row})
-        print(f"{name}: efficiency {100 * row['efficiency']:.2f} %, iterations median {row['iterations']['median']:g}"
-              f", solve median {row['solve_time_ms']['median']:.1f} ms", file=sys.stderr, flush=True)
+        print(f"{cfg.closed_loop.duration_s:g} s, {name}: efficiency {100 * row['efficiency']:.2f} %, iterations "
+              f"median {row['iterations']['median']:g}, solve median {row['solve_time_ms']['median']:.1f} ms",
+              file=sys.stderr, flush=True)
+    return rows, kept, mru
+
+
+def main():
+    args, command = arguments("mpc_fatrop.py", __doc__, f"{QUICK_DURATION_S:g} s and four variants, no 10-minute runs")
+    cfg = closed_loop_config(QUICK_DURATION_S if args.quick else DURATION_S)
+    load0, start = load_average(), time.perf_counter()
+    rows, (calls, h), mru = variant_rows(cfg, QUICK if args.quick else [v[0] for v in VARIANTS])
     for r in rows:
         if r["over"].get("max_iter") is None:
             r["repeat"] = repeat_iterations(h, calls, r["over"])
     reference = reference_row(cfg, mru)
     probe = probe_options(h.nlp, h.options, calls[1])
     best = recommend(rows)
-    off = offline(h, calls, iterations, best["over"])
+    off = offline(h, calls, h.iterations, best["over"])
+    long_rows = [] if args.quick else variant_rows(closed_loop_config(LONG_DURATION_S), LONG)[0]
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
     version = fatrop_version()
@@ -423,9 +457,10 @@ def main():
     write_json(out.with_suffix(".json"), {
         "environment": env, "fatrop": version, "problem": str(PROBLEM.relative_to(ROOT)),
         "duration_s": cfg.closed_loop.duration_s, "option_probe": probe, "reference_ocp_simulate": reference,
-        "variants": rows, "offline": off, "recommended": best["name"]})
+        "variants": rows, "offline": off, "recommended": best["name"], "long_runs": long_rows,
+        "long_duration_s": LONG_DURATION_S})
     out.with_suffix(".md").write_text("\n".join(markdown(env, total, cfg, version, probe, reference, rows, off,
-                                                         best)) + "\n")
+                                                         best, long_rows)) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
 
 

@@ -17,16 +17,20 @@ import sys
 import time
 from pathlib import Path
 
+from offshore_ocp.devices.jib_crane import codegen as jib_crane_codegen
 from offshore_ocp.devices.jib_crane import simulate as jib_crane_simulate
 from offshore_ocp.io.config import load_config
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from _realtime import run_cases, section  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"
 TARGETS = {"error_ratio_to_idle": 0.05, "median_ms": 10.0, "p99_ms": 30.0}
+# the real-time iteration's feedback phase, compiled; the ratio to idle within 0.002 of the sqp's
+RT_TARGETS = {"compiled": (1.0, 3.0), "python": None, "within": 0.002}
 CASES = [("pid", None, None, True), ("open-loop", "sqp", None, True)] + [
     ("mpc", solver, predictor, True) for predictor in ("autoregressive", "perfect")
     for solver in ("sqp", "fatrop", "ipopt")] + [
@@ -61,10 +65,13 @@ def main():
               f"ratio to idle {row['error_ratio_to_idle']:.4f}"
               + solve_time_note(row),
               file=sys.stderr, flush=True)
+    rt_rows = run_cases(realtime_run(cfg, records[True]), lambda qp: jib_crane_codegen.controller(cfg, qp),
+                        lambda s: s["error_ratio_to_idle"], cfg.closed_loop.duration_s,
+                        lambda line: print(line, file=sys.stderr, flush=True))
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
     out = write_results(args.out_dir, "mpc_jib_crane" + ("_quick" if args.quick else ""), env,
-                        str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows)
+                        str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows + rt_rows)
     c, sea = cfg.closed_loop, cfg.vessel.sea_state
     idle = rows[0]["idle_rms_load_error_m"]
     lines = [f"# Closed-loop load stabilisation, jib crane with auxiliary system on the supply vessel "
@@ -92,9 +99,26 @@ def main():
             f"{r['error_ratio_to_idle']:.4f}{ok} | {'VIOLATED' if r['limits_violated'] else 'kept'} | "
             f"{r['min_rope_tension_kN']:.1f} | "
             + solver_cells(r, TARGETS))
-    lines += [""] + NOTES
+    sqp = {(r["predictor"], round(c.duration_s)): r["error_ratio_to_idle"] for r in rows
+           if r["controller"] == "mpc" and r["solver"] == "sqp" and r["mru_noise"]}
+    lines += [""] + NOTES + [""] + section(rt_rows, sqp, "ratio to idle", _ratio, RT_TARGETS)
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
+
+
+def realtime_run(cfg, rec):
+    def run(solver, qp_solver, predictor, compiled=None, keep_record=False, max_step_ms=None, duration_s=None):
+        c = cfg.closed_loop
+        c = c.model_copy(update={"duration_s": duration_s or c.duration_s,
+                                 "mpc": c.mpc.model_copy(update={"max_step_ms": max_step_ms})})
+        return jib_crane_simulate.simulate(cfg.model_copy(update={"closed_loop": c}), "mpc", solver, predictor,
+                                           rec=rec, qp_solver=qp_solver, compiled=compiled,
+                                           keep_record=keep_record)
+    return run
+
+
+def _ratio(value, signed=False):
+    return f"{value:+.4f}" if signed else f"{value:.4f}"
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ import shutil
 from pathlib import Path
 
 CODEGEN_DEVICES_NOTE = "closed loop with an MPC"
+RECORD_FILE = "controller_record.txt"
 
 
 def device_controller(cfg, path, device_offering, input_error, qp_solver=None):
@@ -70,23 +71,6 @@ def compiled_phases(args, cfg, device_offering, input_error):
         raise input_error(str(err)) from None
 
 
-def check_record_path(args, input_error):
-    if not args.record:
-        return
-    if args.controller != "mpc":
+def check_record_option(args, input_error):
+    if args.record and args.controller != "mpc":
         raise input_error(f"--record: records the MPC's inputs, not --controller {args.controller}")
-    target = Path(args.record)
-    if target.exists():
-        raise input_error(f"--record {target}: exists (nothing is overwritten)")
-    if not target.parent.is_dir():
-        raise input_error(f"--record {target}: no folder {target.parent}")
-
-
-def write_controller_record(args, result, input_error):
-    if not args.record:
-        return
-    try:
-        result.controller_record.write(args.record)
-    except OSError as err:
-        raise input_error(f"--record {args.record}: cannot write ({err.strerror})") from None
-    print(f"wrote {args.record}")

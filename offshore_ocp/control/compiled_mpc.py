@@ -54,16 +54,10 @@ class ControllerRecord:
         self.rows.append(np.r_[x_hat, np.asarray(motion).ravel(order="F"), command])
 
     def write(self, path):
-        """As text, written whole or not at all."""
+        """As text (into an output folder that is moved into place whole)."""
         L = self.layout
         header = RECORD_HEADER.format(nx=L.nx, nd=L.nd, N=L.N, nu=L.nu, steps=len(self.rows))
-        target = Path(path)
-        tmp = target.with_name(target.name + ".part")
-        try:
-            np.savetxt(tmp, np.asarray(self.rows), fmt="%.17g", header=header[2:], comments="# ")
-            tmp.replace(target)
-        finally:
-            tmp.unlink(missing_ok=True)
+        np.savetxt(path, np.asarray(self.rows), fmt="%.17g", header=header[2:], comments="# ")
 
     def inputs(self):
         """(x_hat rows, motion per sample nd x N, commands rows)."""

@@ -51,8 +51,9 @@ def qp_solver_options(name, structure=None, max_iter=100):
         return {**common, "print_iter": False, "print_header": False, "print_info": False,
                 "max_iter": int(max_iter)}
     if name == "osqp":
-        return {**common, "osqp": {"verbose": False, "eps_abs": 1e-9, "eps_rel": 1e-9,
-                                   "max_iter": 50 * int(max_iter), "polishing": True}}
+        # to 1e-6, then polished: the active set's KKT solution, exact where osqp found the set
+        return {**common, "osqp": {"verbose": False, "eps_abs": 1e-6, "eps_rel": 1e-6,
+                                   "max_iter": 40 * int(max_iter), "polishing": True}}
     # the Gauss-Newton Hessian is only semidefinite: daqp's proximal-point iterations make
     # the QP strictly convex for it
     return {**common, "daqp": {"iter_limit": 10 * int(max_iter), "eps_prox": 1e-4}}

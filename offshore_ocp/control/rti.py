@@ -142,6 +142,9 @@ def _feedback_function(layout, qp, sparsities):
     finish = ca.Function("finish", [wbar, D, lam_x, lam_a, Jg_in, b, lo_in, hi_in, dw, lx_qp, la_qp],
                          [u, ok, *memory],
                          ["wbar", "D", "lam_x", "lam_a", "Jg", "b", "lbx", "ubx", "dw", "lx", "la"], OUT_NAMES)
+    # pure arithmetic: expanded to SX, which CasADi's virtual machine runs faster; the
+    # generated feedback is built from the same expanded Functions
+    qp_data, finish = qp_data.expand(), finish.expand()
     g, b_, lo_, hi_ = qp_data(*data_in)
     sol = qp(h=H, g=g, a=Jg, lba=b_, uba=b_, lbx=lo_, ubx=hi_, x0=ca.DM.zeros(nw), lam_x0=lam_x, lam_a0=lam_a)
     outs = finish(wbar, D, lam_x, lam_a, Jg, b_, lo_, hi_, sol["x"], sol["lam_x"], sol["lam_a"])
@@ -223,7 +226,7 @@ class RealTimeIteration:
         self.memory = (w_next, lx, la, d_next)
         self._w = np.asarray(w).ravel()
         success = bool(float(ok)) and not cut
-        stats = self._qp_stats
+        stats = f["qp"].stats() if self._qp_stats is None else self._qp_stats
         self.preparation_times.append(t1 - t0)
         self.feedback_times.append(t2 - t1)
         self.solve_times.append(t2 - t0)
@@ -247,7 +250,7 @@ class RealTimeIteration:
         if self.qp_log is not None:
             self.qp_log.append({k: ca.DM(v) for k, v in qp.items()})
         sol = f["qp"](x0=0, **qp)
-        self._qp_stats = f["qp"].stats()
+        self._qp_stats = None                # read after the phase's clock stops
         return f["finish"](wbar, d, lam_x, lam_a, Jg, b, lo, hi, sol["x"], sol["lam_x"], sol["lam_a"])
 
     def predicted(self):

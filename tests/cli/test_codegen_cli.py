@@ -34,8 +34,7 @@ def generated(request, tmp_path_factory):
     tmp = tmp_path_factory.mktemp(request.param)
     problem = tmp / "problem.yaml"
     problem.write_text(yaml.safe_dump(sixty_seconds(name)))
-    assert main(["simulate", str(problem), "--record", str(tmp / "rec.txt"), "--out", str(tmp / "py"),
-                 "--no-plot", "--no-progress"]) == 0
+    assert main(["simulate", str(problem), "--record", "--out", str(tmp / "py"), "--no-plot", "--no-progress"]) == 0
     if NO_CC:
         return None
     build = [] if request.param == "aframe" and shutil.which("make") else ["--build"]
@@ -49,10 +48,11 @@ def generated(request, tmp_path_factory):
 @needs_cc
 def test_replay_prints_the_python_controllers_commands(generated):
     _, tmp, _, nu = generated
-    done = subprocess.run([str(tmp / "cg" / "replay"), str(tmp / "rec.txt")], capture_output=True, text=True)
+    record = tmp / "py" / "controller_record.txt"
+    done = subprocess.run([str(tmp / "cg" / "replay"), str(record)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     commands = np.loadtxt(done.stdout.splitlines(), ndmin=2)
-    recorded = _record_commands(tmp / "rec.txt", nu)
+    recorded = _record_commands(record, nu)
     assert commands.shape == recorded.shape == (600, nu)
     assert np.abs(commands - recorded).max() <= EQUAL
     assert "feedback: median" in done.stderr and "0 QP failures" in done.stderr
@@ -62,10 +62,11 @@ def test_replay_prints_the_python_controllers_commands(generated):
 @needs_cc
 def test_the_compiled_loop_gives_the_python_loops_commands(generated, capsys):
     _, tmp, problem, nu = generated
-    code, out, err = run(["simulate", problem, "--compiled", tmp / "cg", "--record", tmp / "rec_c.txt",
+    code, out, err = run(["simulate", problem, "--compiled", tmp / "cg", "--record",
                           "--out", tmp / "c", "--no-plot", "--no-progress"], capsys)
     assert code == 0, err
-    assert np.abs(_record_commands(tmp / "rec_c.txt", nu) - _record_commands(tmp / "rec.txt", nu)).max() <= EQUAL
+    compiled, python = (_record_commands(tmp / d / "controller_record.txt", nu) for d in ("c", "py"))
+    assert np.abs(compiled - python).max() <= EQUAL
     s, s_py = (json.loads((tmp / d / "summary.json").read_text()) for d in ("c", "py"))
     assert s["compiled"] and not s_py["compiled"] and s["qp_solver"] == s_py["qp_solver"] == "hpipm"
     assert "compiled" in out
@@ -119,19 +120,11 @@ def test_compiled_without_a_library_is_refused(tmp_path, write_problem, capsys):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["--record", "{tmp}/r.txt", "--controller", "pid"], "records the MPC's inputs"),
+    (["--record", "--controller", "pid"], "records the MPC's inputs"),
     (["--compiled", "{tmp}", "--controller", "pid"], "runs the MPC"),
-    (["--record", "{tmp}/no/such/r.txt"], "no folder"),
     (["--compiled", "{tmp}/nothing"], "no manifest.json"),
 ])
 def test_simulate_record_and_compiled_refuse_bad_options(argv, message, tmp_path, write_problem, capsys):
     path = write_problem(sixty_seconds("aframe_mpc.yaml"))
     code, _, err = run(["simulate", path, *[a.format(tmp=tmp_path) for a in argv], "--no-plot"], capsys)
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1
-
-
-def test_an_existing_record_is_not_overwritten(tmp_path, write_problem, capsys):
-    path = write_problem(sixty_seconds("aframe_mpc.yaml"))
-    (tmp_path / "r.txt").write_text("mine")
-    code, _, err = run(["simulate", path, "--record", tmp_path / "r.txt", "--no-plot"], capsys)
-    assert code == 2 and "exists" in err and (tmp_path / "r.txt").read_text() == "mine"
