@@ -27,6 +27,18 @@ CASES = ([("sqp-rti", "hpipm", p, how) for p in ("autoregressive", "perfect") fo
          + [("fatrop", None, "autoregressive", "short"), ("ipopt", None, "autoregressive", "short")])
 
 
+def device_run(cfg, simulate, **motion):
+    """The ``run`` of :func:`run_cases` for a device's ``simulate`` and its motion record
+    (``mru=`` for the A-frame, ``rec=`` for the jib crane)."""
+    def run(solver, qp_solver, predictor, compiled=None, keep_record=False, max_step_ms=None, duration_s=None):
+        c = cfg.closed_loop
+        c = c.model_copy(update={"duration_s": duration_s or c.duration_s,
+                                 "mpc": c.mpc.model_copy(update={"max_step_ms": max_step_ms})})
+        return simulate(cfg.model_copy(update={"closed_loop": c}), "mpc", solver, predictor, qp_solver=qp_solver,
+                        compiled=compiled, keep_record=keep_record, **motion)
+    return run
+
+
 def replay_times(out_dir, record_path):
     """The replay program's own per-phase times (us) on a record: {phase: {median, p99, max}}."""
     done = subprocess.run([str(Path(out_dir) / "replay"), str(record_path)], capture_output=True, text=True,

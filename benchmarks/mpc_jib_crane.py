@@ -24,7 +24,7 @@ from offshore_ocp.io.config import load_config
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-from _realtime import run_cases, section  # noqa: E402
+from _realtime import device_run, run_cases, section  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"
@@ -65,7 +65,8 @@ def main():
               f"ratio to idle {row['error_ratio_to_idle']:.4f}"
               + solve_time_note(row),
               file=sys.stderr, flush=True)
-    rt_rows = run_cases(realtime_run(cfg, records[True]), lambda qp: jib_crane_codegen.controller(cfg, qp),
+    run = device_run(cfg, jib_crane_simulate.simulate, rec=records[True])
+    rt_rows = run_cases(run, lambda qp: jib_crane_codegen.controller(cfg, qp),
                         lambda s: s["error_ratio_to_idle"], cfg.closed_loop.duration_s,
                         lambda line: print(line, file=sys.stderr, flush=True))
     total = time.perf_counter() - start
@@ -104,17 +105,6 @@ def main():
     lines += [""] + NOTES + [""] + section(rt_rows, sqp, "ratio to idle", _ratio, RT_TARGETS)
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
-
-
-def realtime_run(cfg, rec):
-    def run(solver, qp_solver, predictor, compiled=None, keep_record=False, max_step_ms=None, duration_s=None):
-        c = cfg.closed_loop
-        c = c.model_copy(update={"duration_s": duration_s or c.duration_s,
-                                 "mpc": c.mpc.model_copy(update={"max_step_ms": max_step_ms})})
-        return jib_crane_simulate.simulate(cfg.model_copy(update={"closed_loop": c}), "mpc", solver, predictor,
-                                           rec=rec, qp_solver=qp_solver, compiled=compiled,
-                                           keep_record=keep_record)
-    return run
 
 
 def _ratio(value, signed=False):

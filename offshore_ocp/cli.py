@@ -169,7 +169,6 @@ def cmd_sweep(args):
 
 def cmd_simulate(args):
     from .cli_codegen import RECORD_FILE, check_record_option, compiled_phases
-    from .control.report import solve_time_table
     from .io.results import provenance
 
     cfg = _load(args.file)
@@ -187,8 +186,8 @@ def cmd_simulate(args):
     summary.update({"provenance": provenance(args.file), "problem": cfg.model_dump(mode="json")})
     print(device.format_summary(summary))
     csv = {"trajectories.csv": device.trajectory_table(result)}
-    if result.solve_times_s.size:
-        csv["solve_times.csv"] = solve_time_table(result, cfg.closed_loop.period_s)
+    if result.steps is not None:
+        csv["solve_times.csv"] = result.steps
     record = {RECORD_FILE: result.controller_record.write} if args.record else {}
     write_outputs(args, f"{Path(args.file).stem}_{args.controller}", {"summary.json": summary}, csv,
                   ("simulate.png", lambda path: device.plot(result, summary, path)), record)

@@ -37,7 +37,7 @@ closed_loop:
   mpc:
     horizon_s: 3.0
     steps_per_interval: 2
-    solver: sqp              # ipopt | fatrop | sqp (sqpmethod + qrqp)
+    solver: sqp              # sqp (sqpmethod + qrqp) | sqp-rti (one QP per sample on hpipm, docs/realtime.md) | fatrop | ipopt
     hessian: gauss-newton    # fatrop always runs on the exact one
     predictor: autoregressive
     ar_order: 24

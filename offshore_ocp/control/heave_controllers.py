@@ -136,6 +136,7 @@ class MpcController:
         self._plan, self._plan_age = None, 0
         self.largest_clamp = 0.0
         self.record = None                  # a ControllerRecord (control/compiled_mpc.py), when asked
+        self.step_success, self.step_budget_cut = [], []
         nu = horizon.model.nu
         self._zero = np.zeros(nu)
 
@@ -151,6 +152,8 @@ class MpcController:
             x = np.asarray(self.step_model(x, u, self.horizon.model_params(pf, inputs[:, j]))).ravel()
         motion = inputs[:, k - seen:k - seen + N]
         u, info = self.horizon.solve(x, motion)
+        self.step_success.append(bool(info["success"]))
+        self.step_budget_cut.append(bool(info.get("budget_cut", False)))
         if info["success"]:
             self._plan, self._plan_age = self.horizon.predicted()[1], 0
         else:

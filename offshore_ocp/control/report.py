@@ -32,9 +32,19 @@ def solver_summary(ctrl):
     return out
 
 
-def solve_time_table(result, period):
-    n = result.solve_times_s.size
-    return {"t_s": np.arange(n) * period, "solve_time_s": result.solve_times_s}
+def step_table(ctrl, period):
+    """The MPC's figures per step (``solve_times.csv``): time, solve time, iterations (the
+    QP's for sqp-rti), success and budget cut as 1/0, and for sqp-rti the two phases."""
+    h = ctrl.horizon
+    n = len(h.solve_times)
+    table = {"t_s": np.arange(n) * period, "solve_time_s": np.asarray(h.solve_times),
+             "iterations": np.asarray(h.iterations, dtype=float),
+             "success": np.asarray(ctrl.step_success, dtype=float),
+             "budget_cut": np.asarray(ctrl.step_budget_cut, dtype=float)}
+    if hasattr(h, "feedback_times"):
+        table["preparation_s"] = np.asarray(h.preparation_times)
+        table["feedback_s"] = np.asarray(h.feedback_times)
+    return table
 
 
 def controller_line(s):

@@ -35,8 +35,8 @@ def generated(request, tmp_path_factory):
     problem = tmp / "problem.yaml"
     problem.write_text(yaml.safe_dump(sixty_seconds(name)))
     assert main(["simulate", str(problem), "--record", "--out", str(tmp / "py"), "--no-plot", "--no-progress"]) == 0
-    if NO_CC:
-        return None
+    if NO_CC:                                  # the tests that need the build skip
+        return request.param, tmp, problem, nu
     build = [] if request.param == "aframe" and shutil.which("make") else ["--build"]
     assert main(["codegen", str(problem), "--out", str(tmp / "cg"), *build]) == 0
     if not build:
@@ -56,6 +56,17 @@ def test_replay_prints_the_python_controllers_commands(generated):
     assert commands.shape == recorded.shape == (600, nu)
     assert np.abs(commands - recorded).max() <= EQUAL
     assert "feedback: median" in done.stderr and "0 QP failures" in done.stderr
+
+
+@pytest.mark.slow
+def test_the_rti_reports_its_phases_per_step(generated):
+    from offshore_ocp.io.results import read_csv
+    tmp = generated[1]
+    steps = read_csv(tmp / "py" / "solve_times.csv")
+    assert len(steps["t_s"]) == 600 and steps["success"].min() == 1.0 and steps["budget_cut"].max() == 0.0
+    assert np.all(steps["preparation_s"] > 0) and np.all(steps["feedback_s"] > 0)
+    assert np.allclose(steps["preparation_s"] + steps["feedback_s"], steps["solve_time_s"], rtol=1e-9)
+    assert steps["iterations"].min() >= 1
 
 
 @pytest.mark.slow

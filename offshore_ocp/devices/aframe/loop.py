@@ -82,6 +82,7 @@ class HeaveRun:
     solve_times_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     stats: dict = field(default_factory=dict)
     controller_record: object = None     # the MPC's inputs and commands per sample, when asked
+    steps: dict | None = None            # the MPC's figures per step (control/report.py: step_table)
 
 
 def plant_model(scenario):

@@ -17,7 +17,7 @@ from ...control.compiled_mpc import ControllerRecord
 from ...control.heave_controllers import FeedforwardPid, Idle, MpcController, OpenLoopDrive, clamp_acceleration
 from ...control.mpc import horizon_from_config, interval_function
 from ...control.predictor import predictor_from_config
-from ...control.report import controller_line, solve_time_lines, solver_summary
+from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
 from ...motion.pulley_input import NAMES, PulleyInput, interval_inputs
 from ...motion.vessel import vessel_motion
 from .loop import HeaveScenario, MruRecord, run
@@ -139,6 +139,8 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
                  "planning_solve_time_s": float(planned.solve_times_s.sum())}
     result = run(sc, ctrl, mru, progress=progress)
     result.controller_record = getattr(ctrl, "record", None)
+    if controller == "mpc":
+        result.steps = step_table(ctrl, sc.period_s)
     summary = {"controller": controller, **extra, **result.metrics,
                "wall_time_s": result.stats["wall_time_s"], "periods": result.stats["periods"],
                "delay_periods": sc.delay_periods, "plant": dataclasses.asdict(sc.plant_params)}

@@ -28,7 +28,7 @@ from ...control.heave_controllers import Idle, MpcController, OpenLoopDrive, cla
 from ...control.mpc import horizon_from_config, interval_function
 from ...control.mru_filter import complementary_filter
 from ...control.predictor import predictor_from_config
-from ...control.report import controller_line, solve_time_lines, solver_summary
+from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
 from ...motion.dof_input import NAMES, DofInput, interval_inputs
 from ...motion.irregular import dof_kinematics
 from ...motion.vessel import vessel_motion
@@ -49,7 +49,8 @@ class JibRun:
     y: dict
     idle_y: dict
     solve_times_s: np.ndarray
-    controller_record: list | None = None
+    controller_record: object = None
+    steps: dict | None = None
 
 
 @dataclass
@@ -246,7 +247,8 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
                  "solver": solver or c.mpc.solver}
     t, U, y, wall = idle_run if ctrl is None else run(cfg, plant, rec, ctrl, delay, progress)
     times = np.asarray(ctrl.horizon.solve_times if controller == "mpc" else [], dtype=float)
-    result = JibRun(t, y, y_idle, times, getattr(ctrl, "record", None))
+    result = JibRun(t, y, y_idle, times, getattr(ctrl, "record", None),
+                    step_table(ctrl, c.period_s) if controller == "mpc" else None)
     summary = {"controller": controller, **extra, **metrics(cfg, plant, t, y, idle),
                "idle": idle, "wall_time_s": wall, "periods": U.shape[0], "delay_periods": delay,
                "plant": dataclasses.asdict(plant_params)}
