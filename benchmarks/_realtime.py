@@ -27,6 +27,22 @@ CASES = ([("sqp-rti", "hpipm", p, how) for p in ("autoregressive", "perfect") fo
          + [("fatrop", None, "autoregressive", "short"), ("ipopt", None, "autoregressive", "short")])
 
 
+def realtime_option(parser):
+    parser.add_argument("--realtime", action="store_true",
+                        help="today's sqp and the real-time table only (into *_realtime.*): the other "
+                             "controllers' rows are left as the full run wrote them")
+
+
+def cases(all_cases, args):
+    """A benchmark's own rows: all of them, or with --realtime the noisy-MRU sqp's (the
+    reference)."""
+    return [c for c in all_cases if not args.realtime or (c[:2] == ("mpc", "sqp") and (len(c) < 4 or c[3]))]
+
+
+def suffix(args):
+    return ("_quick" if args.quick else "") + ("_realtime" if args.realtime else "")
+
+
 def device_run(cfg, simulate, **motion):
     """The ``run`` of :func:`run_cases` for a device's ``simulate`` and its motion record
     (``mru=`` for the A-frame, ``rec=`` for the jib crane)."""

@@ -1,13 +1,16 @@
 """Benchmark: closed-loop heave compensation of the A-frame on the supply vessel's stern
 (issue 7): MPC (every solver x predictor), feedforward + PID, and the open-loop drive.
 
-    python benchmarks/mpc_aframe.py [--quick] [--out-dir DIR]
+    python benchmarks/mpc_aframe.py [--quick] [--realtime] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, head seas (problems/aframe_mpc.yaml), 10 minutes at 10 Hz; plant
 rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late; rope speed <= 2.5 m/s,
 acceleration <= 2 m/s^2. Targets: efficiency >= 95 % with the predictor; per-step solve
 median < 10 ms and 99th percentile < 30 ms; limits never violated.
-Writes <out-dir>/mpc_aframe.{md,json} (``--quick``: 60 s, *_quick.*).
+Then the real-time table (benchmarks/_realtime.py): the MPC as sqp-rti with each QP solver,
+in Python and compiled, beside today's sqp in the same run.
+Writes <out-dir>/mpc_aframe.{md,json} (``--quick``: 60 s, *_quick.*; ``--realtime``: only the
+sqp's rows and the real-time table, *_realtime.*).
 """
 import sys
 import time
@@ -20,7 +23,7 @@ from offshore_ocp.io.config import load_config
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-from _realtime import device_run, run_cases, section  # noqa: E402
+from _realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"
@@ -33,7 +36,7 @@ CASES = [("pid", None, None), ("open-loop", "sqp", None)] + [
 
 
 def main():
-    args, command = arguments("mpc_aframe.py", __doc__, "60 s instead of 10 minutes")
+    args, command = arguments("mpc_aframe.py", __doc__, "60 s instead of 10 minutes", extra=realtime_option)
     cfg = load_config(PROBLEM)
     if args.quick:
         cfg = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": 60.0})})
@@ -41,7 +44,7 @@ def main():
     mru = aframe_simulate.mru_record(cfg, sc)
     load0, start = load_average(), time.perf_counter()
     rows = []
-    for controller, solver, predictor in CASES:
+    for controller, solver, predictor in cases(CASES, args):
         _, s = aframe_simulate.simulate(cfg, controller, solver, predictor, mru=mru)
         row = {"controller": controller, "solver": solver, "predictor": predictor,
                **{k: s[k] for k in ("efficiency", "load_heave_std_m", "pulley_heave_std_m",
@@ -59,7 +62,7 @@ def main():
                         lambda line: print(line, file=sys.stderr, flush=True))
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
-    out = write_results(args.out_dir, "mpc_aframe" + ("_quick" if args.quick else ""), env,
+    out = write_results(args.out_dir, "mpc_aframe" + suffix(args), env,
                         str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows + rt_rows)
     c = cfg.closed_loop
     lines = [f"# Closed-loop heave compensation, A-frame on the supply vessel's stern "

@@ -58,8 +58,9 @@ VARIANTS = [
 QUICK = ("today", "mu_init 1e-7, bound_push/frac 1e-8", "tol 1e-4", "max_iter 1, iterate applied")
 LONG = ("today", "max_iter 1, iterate applied")     # run again over 10 minutes: does the real-time use stay stable
 DURATION_S, QUICK_DURATION_S, LONG_DURATION_S = 60.0, 30.0, 600.0    # settle_s is 20 s
-# Names tried on the fatrop CasADi ships: IPOPT's warm-start options, fatrop 0.x's (the
-# brief's list) and the 1.x ones the variants use; values are the solvers' defaults.
+# Names tried on the fatrop CasADi ships: IPOPT's warm-start options, fatrop 0.x's and the
+# 1.x ones the variants use; only whether a name is taken is checked, so the values are
+# just of the right type (defaults where known).
 PROBE = {"warm_start_init_point": True, "warm_start_bound_push": 1e-9, "warm_start_mult_bound_push": 1e-9,
          "warm_start_slack_bound_push": 1e-9, "mu_strategy": "adaptive", "kappa_eta": 10.0,
          "accept_every_trial_step": False, "iterative_refinement": True, "max_watchdog_steps": 4, "smax": 100.0,
@@ -391,7 +392,7 @@ def finding_lines(rows, best, long_rows):
     lines += [f"- {r['name']}: {r['iterations']['max']:g} iterations per step" for r in rows
               if "max_iter" in r["over"]]
     lines += ["(fatrop 1.x checks max_iter after counting the next iteration: max_iter k stops after k + 1 "
-              "iterations, k >= 1; 0 returns the start.)" if any("max_iter" in r["over"] for r in rows) else "", ""]
+              "iterations, k >= 1.)" if any("max_iter" in r["over"] for r in rows) else "", ""]
     lines += rti_lines(rows, long_rows)
     lines.append(
         f"Recommended (controller unchanged): **{best['name']}** ({best['fatrop_options']}): efficiency "

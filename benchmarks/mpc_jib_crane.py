@@ -3,7 +3,7 @@ the supply vessel in an irregular sea (issue 7, the crane after the A-frame): MP
 solver x predictor), feedforward (quasi-static IK on the measured motion) + PID, the
 open-loop drive and the drives idle.
 
-    python benchmarks/mpc_jib_crane.py [--quick] [--out-dir DIR]
+    python benchmarks/mpc_jib_crane.py [--quick] [--realtime] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, bow-quartering (problems/jib_crane_mpc.yaml), 10 minutes at 10 Hz;
 plant rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late, MRU noise on
@@ -11,7 +11,10 @@ every DOF. The same targets as the A-frame's, applied to the crane: the RMS load
 most 5 % of the idle one (the 95 % of the A-frame's efficiency), per-step solve median
 < 10 ms and 99th percentile < 30 ms, limits never violated. Two extra rows run the MPC and
 the PID with a noise-free MRU (how much of the residual error is measurement noise).
-Writes <out-dir>/mpc_jib_crane.{md,json} (``--quick``: 60 s, *_quick.*).
+Then the real-time table (benchmarks/_realtime.py): the MPC as sqp-rti with each QP solver,
+in Python and compiled, beside today's sqp in the same run.
+Writes <out-dir>/mpc_jib_crane.{md,json} (``--quick``: 60 s, *_quick.*; ``--realtime``: only the
+sqp's rows and the real-time table, *_realtime.*).
 """
 import sys
 import time
@@ -24,7 +27,7 @@ from offshore_ocp.io.config import load_config
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-from _realtime import device_run, run_cases, section  # noqa: E402
+from _realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"
@@ -44,14 +47,14 @@ def noise_free(cfg):
 
 
 def main():
-    args, command = arguments("mpc_jib_crane.py", __doc__, "60 s instead of 10 minutes")
+    args, command = arguments("mpc_jib_crane.py", __doc__, "60 s instead of 10 minutes", extra=realtime_option)
     cfg = load_config(PROBLEM)
     if args.quick:
         cfg = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": 60.0})})
     records = {True: jib_crane_simulate.record(cfg), False: jib_crane_simulate.record(noise_free(cfg))}
     load0, start = load_average(), time.perf_counter()
     rows = []
-    for controller, solver, predictor, noisy in CASES:
+    for controller, solver, predictor, noisy in cases(CASES, args):
         run_cfg = cfg if noisy else noise_free(cfg)
         _, s = jib_crane_simulate.simulate(run_cfg, controller, solver, predictor, rec=records[noisy])
         row = {"controller": controller, "solver": solver, "predictor": predictor, "mru_noise": noisy,
@@ -71,7 +74,7 @@ def main():
                         lambda line: print(line, file=sys.stderr, flush=True))
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
-    out = write_results(args.out_dir, "mpc_jib_crane" + ("_quick" if args.quick else ""), env,
+    out = write_results(args.out_dir, "mpc_jib_crane" + suffix(args), env,
                         str(PROBLEM.relative_to(ROOT)), cfg, TARGETS, rows + rt_rows)
     c, sea = cfg.closed_loop, cfg.vessel.sea_state
     idle = rows[0]["idle_rms_load_error_m"]

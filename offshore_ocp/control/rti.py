@@ -170,7 +170,8 @@ class RealTimeIteration:
     ``qp_solver``: one of :data:`~offshore_ocp.control.qp_solvers.QP_SOLVERS`;
     ``max_step_ms``: the per-step budget: a feedback phase that ends after it is answered by
     the prepared plan's first control (the command a real-time system applies when the
-    deadline passes), counted in ``budget_cuts``.
+    deadline passes), counted in ``budget_cuts``; the late step is kept as the next
+    sample's linearisation point.
     ``functions``: the phases' Functions to evaluate instead of building them (the compiled
     controller's, loaded by ``control/compiled_mpc.py``).
     """
@@ -219,10 +220,12 @@ class RealTimeIteration:
             out = f["fallback"](wbar, lam_x, lam_a, d)
         t2 = time.perf_counter()
         cut = self.max_step_s is not None and t2 - t1 > self.max_step_s
-        if cut:
-            self.budget_cuts += 1
-            out = f["fallback"](wbar, lam_x, lam_a, d)
         u, ok, w, w_next, lx, la, d_next = out
+        if cut:
+            # past the deadline the prepared plan's command is what the drive got; the late
+            # step is still the best start for the next sample's preparation
+            self.budget_cuts += 1
+            u = f["fallback"](wbar, lam_x, lam_a, d)[0]
         self.memory = (w_next, lx, la, d_next)
         self._w = np.asarray(w).ravel()
         success = bool(float(ok)) and not cut

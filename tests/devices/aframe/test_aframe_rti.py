@@ -41,6 +41,9 @@ def test_a_feedback_phase_past_the_budget_applies_the_prepared_plan(mru):
     _, s = aframe_simulate.simulate(thirty_seconds(max_step_ms=1e-6), "mpc", "sqp-rti", mru=mru)
     assert s["budget_cuts"] == s["periods"] == 300
     assert s["fallbacks_to_last_plan"] == 300 and not s["limits_violated"]
+    # every command the prepared one, the late steps kept as the next linearisation point:
+    # a controller one sample late, still stable (measured 89 % against 96 % uncut)
+    assert s["efficiency"] > 0.85
 
 
 @pytest.mark.slow
