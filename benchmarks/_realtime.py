@@ -79,9 +79,9 @@ def _row(solver, qp, predictor, how, s, metric, duration_s):
             "limits_violated": s["limits_violated"], "duration_s": duration_s}
 
 
-def run_cases(run, controller, metric, duration_s, progress=print):
-    """Every case's row; ``controller(qp_solver)`` -> (RealTimeIteration, limiter) for codegen;
-    ``duration_s`` the full runs' length."""
+def run_cases(run, controller, metric, duration_s, progress=print, skip=()):
+    """Every case's row but those in ``skip``; ``controller(qp_solver)`` -> (RealTimeIteration,
+    limiter) for codegen; ``duration_s`` the full runs' length."""
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         step = Path(tmp) / "step"
@@ -89,7 +89,7 @@ def run_cases(run, controller, metric, duration_s, progress=print):
         write_sources(rti, limit, step, {"qp_solver": "hpipm", "source_sha256": source_hash(rti, limit)})
         build(step)
         phases = load_compiled(step, rti, limit)
-        for solver, qp, predictor, how in CASES:
+        for solver, qp, predictor, how in (c for c in CASES if c not in skip):
             kwargs = {"max_step_ms": float(how.split("=")[1])} if how.startswith("budget") else {}
             length = min(SHORT_S, duration_s) if how == "short" else duration_s
             result, s = run(solver, qp, predictor, compiled=phases if how == "compiled" else None,

@@ -34,6 +34,10 @@ PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"
 TARGETS = {"error_ratio_to_idle": 0.05, "median_ms": 10.0, "p99_ms": 30.0}
 # the real-time iteration's feedback phase, compiled; the ratio to idle within 0.002 of the sqp's
 RT_TARGETS = {"compiled": (1.0, 3.0), "python": None, "within": 0.002}
+# the crane's QPs (3 controls) take daqp 0.2 s and osqp 36 ms each (sqp-rti, 2026-12-17), and
+# osqp stalled for seconds in the A-frame's sqp: the sqp's several QPs per step over 120 s
+# would take tens of minutes, so those two are left out (sqp-rti with them stays in the table)
+SKIPPED = (("sqp", "osqp", "autoregressive", "short"), ("sqp", "daqp", "autoregressive", "short"))
 CASES = [("pid", None, None, True), ("open-loop", "sqp", None, True)] + [
     ("mpc", solver, predictor, True) for predictor in ("autoregressive", "perfect")
     for solver in ("sqp", "fatrop", "ipopt")] + [
@@ -71,7 +75,7 @@ def main():
     run = device_run(cfg, jib_crane_simulate.simulate, rec=records[True])
     rt_rows = run_cases(run, lambda qp: jib_crane_codegen.controller(cfg, qp),
                         lambda s: s["error_ratio_to_idle"], cfg.closed_loop.duration_s,
-                        lambda line: print(line, file=sys.stderr, flush=True))
+                        lambda line: print(line, file=sys.stderr, flush=True), skip=SKIPPED)
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
     out = write_results(args.out_dir, "mpc_jib_crane" + suffix(args), env,
