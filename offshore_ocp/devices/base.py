@@ -11,8 +11,9 @@ The modules a verb names, inside the device's package:
   ``solve_kind == "ocp"``, or ``report(cfg, ocp, method) -> (summary, table, plot, success)``
   and ``format_summary`` when ``solve_kind == "runs"`` (a set of closed-loop runs, the reel lay);
 - ``verify``: ``COLUMNS``, ``verify(cfg, traj, horizon)``, ``format_report``, ``plot``;
-- ``simulate``: ``simulate(cfg, controller, solver, predictor, progress, qp_solver=, compiled=, keep_record=)``, ``format_summary``,
-  ``trajectory_table``, ``plot``, and ``CONTROLLERS``;
+- ``simulate``: ``simulate(cfg, controller, solver, predictor, progress, qp_solver=,
+  compiled=, keep_record=)``, ``format_summary``, ``trajectory_table``, ``plot``, and
+  ``CONTROLLERS``;
 - ``sweep``: ``sweep(cfg, lay)``, ``format_sweep``;
 - ``operability``: the cases of ``ocp operability`` (``analysis/cases.py`` says what it holds);
 - ``codegen``: ``controller(cfg, qp_solver) -> (RealTimeIteration, limiter Function)``, the
