@@ -129,8 +129,17 @@ def test_an_existing_cluster_on_localhost_even_when_a_worker_dies(serial, tmp_pa
             p.wait(timeout=30)
 
 
-def test_an_interrupted_run_resumes_with_only_the_missing_cases(serial, tmp_path, capsys):
-    path, reference = serial
+# a study long enough that the interrupt lands while cases are still running on any
+# machine: seconds of compiled cases after the first five are stored
+LONG_BLOCK = {"hs_m": [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0], "seeds": [1, 2, 3, 4]}
+
+
+def test_an_interrupted_run_resumes_with_only_the_missing_cases(tmp_path, write_problem, capsys):
+    path = study_file(write_problem, "long.yaml", **LONG_BLOCK)
+    code, _, err = run(["operability", path, "--out", tmp_path / "reference", "--workers", "0", "--no-progress",
+                        "--no-plot"], capsys)
+    assert code == 0, err
+    reference = tmp_path / "reference"
     out = tmp_path / "o"
     proc = subprocess.Popen([sys.executable, "-m", "offshore_ocp.cli", "operability", str(path), "--out", str(out),
                              "--workers", "0", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
