@@ -129,6 +129,12 @@ def test_an_existing_cluster_on_localhost_even_when_a_worker_dies(serial, tmp_pa
             p.wait(timeout=30)
 
 
+def _default_interrupt():
+    """In the child: SIGINT as a terminal delivers it, also when the tests were started in
+    the background (where the shell sets it to be ignored, which Python then keeps)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 # a study long enough that the interrupt lands while cases are still running on any
 # machine: seconds of compiled cases after the first five are stored
 LONG_BLOCK = {"hs_m": [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0], "seeds": [1, 2, 3, 4]}
@@ -143,7 +149,7 @@ def test_an_interrupted_run_resumes_with_only_the_missing_cases(tmp_path, write_
     out = tmp_path / "o"
     proc = subprocess.Popen([sys.executable, "-m", "offshore_ocp.cli", "operability", str(path), "--out", str(out),
                              "--workers", "0", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True, preexec_fn=_default_interrupt)
     store = out / "cases.jsonl"
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and proc.poll() is None:
