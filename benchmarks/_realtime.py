@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 
 from offshore_ocp.control.codegen import build, write_sources
-from offshore_ocp.control.compiled_mpc import load_compiled, source_hash
+from offshore_ocp.control.compiled_mpc import load_compiled
 
 SHORT_S = 120.0     # the QP solvers too slow for 10 minutes of samples run this long
 
@@ -86,7 +86,7 @@ def run_cases(run, controller, metric, duration_s, progress=print, skip=()):
     with tempfile.TemporaryDirectory() as tmp:
         step = Path(tmp) / "step"
         rti, limit = controller("hpipm")
-        write_sources(rti, limit, step, {"qp_solver": "hpipm", "source_sha256": source_hash(rti, limit)})
+        write_sources(rti, limit, step, {})
         build(step)
         phases = load_compiled(step, rti, limit)
         for solver, qp, predictor, how in (c for c in CASES if c not in skip):

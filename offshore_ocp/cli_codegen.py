@@ -16,20 +16,18 @@ def device_controller(cfg, path, device_offering, input_error, qp_solver=None):
         raise input_error(f"{path}: {err}") from None
 
 
-def _manifest(args, rti, source_sha):
+def _manifest(args, rti):
     import casadi
 
     from .io.results import provenance
     L = rti.layout
     return {"format": "offshore_ocp mpc step", "provenance": provenance(args.file),
             "problem": str(args.file), "solver": "sqp-rti", "qp_solver": rti.qp_solver,
-            "qp_options": rti.options, "casadi": casadi.__version__, "source_sha256": source_sha,
+            "qp_options": rti.options, "casadi": casadi.__version__,
             "dims": {"nx": L.nx, "nu": L.nu, "nd": L.nd, "N": L.N, "nw": L.nw}}
 
 
 def run_codegen(args, load, device_offering, input_error):
-    import hashlib
-
     from .control.codegen import build, write_sources
     from .io.results import AtomicOutput
     cfg = load(args.file)
@@ -42,9 +40,7 @@ def run_codegen(args, load, device_offering, input_error):
         raise input_error("--build: no C compiler (cc) on this machine; the sources can be built elsewhere")
     try:
         with AtomicOutput(out) as tmp:
-            write_sources(rti, limit, tmp, {})
-            sha = hashlib.sha256((tmp / "mpc_step.c").read_bytes()).hexdigest()
-            write_sources(rti, limit, tmp, _manifest(args, rti, sha))
+            write_sources(rti, limit, tmp, _manifest(args, rti))
             if args.build:
                 build(tmp, compiler)
     except OSError as err:

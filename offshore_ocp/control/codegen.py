@@ -15,6 +15,7 @@ What is written to DIR:
 hpipm, osqp and daqp are linked from the libraries CasADi's wheel ships (their headers are
 in its ``include``); qrqp's code is self-contained.
 """
+import hashlib
 import json
 import re
 import shutil
@@ -79,7 +80,8 @@ def makefile(qp_solver):
 
 def write_sources(rti, limit, out_dir, manifest):
     """The C sources of ``rti`` (a RealTimeIteration) and ``limit`` (Function (x, u) -> command)
-    into ``out_dir`` (created; must not hold anything else)."""
+    into ``out_dir`` (created; must not hold anything else), with ``manifest`` and the
+    source's sha256 in manifest.json; returns the sha256."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     cg = ca.CodeGenerator("mpc_step.c", {"with_header": True})
@@ -89,11 +91,15 @@ def write_sources(rti, limit, out_dir, manifest):
     cg.generate(str(out) + "/")
     source = (out / "mpc_step.c").read_text()
     if rti.qp_solver == "hpipm":
-        (out / "mpc_step.c").write_text(complete_hpipm_arguments(source))
+        source = complete_hpipm_arguments(source)
+        (out / "mpc_step.c").write_text(source)
     (out / "mpc_dims.h").write_text(dims_header(rti))
     shutil.copyfile(REPLAY_SOURCE, out / "replay.c")
     (out / "Makefile").write_text(makefile(rti.qp_solver))
+    sha = hashlib.sha256(source.encode()).hexdigest()
+    manifest = {**manifest, "qp_solver": rti.qp_solver, "source_sha256": sha}
     (out / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
+    return sha
 
 
 def build(out_dir, compiler="cc"):

@@ -1,7 +1,6 @@
 """The compiled MPC step of ``ocp codegen`` loaded back into Python (CasADi's ``external``),
 checked against the controller the problem file describes, and the record of a closed loop's
 controller inputs that the generated ``replay`` program reads."""
-import hashlib
 import json
 import tempfile
 from pathlib import Path
@@ -19,8 +18,7 @@ def source_hash(rti, limit):
     """sha256 of the C that ``ocp codegen`` writes for this controller: equal exactly when
     the generated step is the same."""
     with tempfile.TemporaryDirectory() as tmp:
-        write_sources(rti, limit, tmp, {"qp_solver": rti.qp_solver})
-        return hashlib.sha256((Path(tmp) / "mpc_step.c").read_bytes()).hexdigest()
+        return write_sources(rti, limit, tmp, {})
 
 
 def load_compiled(out_dir, rti, limit):
@@ -58,14 +56,3 @@ class ControllerRecord:
         L = self.layout
         header = RECORD_HEADER.format(nx=L.nx, nd=L.nd, N=L.N, nu=L.nu, steps=len(self.rows))
         np.savetxt(path, np.asarray(self.rows), fmt="%.17g", header=header[2:], comments="# ")
-
-    def inputs(self):
-        """(x_hat rows, motion per sample nd x N, commands rows)."""
-        L, a = self.layout, np.asarray(self.rows)
-        motion = a[:, L.nx:L.nx + L.nd * L.N].reshape(-1, L.N, L.nd).transpose(0, 2, 1)
-        return a[:, :L.nx], motion, a[:, L.nx + L.nd * L.N:]
-
-
-def read_commands(text, nu):
-    """The commands the replay program printed, one row per sample."""
-    return np.loadtxt(text.splitlines(), ndmin=2).reshape(-1, nu)

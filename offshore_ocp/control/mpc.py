@@ -143,9 +143,6 @@ class RecedingHorizon:
         self.solve_times, self.iterations, self.statuses = [], [], []
         self.budget_cuts = 0
 
-    def _shift(self, w):
-        return self.layout.shift(w)
-
     def solve(self, x_hat, stage_values, fixed_values=None):
         """Solve for the measured state x_hat and the inputs per interval (n_inputs x N);
         returns (u_0, dict with time, iterations, status, success)."""
@@ -156,7 +153,7 @@ class RecedingHorizon:
         if self._w is None:
             args = {"x0": self.initial_guess(x_hat, d, pf)}
         else:
-            args = {"x0": self._shift(self._w), "lam_x0": self._shift(self._lam_w),
+            args = {"x0": self.layout.shift(self._w), "lam_x0": self.layout.shift(self._lam_w),
                     "lam_g0": np.r_[self._lam_g[self.model.nx:], self._lam_g[-self.model.nx:]]}
         t0 = time.perf_counter()
         if self.max_step_s is not None and self.solver_name == "sqp":

@@ -86,8 +86,9 @@ def _linearisation(layout, cost, X, U, P):
     """[J_r, J_g, H, r, c, R_d, G_d] of the horizon at (X, U) with the stage parameters P,
     assembled from the intervals' blocks (one mapped SX Function: its code once in C)."""
     N, nx, nu, nd, nw = layout.N, layout.nx, layout.nu, layout.nd, layout.nw
-    f, A, B, Fd, r, Rx, Ru, Rd = _stage_derivatives(layout, cost).map(N)(X[:, :-1], U, P)
-    end = _stage_derivatives(layout, cost)(X[:, -1], ca.DM.zeros(nu), P[:, -1])
+    stage = _stage_derivatives(layout, cost)
+    f, A, B, Fd, r, Rx, Ru, Rd = stage.map(N)(X[:, :-1], U, P)
+    end = stage(X[:, -1], ca.DM.zeros(nu), P[:, -1])
     nr = r.shape[0]
     blocks = lambda M, width, k: M[:, k * width:(k + 1) * width]          # noqa: E731
     Jr = ca.diagcat(*[ca.horzcat(blocks(Rx, nx, k), blocks(Ru, nu, k)) for k in range(N)], end[5])
