@@ -57,9 +57,14 @@ def cell_cases(cell, seeds):
 
 def with_sea_state(cfg, case, duration_s):
     """The problem ``cfg`` in the case's sea (the other sea-state keys as ``vessel.sea_state``,
-    or their defaults) and with ``closed_loop.duration_s`` set: what a vessel device runs."""
-    from ..schema.common import SeaStateConfig
+    or their defaults) and with ``closed_loop.duration_s`` set: what a vessel device runs.
 
+    A ``sea_state.swell`` stays the file's, on every case's wind sea (its heading the case's
+    when ``swell.heading_deg`` is null, its phases from the case's seed); a ``sea_state.change``
+    is refused (ValueError naming the key): a case is one stationary sea state."""
+    from ..schema.common import SeaStateConfig, check_study_sea
+
+    check_study_sea(cfg.vessel)
     sea = cfg.vessel.sea_state
     keys = {"hs": case.hs_m, "tp": case.tp_s, "heading_deg": case.heading_deg, "seed": case.seed}
     sea = SeaStateConfig(**keys) if sea is None else sea.model_copy(update=keys)

@@ -68,6 +68,33 @@ class VesselMotionConfig(Strict):
         return self
 
 
+class SwellConfig(Strict):
+    """A swell on top of the wind sea (DNV-RP-C205 3.5.7, two-peak seas): a second JONSWAP sea with
+    its own phases, through the same RAO table, n_components and discretisation."""
+
+    hs: float = Field(gt=0, le=20, description="significant wave height of the swell, m")
+    tp: float = Field(ge=2, le=30, description="spectral peak period of the swell (its frequency range "
+                                               "[0.5, 4] x 2 pi / tp), s")
+    heading_deg: float | None = Field(None, ge=-360, le=360, description="direction of the swell relative to "
+                                                                         "the vessel, as sea_state.heading_deg, "
+                                                                         "deg; null: the wind sea's heading_deg")
+    gamma: float | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor of the swell, -; "
+                                                              "null: DNV's Tp/sqrt(Hs) rule")
+    spreading_s: float | None = Field(None, gt=0, le=100, description="cos-2s directional spreading exponent s "
+                                                                      "of the swell, -; null: long-crested")
+
+
+class SeaChangeConfig(Strict):
+    """A sea that changes during the run: from sea_state's (hs, tp) at t = 0 to these at t = duration_s,
+    an energy-preserving crossfade of two independently drawn seas."""
+
+    hs: float = Field(gt=0, le=20, description="significant wave height at t = duration_s, m")
+    tp: float | None = Field(None, ge=2, le=30, description="spectral peak period at t = duration_s, s; "
+                                                            "null: sea_state.tp")
+    duration_s: float = Field(gt=0, description="time the change takes (at least the simulated time: past it "
+                                                "the sea turns back), s")
+
+
 class SeaStateConfig(Strict):
     """An irregular sea (JONSWAP, DNV-RP-C205) acting on the vessel through its RAOs."""
 
@@ -95,12 +122,22 @@ class SeaStateConfig(Strict):
                                  "equal spectral energy")
     min_amplitude: float = Field(0.0, ge=0, description="components of a DOF smaller than this are dropped, "
                                                         "m or rad")
+    swell: SwellConfig | None = Field(None, description="a swell on top of this wind sea, its phases from seed "
+                                                        "(two JONSWAP peaks); null: the wind sea alone")
+    change: SeaChangeConfig | None = Field(None, description="the sea changing during the run, from (hs, tp) "
+                                                             "to change's; null: a stationary sea")
 
     @model_validator(mode="after")
     def _range(self):
         r = self.omega_range_rad_s
         if r is not None and not 0 < r[0] < r[1]:
             raise ValueError("omega_range_rad_s: needs 0 < low < high")
+        return self
+
+    @model_validator(mode="after")
+    def _one_mix(self):
+        if self.swell is not None and self.change is not None:
+            raise ValueError("swell and change: give one of them, not both")
         return self
 
 
@@ -118,6 +155,15 @@ class VesselConfig(Strict):
                                               ("surge", "sway", "heave", "roll", "pitch", "yaw")):
             raise ValueError("give either motion series or a sea_state, not both")
         return self
+
+
+def check_study_sea(vessel):
+    """An operability study sets Hs, Tp, heading and seed per case: it takes a swell (the file's, on
+    every case's wind sea) but refuses a sea that changes during the run."""
+    sea = None if vessel is None else vessel.sea_state
+    if sea is not None and sea.change is not None:
+        raise ValueError("vessel.sea_state.change: an operability study runs stationary seas (each case its "
+                         "own Hs and Tp); remove change")
 
 
 class SplineDriveConfig(Strict):
@@ -215,6 +261,12 @@ class ProblemBase(Strict):
     @property
     def intervals(self):
         return int(round(self.horizon_s / self.interval_s))
+
+    @model_validator(mode="after")
+    def _study_sea(self):
+        if getattr(self, "operability", None) is not None:
+            check_study_sea(self.vessel)
+        return self
 
     @model_validator(mode="after")
     def _grid(self):
