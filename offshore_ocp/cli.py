@@ -6,7 +6,7 @@
     ocp verify FILE [--from DIR] [--method ...] [--out DIR] [--no-plot]
     ocp sweep FILE [--out DIR] [--no-plot]        (reel lay: the Fig. 10.38 surfaces)
     ocp simulate FILE [--controller mpc|pid|open-loop|idle] [--solver sqp|sqp-rti|fatrop|ipopt]
-                 [--qp-solver hpipm|qrqp|osqp|daqp] [--predictor autoregressive|perfect]
+                 [--qp-solver hpipm|qrqp|osqp|daqp] [--predictor multistep|kalman|autoregressive|perfect]
                  [--compiled DIR] [--record] [--out DIR] [--no-plot]   (A-frame, jib crane)
     ocp codegen FILE --out DIR [--qp-solver ...] [--build]   (the MPC step as C code)
     ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--fresh]
@@ -19,6 +19,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from .control.prediction import PREDICTORS
 from .control.qp_solvers import QP_SOLVERS
 from .ocp import METHODS
 
@@ -334,7 +335,7 @@ def parser():
     m.add_argument("--record", action="store_true",
                    help="also write controller_record.txt: the MPC's inputs and commands per sample "
                         "(what the generated replay program reads)")
-    m.add_argument("--predictor", choices=("autoregressive", "perfect"), default=None,
+    m.add_argument("--predictor", choices=PREDICTORS, default=None,
                    help="default: closed_loop.mpc.predictor")
     m.add_argument("--out", default=None, help="output folder (default results/<file stem>_<controller>)")
     m.add_argument("--no-plot", action="store_true", help="skip simulate.png")

@@ -39,10 +39,8 @@ closed_loop:
     steps_per_interval: 2
     solver: sqp              # sqp (sqpmethod + qrqp) | sqp-rti (one QP per sample on hpipm, docs/realtime.md) | fatrop | ipopt
     hessian: gauss-newton    # fatrop always runs on the exact one
-    predictor: autoregressive
-    ar_order: 24
-    ar_window_s: 120.0
-    ar_refit_s: 10.0
+    predictor: multistep
+    autoregressive: {order: 24, window_s: 120.0, refit_s: 10.0}
     weights: {load_depth_m: 0.01, rope_paid_out_m: 1.0, rope_acceleration_m_s2: 20.0}
   pid: {kp: 0.02, ki: 0.0, kd: 0.0, speed_gain: 10.0}
 

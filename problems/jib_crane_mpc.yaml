@@ -48,10 +48,8 @@ closed_loop:
     steps_per_interval: 1    # RK4 at 0.1 s: stable for the 2.6 Hz rope-load mode (h w = 1.65 < 2.8)
     solver: sqp
     hessian: gauss-newton
-    predictor: autoregressive
-    ar_order: 24
-    ar_window_s: 120.0
-    ar_refit_s: 10.0
+    predictor: multistep
+    autoregressive: {order: 24, window_s: 120.0, refit_s: 10.0}
 
 solver:
   method: ipopt

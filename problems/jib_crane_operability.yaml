@@ -49,9 +49,7 @@ closed_loop:
     solver: sqp
     hessian: gauss-newton
     predictor: autoregressive
-    ar_order: 24
-    ar_window_s: 120.0
-    ar_refit_s: 10.0
+    autoregressive: {order: 24, window_s: 120.0, refit_s: 10.0}
 
 solver:
   method: ipopt

@@ -18,6 +18,8 @@ reference unit's pulley position, velocity and acceleration at sample k - delay.
 - :class:`OpenLoopDrive`: a drum-acceleration sequence computed beforehand (the
   open-loop optimal drive), replayed without feedback.
 """
+import time
+
 import numpy as np
 
 from .pid import PID
@@ -137,6 +139,7 @@ class MpcController:
         self.largest_clamp = 0.0
         self.record = None                  # a ControllerRecord (control/compiled_mpc.py), when asked
         self.step_success, self.step_budget_cut = [], []
+        self.prediction_times = []          # s per step, the predictor's call
         nu = horizon.model.nu
         self._zero = np.zeros(nu)
 
@@ -144,7 +147,9 @@ class MpcController:
         N, d = self.horizon.N, self.delay
         x = np.array([m[n] for n in self.state_names])
         seen = max(k - d, 0)
+        start = time.perf_counter()
         values, rates = self.predictor.predict(seen, d + N)
+        self.prediction_times.append(time.perf_counter() - start)
         inputs = self.inputs_from(values, rates)            # intervals seen .. seen + d + N - 1
         pf = self.horizon.fixed_values
         for j in range(k - seen):                            # carry the delayed state to now

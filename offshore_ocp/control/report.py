@@ -11,12 +11,13 @@ def time_statistics(times_s):
 
 
 def solver_summary(ctrl):
-    """Per-step solve times, iterations, failures and options of an MpcController's run;
+    """Per-step solve and prediction times, iterations, failures and options of an MpcController's run;
     for the real-time iteration the preparation and feedback phases apart (the feedback is
     the latency from the measurement to the command)."""
     h = ctrl.horizon
     its = np.asarray(h.iterations)
     out = {"solve_time_ms": time_statistics(h.solve_times),
+           "prediction_time_ms": time_statistics(ctrl.prediction_times),
            "iterations": {"median": float(np.median(its)), "max": int(its.max())},
            "failed_solves": int(ctrl.failures), "fallbacks_to_last_plan": int(ctrl.fallbacks),
            "budget_cuts": int(h.budget_cuts),
@@ -58,6 +59,9 @@ def solve_time_lines(s):
     t = s["solve_time_ms"]
     lines = [f"solve time per step: median {t['median']:.2f} ms, p99 {t['p99']:.2f} ms, "
              f"max {t['max']:.1f} ms; {s['failed_solves']} failed solves"]
+    if "prediction_time_ms" in s:
+        p = s["prediction_time_ms"]
+        lines.append(f"prediction per step: median {p['median']:.3f} ms, p99 {p['p99']:.3f} ms")
     if "feedback_time_ms" in s:
         f, p = s["feedback_time_ms"], s["preparation_time_ms"]
         lines.append(f"feedback phase: median {f['median']:.3f} ms, p99 {f['p99']:.3f} ms, max {f['max']:.2f} ms; "

@@ -25,6 +25,38 @@ class MruNoiseConfig(Strict):
                                                               "(devices fed the six DOFs), rad/s")
 
 
+class MultistepConfig(Strict):
+    """Direct multi-step least squares on the MRU's values, rates (and accelerations)."""
+
+    order: int | None = Field(None, ge=4, le=60, description="samples of each record in the regressor; null: "
+                                                             "half the motion's mean zero-crossing period, -")
+    cross_order: int = Field(0, ge=0, le=60, description="samples of each other channel's records in a channel's "
+                                                         "regressor (a vessel's DOFs answer the same waves); 0: "
+                                                         "every channel on its own, -")
+    window_s: float = Field(300.0, gt=0, le=3600, description="length of the record fitted to (shorter at the "
+                                                              "start: the MRU's history), s")
+    refit_s: float = Field(10.0, gt=0, le=600, description="time between refits, s")
+
+
+class KalmanConfig(Strict):
+    """Kalman filter and prediction on damped oscillators identified from the MRU spectrum."""
+
+    modes: int = Field(12, ge=1, le=64, description="oscillators per channel, -")
+    window_s: float = Field(300.0, gt=0, le=3600, description="length of the record the spectrum is taken "
+                                                              "from, s")
+    refit_s: float = Field(10.0, gt=0, le=600, description="time between identifications, s")
+    burn_in_s: float = Field(60.0, gt=0, le=3600, description="record the filter is run over from rest after "
+                                                              "an identification, s")
+
+
+class AutoregressiveConfig(Strict):
+    """AR(p) per channel fitted for the one-step error: the reference predictor."""
+
+    order: int = Field(24, ge=1, le=200, description="AR model order, samples")
+    window_s: float = Field(120.0, gt=0, description="length of the record the AR model is fitted to, s")
+    refit_s: float = Field(10.0, gt=0, description="time between AR refits, s")
+
+
 class MpcConfig(Strict):
     """The model predictive controller: multiple shooting over a receding horizon, one
     interval per controller period, the vessel motion from a predictor."""
@@ -44,12 +76,14 @@ class MpcConfig(Strict):
         None, gt=0, le=60000, description="per-step time budget: ipopt and sqp stop at the iteration that would "
                                           "overrun it, sqp-rti applies its prepared plan when the feedback phase "
                                           "overruns it; null: no budget (not with fatrop), ms")
-    predictor: Literal["autoregressive", "perfect"] = Field(
-        "autoregressive", description="the motion over the horizon: autoregressive (an AR model per MRU channel, "
-                                      "fitted to the measured record) or perfect (the true future, an upper bound)")
-    ar_order: int = Field(24, ge=1, le=200, description="AR model order, samples")
-    ar_window_s: float = Field(120.0, gt=0, description="length of the record the AR model is fitted to, s")
-    ar_refit_s: float = Field(10.0, gt=0, description="time between AR refits, s")
+    predictor: Literal["multistep", "kalman", "autoregressive", "perfect"] = Field(
+        "multistep", description="the motion over the horizon: multistep (direct multi-step least squares on every "
+                                 "measured MRU channel), kalman (a Kalman filter on damped oscillators identified "
+                                 "from the recent MRU spectrum), autoregressive (AR per channel fitted for the "
+                                 "one-step error, the reference) or perfect (the true future, an upper bound)")
+    multistep: MultistepConfig = Field(MultistepConfig(), description="the multistep predictor")
+    kalman: KalmanConfig = Field(KalmanConfig(), description="the kalman predictor")
+    autoregressive: AutoregressiveConfig = Field(AutoregressiveConfig(), description="the autoregressive predictor")
     hessian: Literal["exact", "gauss-newton"] = Field(
         "exact", description="exact, or gauss-newton: 2 J^T J of the stage residuals (convex SQP subproblems); "
                              "fatrop always runs on the exact one")
@@ -94,7 +128,8 @@ class ClosedLoopBase(Strict):
             raise ValueError("mpc.qp_solver: hpipm needs the stage layout of sqp-rti's QPs; use solver sqp-rti")
         if m.max_step_ms is not None and m.solver == "fatrop":
             raise ValueError("mpc.max_step_ms: fatrop cannot be stopped at a deadline; use sqp, sqp-rti or ipopt")
-        if self.mpc.ar_window_s / self.period_s <= 2 * self.mpc.ar_order:
-            raise ValueError(f"mpc.ar_window_s: {self.mpc.ar_window_s} s holds too few samples "
-                             f"for an AR({self.mpc.ar_order}) fit")
+        ar = self.mpc.autoregressive
+        if ar.window_s / self.period_s <= 2 * ar.order:
+            raise ValueError(f"mpc.autoregressive.window_s: {ar.window_s} s holds too few samples "
+                             f"for an AR({ar.order}) fit")
         return self

@@ -18,7 +18,7 @@ def test_simulate_mpc_writes_summary_times_and_plot(tmp_path, write_problem, cap
     code, out, err = run(["simulate", path, "--out", tmp_path / "o", "--no-progress"], capsys)
     assert code == 0, err
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
-    assert s["controller"] == "mpc" and s["solver"] == "sqp" and s["predictor"] == "autoregressive"
+    assert s["controller"] == "mpc" and s["solver"] == "sqp" and s["predictor"] == "multistep"
     assert 0.9 < s["efficiency"] < 1.0
     assert not s["limits_violated"]
     assert {"median", "p99", "max", "mean"} <= set(s["solve_time_ms"])

@@ -1,38 +1,13 @@
-"""Predictors of the pulley's motion over a controller's horizon, from what was measured.
-
-- :class:`AutoregressivePredictor`: an AR(p) model per channel, x_k = sum_i a_i x_{k-i}
-  (mean removed), fitted online by least squares on a sliding window of the measured
-  samples and refitted every ``refit_every`` samples; the n-step prediction is one
-  matrix-vector product (the companion matrix's powers, formed at each fit). AR models
-  are the usual short-term predictor of vessel motion (e.g. Fossen, Handbook of Marine
-  Craft Hydrodynamics and Motion Control, 2011). Position and velocity channels get an
-  AR model each.
-- :class:`PerfectPreview`: the true future motion (the upper bound on what prediction
-  can give).
-
-Both answer ``predict(k, n)``: the pulley's position and velocity at samples k .. k + n
-(arrays (n + 1) x 3), where sample k is the newest the controller may use (records may
-start before the loop's step 0: ``offset``).
+"""The AR reference predictor: an AR(p) model per channel, x_k = sum_i a_i x_{k-i} (mean
+removed), fitted online by least squares for the one-step error on a sliding window of the
+measured samples and refitted every ``refit_every`` samples; the n-step prediction is one
+matrix-vector product (the companion matrix's powers, formed at each fit). AR models are
+the usual short-term predictor of vessel motion (e.g. Fossen, Handbook of Marine Craft
+Hydrodynamics and Motion Control, 2011). Values and rates get an AR model each, fitted
+and iterated apart: the prediction is not made consistent (the rate need not be the
+values' derivative), and noise on the newest sample passes into every step ahead.
 """
 import numpy as np
-
-
-class PerfectPreview:
-    """The true pulley motion at the controller's samples (positions, velocities n x 3)."""
-
-    name = "perfect"
-
-    def __init__(self, position, velocity, offset=0):
-        self.position = np.asarray(position, dtype=float)
-        self.velocity = np.asarray(velocity, dtype=float)
-        self.offset = int(offset)
-
-    def predict(self, k, n):
-        k = k + self.offset
-        if k + n >= self.position.shape[0]:
-            raise ValueError(f"perfect preview: sample {k + n} is past the record "
-                             f"({self.position.shape[0]} samples)")
-        return self.position[k:k + n + 1], self.velocity[k:k + n + 1]
 
 
 def fit_ar(x, order):
@@ -116,16 +91,3 @@ class AutoregressivePredictor:
                 else:
                     out[c, 1:, axis] = mean + M @ (past[:, axis] - mean)
         return out[0], out[1]
-
-
-def predictor_from_config(mpc, period, exact, measured, offset, kind=None):
-    """The predictor a ``closed_loop.mpc`` block asks for (``kind`` overrides its
-    ``predictor``): perfect preview on the ``exact`` (values, rates) record, or the AR model
-    fitted online on the ``measured`` one."""
-    kind = kind or mpc.predictor
-    if kind == "perfect":
-        return PerfectPreview(exact[0], exact[1], offset=offset)
-    T = float(period)
-    return AutoregressivePredictor(measured[0], measured[1], T, order=mpc.ar_order,
-                                   window=int(round(mpc.ar_window_s / T)),
-                                   refit_every=max(1, int(round(mpc.ar_refit_s / T))), offset=offset)

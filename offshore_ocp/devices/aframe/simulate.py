@@ -16,7 +16,7 @@ import numpy as np
 from ...control.compiled_mpc import ControllerRecord
 from ...control.heave_controllers import FeedforwardPid, Idle, MpcController, OpenLoopDrive, clamp_acceleration
 from ...control.mpc import horizon_from_config, interval_function
-from ...control.predictor import predictor_from_config
+from ...control.prediction import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
 from ...motion.pulley_input import NAMES, PulleyInput, interval_inputs
 from ...motion.vessel import vessel_motion
@@ -126,7 +126,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
     if controller == "mpc":
         ctrl = mpc_controller(cfg, sc, mru, solver, predictor, qp_solver, compiled)
         ctrl.record = ControllerRecord(ctrl.horizon.layout) if keep_record else None
-        extra = {"solver": ctrl.horizon.solver_name, "predictor": predictor or cfg.closed_loop.mpc.predictor,
+        extra = {"solver": ctrl.horizon.solver_name, "predictor": ctrl.predictor.name,
                  "build_time_s": ctrl.horizon.build_time_s,
                  "horizon_intervals": ctrl.horizon.N}
     elif controller == "pid":

@@ -4,7 +4,7 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from ...schema.closed_loop import ClosedLoopBase, MpcConfig
+from ...schema.closed_loop import ClosedLoopBase, MpcConfig, MultistepConfig
 from ...schema.common import BoxSectionConfig, MaterialConfig, OcpSolverConfig, ProblemBase, Strict, Vec3
 from ...schema.operability import OperabilityConfig, check_closed_loop_duration, check_operability
 
@@ -161,6 +161,8 @@ class JibMpcConfig(MpcConfig):
                                                           "periods, s")
     steps_per_interval: int = Field(1, ge=1, le=20, description="RK4 steps per controller period, -")
     weights: JibMpcWeightsConfig = Field(JibMpcWeightsConfig(), description="the stage cost's scales")
+    # the six DOFs are responses to one sea: each DOF's regressor takes 2 s of the others'
+    multistep: MultistepConfig = Field(MultistepConfig(cross_order=20), description="the multistep predictor")
 
 
 class JibPidConfig(Strict):

@@ -27,7 +27,7 @@ from ...control.fed_loop import run_fed_loop
 from ...control.heave_controllers import Idle, MpcController, OpenLoopDrive, clamp_acceleration
 from ...control.mpc import horizon_from_config, interval_function
 from ...control.mru_filter import complementary_filter
-from ...control.predictor import predictor_from_config
+from ...control.prediction import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
 from ...motion.dof_input import NAMES, DofInput, interval_inputs
 from ...motion.irregular import dof_kinematics
@@ -236,7 +236,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
     elif controller == "mpc":
         ctrl = mpc_controller(cfg, rec, model, nominal, solver, predictor, qp_solver=qp_solver, compiled=compiled)
         ctrl.record = ControllerRecord(ctrl.horizon.layout) if keep_record else None
-        extra = {"solver": ctrl.horizon.solver_name, "predictor": predictor or c.mpc.predictor,
+        extra = {"solver": ctrl.horizon.solver_name, "predictor": ctrl.predictor.name,
                  "build_time_s": ctrl.horizon.build_time_s, "horizon_intervals": ctrl.horizon.N}
     else:
         exact = dataclasses.replace(rec, measured=(rec.values, rec.rates))

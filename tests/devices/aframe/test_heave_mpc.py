@@ -7,7 +7,8 @@ import pytest
 from conftest import problem_data
 
 from offshore_ocp.control.heave_controllers import clamp_acceleration
-from offshore_ocp.control.predictor import AutoregressivePredictor, PerfectPreview, fit_ar, prediction_matrix
+from offshore_ocp.control.prediction import AutoregressivePredictor, PerfectPreview
+from offshore_ocp.control.prediction.autoregressive import fit_ar, prediction_matrix
 from offshore_ocp.devices.aframe import simulate as aframe_simulate
 from offshore_ocp.devices.aframe.loop import HeaveScenario, MruRecord, heave_metrics
 from offshore_ocp.devices.aframe.model import AFrameParameters, aframe_model

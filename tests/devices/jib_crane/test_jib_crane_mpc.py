@@ -121,11 +121,11 @@ def runs():
 
 @pytest.mark.slow
 def test_mpc_with_the_predictor_holds_the_load_in_the_irregular_sea(runs):
-    """The MPC knows only the delayed, noisy MRU record (AR predictor) and a nominal model
+    """The MPC knows only the delayed, noisy MRU record (multistep predictor) and a nominal model
     of a plant 20 % softer and 10 % heavier; it holds the load's RMS error (3D) below 10 %
     of the idle drives' and keeps every drive limit and the rope taut."""
     mpc = runs["mpc"]
-    assert mpc["predictor"] == "autoregressive"
+    assert mpc["predictor"] == "multistep"
     assert mpc["idle"]["rms_load_error_m"]["3d"] > 0.1
     assert mpc["error_ratio_to_idle"] < 0.1
     assert not mpc["limits_violated"]

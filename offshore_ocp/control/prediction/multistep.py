@@ -1,0 +1,162 @@
+"""Direct multi-step linear prediction from every channel the MRU measures.
+
+For each motion channel (a pulley axis, a vessel DOF) the regressor at sample k is the
+last p samples of each measured record of that channel, newest first,
+
+    r_k = [x_k .. x_{k-p+1}, v_k .. v_{k-p+1}, (a_k .. a_{k-p+1})],
+
+and the prediction h steps ahead is linear in it, x_hat_{k+h} = m_x,h + (r_k - m_r) b_x,h
+(and the same for the rate). The coefficients minimise the sum over h = 1 .. n of the
+squared prediction errors on the fitting window; that sum separates by h, so it is one
+least-squares problem per step ahead (the "direct" strategy of multi-step forecasting,
+Chevillon, J. Economic Surveys 21, 2007). Fitting each step ahead on its own error, not
+iterating a one-step model, is what makes this the best linear predictor of that form
+when the records are noisy: the MRU's white noise on the target sample is independent of
+the regressor, so the fit converges to the best estimate of the true motion.
+
+The now-sample (h = 0) is estimated the same way from the regressor without the target's
+own newest sample, so its noise is not passed on: the first rows are filtered too.
+
+The rule for order and window: p spans half the motion's mean zero-crossing period,
+T_z = 2 pi std(x) / std(v) of the channel's record, p = T_z / (2 T) clipped to
+[MIN_ORDER, MAX_ORDER]; the window holds at least ROWS_PER_COEFFICIENT rows per
+coefficient (the least-squares excess error is about coefficients / rows), 300 s at
+10 Hz unless asked otherwise; while the record is shorter (at the start) the other
+channels' samples, then the channel's own, are cut to what it holds.
+
+The other channels (``cross_order`` samples of each of their records): a vessel's DOFs,
+or a point's three axes, are all responses to the same waves (in a long-crested sea,
+linear filters of one elevation record), so the other channels' samples carry the same
+motion under independent noise.
+"""
+import numpy as np
+from scipy import linalg
+
+MIN_ORDER, MAX_ORDER = 4, 60
+ROWS_PER_COEFFICIENT = 5
+STILL = 1e-9            # a channel whose records all have a smaller std is held
+
+
+def order_rule(values, rates, dt):
+    """p = T_z / (2 T), T_z = 2 pi std(x) / std(v) (clipped to [MIN_ORDER, MAX_ORDER])."""
+    sx, sv = float(np.std(values)), float(np.std(rates))
+    if sv <= 0.0:
+        return MIN_ORDER
+    tz = 2.0 * np.pi * sx / sv
+    return int(np.clip(round(tz / (2.0 * dt)), MIN_ORDER, MAX_ORDER))
+
+
+def lagged(series, p, rows):
+    """The rows x p matrix of [s_i, s_{i-1} .. s_{i-p+1}] for i in ``rows`` (a range)."""
+    windows = np.lib.stride_tricks.sliding_window_view(series[rows.start - p + 1:rows.stop], p)
+    return windows[:, ::-1]
+
+
+class ChannelModel:
+    """The fitted coefficients of one channel: its order p and the other channels' q,
+    means, b (regressor x 2n: values then rates at h = 1 .. n), and the now-sample's two
+    coefficient vectors."""
+
+    def __init__(self, p, q, mean_r, mean_t, b, now_value, now_rate):
+        self.p, self.q, self.mean_r, self.mean_t, self.b = p, q, mean_r, mean_t, b
+        self.now_value, self.now_rate = now_value, now_rate
+
+
+def _solve(gram, cross, ridge):
+    g = gram + ridge * np.eye(gram.shape[0])
+    return linalg.solve(g, cross, assume_a="pos")
+
+
+def fit_channel(series, k, n, window, dt, order=None, others=(), cross_order=0):
+    """The :class:`ChannelModel` of one channel (``series``: its measured records, and
+    ``cross_order`` samples of each record in ``others``) on samples up to k; None when
+    the channel does not move or the record is too short."""
+    if max(float(np.std(s[max(0, k + 1 - window):k + 1])) for s in series) < STILL:
+        return None
+    lo0 = max(0, k + 1 - window)
+    p = order or order_rule(series[0][lo0:k + 1], series[1][lo0:k + 1], dt)
+    q = cross_order if len(others) else 0
+    while True:             # a short record (the start) takes fewer cross samples, then fewer own ones
+        rows = range(max(lo0 + max(p, q) - 1, 0), k - n + 1)
+        m = p * len(series) + q * len(others)
+        if len(rows) >= ROWS_PER_COEFFICIENT * (m + 1):
+            break
+        if q > 0:
+            q -= 1
+        elif p > MIN_ORDER:
+            p -= 1
+        else:
+            return None
+    X = np.hstack([lagged(s, p, rows) for s in series] + [lagged(s, q, rows) for s in others if q])
+    T = np.hstack([np.stack([s[rows.start + h:rows.stop + h] for h in range(1, n + 1)], axis=1)
+                   for s in series[:2]])
+    now = np.stack([series[0][rows.start:rows.stop], series[1][rows.start:rows.stop]], axis=1)
+    mean_r, mean_t, mean_now = X.mean(0), T.mean(0), now.mean(0)
+    scale = X.std(0)
+    scale[scale == 0.0] = 1.0
+    Xs = (X - mean_r) / scale
+    gram = Xs.T @ Xs
+    ridge = 1e-10 * np.trace(gram) / m
+    b = _solve(gram, Xs.T @ (T - mean_t), ridge) / scale[:, None]
+    cross_now = Xs.T @ (now - mean_now)
+    now_coef = []
+    for c, own in enumerate((0, p)):        # leave out the target's own newest sample
+        keep = np.r_[0:own, own + 1:m]
+        coef = np.zeros(m)
+        coef[keep] = _solve(gram[np.ix_(keep, keep)], cross_now[keep, c], ridge) / scale[keep]
+        now_coef.append((mean_now[c], coef))
+    return ChannelModel(p, q, mean_r, mean_t, b, *now_coef)
+
+
+class MultistepPredictor:
+    """Direct multi-step prediction per channel (see the module notes).
+
+    ``records``: the measured records, (values, rates) or (values, rates, accelerations),
+    samples x channels each, step k at row k + ``offset``; ``dt`` the sample period;
+    ``order``: None for the rule; ``window`` samples fitted on, refitted every
+    ``refit_every`` samples. Channels that do not move, or a record still too short for
+    the fit, are held at their newest values."""
+
+    name = "multistep"
+
+    def __init__(self, records, dt, order=None, window=3000, refit_every=100, offset=0, cross_order=0):
+        self.records = tuple(np.asarray(r, dtype=float) for r in records)
+        if len(self.records) < 2 or any(r.shape != self.records[0].shape for r in self.records):
+            raise ValueError("multistep predictor: needs values and rates (and accelerations) of one shape")
+        self.dt, self.order, self.window = float(dt), order, int(window)
+        self.refit_every, self.offset, self.cross_order = int(refit_every), int(offset), int(cross_order)
+        if self.refit_every < 1 or (order is not None and not MIN_ORDER <= order <= MAX_ORDER):
+            raise ValueError(f"multistep predictor: needs refit_every >= 1 and order in "
+                             f"[{MIN_ORDER}, {MAX_ORDER}] or None")
+        self._models, self._fitted_at, self._n = None, None, None
+        self.fits = 0
+
+    def _others(self, j):
+        return [r[:, i] for r in self.records for i in range(r.shape[1]) if i != j]
+
+    def _fit(self, k, n):
+        self._models = [fit_channel([r[:, j] for r in self.records], k, n, self.window, self.dt, self.order,
+                                    self._others(j) if self.cross_order else (), self.cross_order)
+                        for j in range(self.records[0].shape[1])]
+        self._fitted_at, self._n = k, n
+        self.fits += 1
+
+    def predict(self, k, n):
+        k = k + self.offset
+        if self._fitted_at is None or k - self._fitted_at >= self.refit_every or n != self._n:
+            self._fit(k, n)
+        channels = self.records[0].shape[1]
+        values, rates = np.empty((n + 1, channels)), np.empty((n + 1, channels))
+        for j, model in enumerate(self._models):
+            if model is None:
+                values[:, j], rates[:, j] = self.records[0][k, j], self.records[1][k, j]
+                continue
+            own = [rec[k - model.p + 1:k + 1, j][::-1] for rec in self.records]
+            cross = [rec[k - model.q + 1:k + 1, i][::-1] for rec in self.records for i in range(channels)
+                     if i != j] if model.q else []
+            r = np.concatenate(own + cross) - model.mean_r
+            ahead = model.mean_t + r @ model.b
+            values[0, j] = model.now_value[0] + r @ model.now_value[1]
+            rates[0, j] = model.now_rate[0] + r @ model.now_rate[1]
+            values[1:, j], rates[1:, j] = ahead[:n], ahead[n:]
+        return values, rates
