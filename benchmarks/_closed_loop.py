@@ -5,8 +5,8 @@ from pathlib import Path
 
 from offshore_ocp.io.results import write_json
 
-SOLVER_KEYS = ("solve_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan", "build_time_s",
-               "largest_limiter_correction", "planning_solve_time_s", "hessian")
+SOLVER_KEYS = ("solve_time_ms", "prediction_time_ms", "iterations", "failed_solves", "fallbacks_to_last_plan",
+               "build_time_s", "largest_limiter_correction", "planning_solve_time_s", "hessian")
 NOTES = ["Open loop: the drives planned with the sea known on the nominal plant (perfect-preview "
          "receding horizon, no delay, no noise), replayed without feedback.",
          "Solve times are wall-clock per 10 Hz step of the NLP solver call alone (the predictor "

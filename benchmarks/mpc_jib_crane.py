@@ -3,7 +3,7 @@ the supply vessel in an irregular sea (issue 7, the crane after the A-frame): MP
 solver x predictor), feedforward (quasi-static IK on the measured motion) + PID, the
 open-loop drive and the drives idle.
 
-    python benchmarks/mpc_jib_crane.py [--quick] [--realtime] [--out-dir DIR]
+    python benchmarks/mpc_jib_crane.py [--quick] [--realtime | --predictors] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, bow-quartering (problems/jib_crane_mpc.yaml), 10 minutes at 10 Hz;
 plant rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late, MRU noise on
@@ -13,12 +13,19 @@ most 5 % of the idle one (the 95 % of the A-frame's efficiency), per-step solve 
 the PID with a noise-free MRU (how much of the residual error is measurement noise).
 Then the real-time table (benchmarks/_realtime.py): the MPC as sqp-rti with each QP solver,
 in Python and compiled, beside today's sqp in the same run.
+``--predictors``: only the sqp MPC with every predictor (benchmarks/_predictors.py), then
+the learned predictors on the raw MRU record (``mru_filter_s: null``), and a diagnosis: the
+best predictor's samples up to the first interval's end with perfect preview after (what the
+now-estimate alone costs), and perfect preview with an error of 1 % of each DOF's std,
+the same on every row of a step. Target: the ratio to idle <= 0.010 with the best predictor.
 Writes <out-dir>/mpc_jib_crane.{md,json} (``--quick``: 60 s, *_quick.*; ``--realtime``: only the
-sqp's rows and the real-time table, *_realtime.*).
+sqp's rows and the real-time table, *_realtime.*; ``--predictors``: *_predictors.*).
 """
 import sys
 import time
 from pathlib import Path
+
+import numpy as np
 
 from offshore_ocp.devices.jib_crane import codegen as jib_crane_codegen
 from offshore_ocp.devices.jib_crane import simulate as jib_crane_simulate
@@ -27,7 +34,10 @@ from offshore_ocp.io.config import load_config
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from _predictors import PREDICTORS, best, predictors_option, run_predictors, table  # noqa: E402
 from _realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
+
+from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"
@@ -39,9 +49,46 @@ RT_TARGETS = {"compiled": (1.0, 3.0), "python": None, "within": 0.002}
 # would take tens of minutes, so those two are left out (sqp-rti with them stays in the table)
 SKIPPED = (("sqp", "osqp", "autoregressive", "short"), ("sqp", "daqp", "autoregressive", "short"))
 CASES = [("pid", None, None, True), ("open-loop", "sqp", None, True)] + [
-    ("mpc", solver, predictor, True) for predictor in ("autoregressive", "perfect")
-    for solver in ("sqp", "fatrop", "ipopt")] + [
-    ("pid", None, None, False), ("mpc", "sqp", "autoregressive", False)]
+    ("mpc", "sqp", p, True) for p in PREDICTORS] + [
+    ("mpc", solver, predictor, True) for predictor in ("autoregressive", "perfect") for solver in ("fatrop", "ipopt")
+    ] + [("pid", None, None, False), ("mpc", "sqp", "autoregressive", False)]
+PREDICTOR_TARGET = 0.010
+OFFSET_FRACTION = 0.01        # the diagnosis' error in the now-estimate, of each DOF's std
+
+
+def options(ap):
+    realtime_option(ap)
+    predictors_option(ap)
+
+
+class PerfectWithOffset:
+    """Diagnosis: perfect preview with one random offset per step on every DOF's values,
+    the same on every row (``fraction`` of each DOF's std; seeded)."""
+
+    name = "perfect + offset"
+
+    def __init__(self, perfect, scale, seed=0):
+        self.perfect, self.scale, self.rng = perfect, scale, np.random.default_rng(seed)
+
+    def predict(self, k, n):
+        values, rates = self.perfect.predict(k, n)
+        return values + self.rng.normal(0.0, 1.0, values.shape[1]) * self.scale, rates
+
+
+class NowThenPerfect:
+    """Diagnosis: a predictor's samples 0 .. ``rows`` - 1 (the now-estimate and the first
+    interval's end), the true motion after."""
+
+    name = "now-estimate only"
+
+    def __init__(self, predictor, perfect, rows=2):
+        self.predictor, self.perfect, self.rows = predictor, perfect, rows
+
+    def predict(self, k, n):
+        values, rates = (np.array(a) for a in self.perfect.predict(k, n))
+        v, r = self.predictor.predict(k, n)
+        values[:self.rows], rates[:self.rows] = v[:self.rows], r[:self.rows]
+        return values, rates
 
 
 def noise_free(cfg):
@@ -51,10 +98,12 @@ def noise_free(cfg):
 
 
 def main():
-    args, command = arguments("mpc_jib_crane.py", __doc__, "60 s instead of 10 minutes", extra=realtime_option)
+    args, command = arguments("mpc_jib_crane.py", __doc__, "60 s instead of 10 minutes", extra=options)
     cfg = load_config(PROBLEM)
     if args.quick:
         cfg = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": 60.0})})
+    if args.predictors:
+        return predictor_study(args, command, cfg)
     records = {True: jib_crane_simulate.record(cfg), False: jib_crane_simulate.record(noise_free(cfg))}
     load0, start = load_average(), time.perf_counter()
     rows = []
@@ -112,6 +161,73 @@ def main():
     lines += [""] + NOTES + [""] + section(rt_rows, sqp, "ratio to idle", _ratio, RT_TARGETS)
     out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
+
+
+def raw_mru(cfg):
+    return cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"mru_filter_s": None})})
+
+
+def predictor_study(args, command, cfg):
+    load0, start = load_average(), time.perf_counter()
+
+    def record_of(c):
+        return {"rec": jib_crane_simulate.record(c)}
+
+    def figures(s):
+        return {"error_ratio_to_idle": s["error_ratio_to_idle"], "rms_load_error_m": s["rms_load_error_m"]}
+    fused = f"the file's, MRU values fused with the rates over {cfg.closed_loop.mru_filter_s:g} s"
+    rows = run_predictors([(fused, cfg)], jib_crane_simulate.simulate, record_of, figures)
+    chosen = best(rows, fused, "error_ratio_to_idle", False)["predictor"]
+    raw = raw_mru(cfg)
+    rec = jib_crane_simulate.record(raw)
+    for predictor in ("multistep", "kalman"):
+        _, s = jib_crane_simulate.simulate(raw, "mpc", "sqp", predictor, rec=rec)
+        rows.append(_study_row("the file's, raw MRU (mru_filter_s: null)", predictor, s, figures))
+    rec = jib_crane_simulate.record(cfg)
+    mpc = cfg.closed_loop.mpc
+
+    def now_only(period, exact, measured, offset):
+        return NowThenPerfect(predictor_from_config(mpc, period, exact, measured, offset, chosen),
+                              PerfectPreview(exact[0], exact[1], offset))
+    _, s = jib_crane_simulate.simulate(cfg, "mpc", "sqp", now_only, rec=rec)
+    rows.append(_study_row(fused, f"diagnosis: {chosen} to 0.1 s ahead, perfect after", s, figures))
+    scale = OFFSET_FRACTION * rec.values[rec.offset:].std(axis=0)
+
+    def offset(period, exact, measured, offset):
+        return PerfectWithOffset(PerfectPreview(exact[0], exact[1], offset), scale)
+    _, s = jib_crane_simulate.simulate(cfg, "mpc", "sqp", offset, rec=rec)
+    rows.append(_study_row(fused, f"diagnosis: perfect + {100 * OFFSET_FRACTION:g} % of std offset", s, figures))
+    total = time.perf_counter() - start
+    env = environment(command, load0, load_average())
+    out = write_results(args.out_dir, "mpc_jib_crane_predictors" + ("_quick" if args.quick else ""), env,
+                        str(PROBLEM.relative_to(ROOT)), cfg, {"error_ratio_to_idle": PREDICTOR_TARGET}, rows)
+    c = cfg.closed_loop
+    lines = [f"# Closed-loop load stabilisation with every motion predictor, jib crane ({c.duration_s:g} s, "
+             f"{1 / c.period_s:g} Hz)", ""] + header_lines(env, total) + ["",
+             f"MPC sqp (Gauss-Newton), horizon {c.mpc.horizon_s:g} s; plant rope stiffness "
+             f"x{c.plant.rope_stiffness_factor:g}, load mass x{c.plant.load_mass_factor:g}; delay {c.delay_s:g} s; "
+             f"MRU noise {c.mru_noise.position_m:g} m, {c.mru_noise.velocity_m_s:g} m/s, "
+             f"{c.mru_noise.angle_rad:g} rad, {c.mru_noise.angle_rate_rad_s:g} rad/s; Hs 2.5 m, Tp 9 s, heading "
+             f"{cfg.vessel.sea_state.heading_deg:g} deg (seed {cfg.vessel.sea_state.seed}); errors over "
+             f"t >= {c.settle_s:g} s. Prediction time: the predictor's call per step (target median < 0.5 ms).", ""]
+    lines += table(rows, "RMS error x / y / z [cm] | ratio to idle",
+                   lambda r: " / ".join(f"{100 * r['rms_load_error_m'][a]:.2f}" for a in "xyz")
+                   + f" | {r['error_ratio_to_idle']:.4f}")
+    b = min((r for r in rows if r["predictor"] in PREDICTORS and r["predictor"] != "perfect"),
+            key=lambda r: r["error_ratio_to_idle"])
+    ok = b["error_ratio_to_idle"] <= PREDICTOR_TARGET
+    lines += ["", f"Target: ratio to idle <= {PREDICTOR_TARGET:g} with the best predictor: {b['predictor']} "
+              f"({b['sea']}) {b['error_ratio_to_idle']:.4f}, {'met' if ok else 'MISSED'}."]
+    out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {out}.md/.json ({total:.0f} s)", file=sys.stderr)
+
+
+def _study_row(sea, predictor, s, figures):
+    row = {"sea": sea, "predictor": predictor, **figures(s), "prediction_time_ms": s["prediction_time_ms"],
+           "solve_time_ms": s["solve_time_ms"], "failed_solves": s["failed_solves"],
+           "limits_violated": s["limits_violated"]}
+    print(f"{sea}, {predictor}: ratio to idle {row['error_ratio_to_idle']:.4f}", file=sys.stderr, flush=True)
+    return row
 
 
 def _ratio(value, signed=False):
