@@ -62,50 +62,63 @@ class ChannelModel:
         self.now_value, self.now_rate = now_value, now_rate
 
 
-def _solve(gram, cross, ridge):
-    g = gram + ridge * np.eye(gram.shape[0])
-    return linalg.solve(g, cross, assume_a="pos")
-
-
-def fit_channel(series, k, n, window, dt, order=None, others=(), cross_order=0):
-    """The :class:`ChannelModel` of one channel (``series``: its measured records, and
-    ``cross_order`` samples of each record in ``others``) on samples up to k; None when
-    the channel does not move or the record is too short."""
-    if max(float(np.std(s[max(0, k + 1 - window):k + 1])) for s in series) < STILL:
-        return None
-    lo0 = max(0, k + 1 - window)
-    p = order or order_rule(series[0][lo0:k + 1], series[1][lo0:k + 1], dt)
-    q = cross_order if len(others) else 0
-    while True:             # a short record (the start) takes fewer cross samples, then fewer own ones
-        rows = range(max(lo0 + max(p, q) - 1, 0), k - n + 1)
-        m = p * len(series) + q * len(others)
-        if len(rows) >= ROWS_PER_COEFFICIENT * (m + 1):
-            break
+def sizes(n_rows, n_own, n_other, p, q):
+    """(p, q) cut until the record's ``n_rows(p, q)`` rows hold ROWS_PER_COEFFICIENT per
+    coefficient: the other channels' samples first, then the own ones; None if even
+    MIN_ORDER own samples do not fit."""
+    while n_rows(p, q) < ROWS_PER_COEFFICIENT * (p * n_own + q * n_other + 1):
         if q > 0:
             q -= 1
         elif p > MIN_ORDER:
             p -= 1
         else:
             return None
-    X = np.hstack([lagged(s, p, rows) for s in series] + [lagged(s, q, rows) for s in others if q])
-    T = np.hstack([np.stack([s[rows.start + h:rows.stop + h] for h in range(1, n + 1)], axis=1)
-                   for s in series[:2]])
-    now = np.stack([series[0][rows.start:rows.stop], series[1][rows.start:rows.stop]], axis=1)
-    mean_r, mean_t, mean_now = X.mean(0), T.mean(0), now.mean(0)
+    return p, q
+
+
+def least_squares(X, targets, leave_out):
+    """(means of X, of the targets, coefficients) of the centred least-squares fits of
+    ``targets`` on X (columns scaled to unit std, a 1e-10 relative ridge); the target
+    columns named in ``leave_out`` (column index -> regressor left out) are fitted apart
+    without that regressor, their coefficient there 0."""
+    mean_r, mean_t = X.mean(0), targets.mean(0)
     scale = X.std(0)
     scale[scale == 0.0] = 1.0
     Xs = (X - mean_r) / scale
     gram = Xs.T @ Xs
-    ridge = 1e-10 * np.trace(gram) / m
-    b = _solve(gram, Xs.T @ (T - mean_t), ridge) / scale[:, None]
-    cross_now = Xs.T @ (now - mean_now)
-    now_coef = []
-    for c, own in enumerate((0, p)):        # leave out the target's own newest sample
-        keep = np.r_[0:own, own + 1:m]
-        coef = np.zeros(m)
-        coef[keep] = _solve(gram[np.ix_(keep, keep)], cross_now[keep, c], ridge) / scale[keep]
-        now_coef.append((mean_now[c], coef))
-    return ChannelModel(p, q, mean_r, mean_t, b, *now_coef)
+    g = gram + 1e-10 * np.trace(gram) / gram.shape[0] * np.eye(gram.shape[0])
+    cross = Xs.T @ (targets - mean_t)
+    coef = linalg.solve(g, cross, assume_a="pos")
+    for column, left in leave_out.items():
+        keep = np.r_[0:left, left + 1:X.shape[1]]
+        coef[:, column] = 0.0
+        coef[keep, column] = linalg.solve(g[np.ix_(keep, keep)], cross[keep, column], assume_a="pos")
+    return mean_r, mean_t, coef / scale[:, None]
+
+
+def fit_channel(series, k, n, window, dt, order=None, others=(), cross_order=0):
+    """The :class:`ChannelModel` of one channel (``series``: its measured records, and
+    ``cross_order`` samples of each record in ``others``) on samples up to k; None when
+    the channel does not move or the record is too short."""
+    lo0 = max(0, k + 1 - window)
+    if max(float(np.std(s[lo0:k + 1])) for s in series) < STILL:
+        return None
+    p = order or order_rule(series[0][lo0:k + 1], series[1][lo0:k + 1], dt)
+
+    def rows_of(p, q):
+        return range(max(lo0 + max(p, q) - 1, 0), k - n + 1)
+    fitted = sizes(lambda p, q: len(rows_of(p, q)), len(series), len(others), p, cross_order if others else 0)
+    if fitted is None:
+        return None
+    p, q = fitted
+    rows = rows_of(p, q)
+    X = np.hstack([lagged(s, p, rows) for s in series] + [lagged(s, q, rows) for s in others if q])
+    ahead = [np.stack([s[rows.start + h:rows.stop + h] for h in range(1, n + 1)], axis=1) for s in series[:2]]
+    now = [s[rows.start:rows.stop, None] for s in series[:2]]
+    # the now-sample of the values (column 2n) and of the rates (2n + 1) without their own newest sample
+    mean_r, mean_t, coef = least_squares(X, np.hstack(ahead + now), {2 * n: 0, 2 * n + 1: p})
+    now_value, now_rate = ((mean_t[2 * n + c], coef[:, 2 * n + c]) for c in (0, 1))
+    return ChannelModel(p, q, mean_r, mean_t[:2 * n], coef[:, :2 * n], now_value, now_rate)
 
 
 class MultistepPredictor:
