@@ -3,6 +3,8 @@ every predictor in the file's sea and in the device's other seas, the figure of 
 row, and the predictor's own time per step."""
 import sys
 
+from _environment import header_lines
+
 from offshore_ocp.control.prediction import PREDICTORS
 
 PREDICTION_MS = 0.5          # target: the predictor's median time per step
@@ -58,3 +60,15 @@ def table(rows, header, cell):
                      f"{'VIOLATED' if r['limits_violated'] else 'kept'} | {p['median']:.3f}{mark} / {p['p99']:.2f} | "
                      f"{t['median']:.2f} / {t['p99']:.2f} | {r['failed_solves']} |")
     return lines
+
+
+def study_lines(title, env, total_s, cfg, noise, sea, measured):
+    """The head of a predictor study's page: title, provenance, the loop's setting
+    (``noise``, ``sea``: the device's words for its MRU noise and sea; ``measured``: what
+    is measured over t >= settle_s)."""
+    c = cfg.closed_loop
+    return [f"# {title} ({c.duration_s:g} s, {1 / c.period_s:g} Hz)", ""] + header_lines(env, total_s) + [
+        "", f"MPC sqp (Gauss-Newton), horizon {c.mpc.horizon_s:g} s; plant rope stiffness "
+        f"x{c.plant.rope_stiffness_factor:g}, load mass x{c.plant.load_mass_factor:g}; delay {c.delay_s:g} s; "
+        f"MRU noise {noise}; {sea}; {measured} over t >= {c.settle_s:g} s. Prediction time: the predictor's "
+        "call per step (target median < 0.5 ms).", ""]

@@ -27,7 +27,7 @@ from offshore_ocp.io.config import load_config
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-from _predictors import PREDICTORS, best, predictors_option, run_predictors, table, with_sea  # noqa: E402
+from _predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table, with_sea  # noqa: E402, E501
 from _realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -125,15 +125,10 @@ def predictor_study(args, command, cfg):
     targets = {name: target for name, _, target in seas}
     out = write_results(args.out_dir, "mpc_aframe_predictors" + ("_quick" if args.quick else ""), env,
                         str(PROBLEM.relative_to(ROOT)), cfg, targets, rows)
-    c = cfg.closed_loop
-    lines = [f"# Closed-loop heave compensation with every motion predictor, A-frame ({c.duration_s:g} s, "
-             f"{1 / c.period_s:g} Hz)", ""] + header_lines(env, total) + ["",
-             f"MPC sqp (Gauss-Newton), horizon {c.mpc.horizon_s:g} s; plant rope stiffness "
-             f"x{c.plant.rope_stiffness_factor:g}, load mass x{c.plant.load_mass_factor:g}; delay {c.delay_s:g} s; "
-             f"MRU noise {c.mru_noise.position_m:g} m / {c.mru_noise.velocity_m_s:g} m/s / "
-             f"{c.mru_noise.acceleration_m_s2:g} m/s^2; head seas (seed {cfg.vessel.sea_state.seed}); efficiency "
-             f"over t >= {c.settle_s:g} s. Prediction time: the predictor's call per step (target median "
-             "< 0.5 ms).", ""]
+    n = cfg.closed_loop.mru_noise
+    lines = study_lines("Closed-loop heave compensation with every motion predictor, A-frame", env, total, cfg,
+                        f"{n.position_m:g} m / {n.velocity_m_s:g} m/s / {n.acceleration_m_s2:g} m/s^2",
+                        f"head seas (seed {cfg.vessel.sea_state.seed})", "efficiency")
     lines += table(rows, "efficiency | load heave std [cm] | pulley heave std [cm]",
                    lambda r: f"{100 * r['efficiency']:.2f} % | {100 * r['load_heave_std_m']:.2f} | "
                              f"{100 * r['pulley_heave_std_m']:.1f}")

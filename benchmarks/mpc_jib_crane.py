@@ -34,7 +34,7 @@ from offshore_ocp.io.config import load_config
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-from _predictors import PREDICTORS, best, predictors_option, run_predictors, table  # noqa: E402
+from _predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table  # noqa: E402
 from _realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
 
 from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config  # noqa: E402
@@ -201,15 +201,11 @@ def predictor_study(args, command, cfg):
     env = environment(command, load0, load_average())
     out = write_results(args.out_dir, "mpc_jib_crane_predictors" + ("_quick" if args.quick else ""), env,
                         str(PROBLEM.relative_to(ROOT)), cfg, {"error_ratio_to_idle": PREDICTOR_TARGET}, rows)
-    c = cfg.closed_loop
-    lines = [f"# Closed-loop load stabilisation with every motion predictor, jib crane ({c.duration_s:g} s, "
-             f"{1 / c.period_s:g} Hz)", ""] + header_lines(env, total) + ["",
-             f"MPC sqp (Gauss-Newton), horizon {c.mpc.horizon_s:g} s; plant rope stiffness "
-             f"x{c.plant.rope_stiffness_factor:g}, load mass x{c.plant.load_mass_factor:g}; delay {c.delay_s:g} s; "
-             f"MRU noise {c.mru_noise.position_m:g} m, {c.mru_noise.velocity_m_s:g} m/s, "
-             f"{c.mru_noise.angle_rad:g} rad, {c.mru_noise.angle_rate_rad_s:g} rad/s; Hs 2.5 m, Tp 9 s, heading "
-             f"{cfg.vessel.sea_state.heading_deg:g} deg (seed {cfg.vessel.sea_state.seed}); errors over "
-             f"t >= {c.settle_s:g} s. Prediction time: the predictor's call per step (target median < 0.5 ms).", ""]
+    n, sea = cfg.closed_loop.mru_noise, cfg.vessel.sea_state
+    lines = study_lines("Closed-loop load stabilisation with every motion predictor, jib crane", env, total, cfg,
+                        f"{n.position_m:g} m, {n.velocity_m_s:g} m/s, {n.angle_rad:g} rad, "
+                        f"{n.angle_rate_rad_s:g} rad/s",
+                        f"Hs 2.5 m, Tp 9 s, heading {sea.heading_deg:g} deg (seed {sea.seed})", "errors")
     lines += table(rows, "RMS error x / y / z [cm] | ratio to idle",
                    lambda r: " / ".join(f"{100 * r['rms_load_error_m'][a]:.2f}" for a in "xyz")
                    + f" | {r['error_ratio_to_idle']:.4f}")
