@@ -49,7 +49,8 @@ def path_constraint_curvature(path_f, z, p, offsets, where):
     v = (x, u) at the constraint's point j and J_j = dv_j/dz; the integrator's second
     derivatives (dv_j/dz's own curvature) are left out. Only the components of v that
     the constraints are nonlinear in enter (e.g. omega and M in |M omega| <= P).
-    ``where``: (times, x values, u values, offset name in g) per group of points.
+    ``where``: (times, x values, u values, parameter columns, offset name in g) per group
+    of points; ``p`` the NLP's parameter symbol.
     Returns lam_g -> MX, or None when every path constraint is linear in (x, u)."""
     if not path_f.numel_out() or "path" not in offsets:
         return None
@@ -67,10 +68,10 @@ def path_constraint_curvature(path_f, z, p, offsets, where):
 
     def term(lam_g):
         total = 0
-        for times, xv, uv, name in where:
+        for times, xv, uv, pv, name in where:
             m = len(times)
             mu_v = ca.reshape(lam_g[offsets[name]:offsets[name] + n_path * m], n_path, m)
-            blocks = curv.map(m)(ca.DM(times).T, xv, uv, ca.repmat(p, 1, m), mu_v)
+            blocks = curv.map(m)(ca.DM(times).T, xv, uv, pv, mu_v)
             sp = ca.diagcat(*[ca.Sparsity.dense(n, n)] * m)
             Jv = ca.jacobian(ca.vec(ca.vertcat(xv, uv)[cols, :]), z)
             total = total + ca.mtimes([Jv.T, ca.MX(sp, ca.vec(blocks)), Jv])

@@ -32,7 +32,7 @@ import numpy as np
 from .controls import PiecewiseConstant
 from .derivatives import constraint_jacobian, gauss_newton_hessian, path_constraint_curvature
 from .result import Result, max_violation, trajectories
-from .single_shooting import build_simulator, ocp_guess, peak_values
+from .single_shooting import build_simulator, ocp_guess, parameter_vector, peak_values
 
 __all__ = ["SOLVER_OPTIONS", "NLP_PLUGINS", "HESSIANS", "MultipleShooting", "solve_multiple_shooting",
            "constraint_jacobian", "gauss_newton_hessian", "path_constraint_curvature", "max_violation",
@@ -139,7 +139,8 @@ class MultipleShooting:
         self.X = ca.MX.sym("X", ocp.model.nx, ocp.intervals + 1)
         self.theta = ca.MX.sym("theta", ocp.n_decisions)
         self.s = ca.MX.sym("s", len(ocp.peaks))
-        self.p = ca.MX.sym("p", len(ocp.p))
+        self.p = ca.MX.sym("p", len(ocp.p) * ocp.intervals)        # the parameter matrix, column by column
+        self.P = ca.reshape(self.p, len(ocp.p), ocp.intervals)
         self.z = ca.vertcat(ca.vec(self.X), self.theta, self.s)
 
     def add_intervals(self):
@@ -149,12 +150,12 @@ class MultipleShooting:
         self.Fmap = F.map(N, "thread", self.threads) if self.threads > 1 else F.map(N)
         self.W = ocp.interval_params(self.theta)
         self.t0 = ca.DM(ocp.grid[:-1]).T
-        self.out = Intervals(*self.Fmap(self.X[:, :-1], self.t0, self.W, ca.repmat(self.p, 1, N)))
+        self.out = Intervals(*self.Fmap(self.X[:, :-1], self.t0, self.W, self.P))
         _, self.path_f, _, self.terminal, self.path = ocp.functions()
 
     def add_objective(self):
         ocp, X = self.ocp, self.X
-        J = ca.sum2(self.out.q) + self.terminal(ocp.horizon, X[:, -1], self.out.u_end[:, -1], self.p)
+        J = ca.sum2(self.out.q) + self.terminal(ocp.horizon, X[:, -1], self.out.u_end[:, -1], self.P[:, -1])
         for j, (_, _, weight) in enumerate(ocp.peaks):
             J = J + weight * self.s[j]
         self.J = J
@@ -188,7 +189,7 @@ class MultipleShooting:
             steps = g.shape[1]
             blocks.add(g, np.tile(lo, steps), np.tile(hi, steps), "path")
             # and at the end (the intervals' g holds every RK4 step's start, not the final time)
-            blocks.add(self.path_f(self.ocp.horizon, X[:, -1], u_end[:, -1], self.p), lo, hi, "path_end")
+            blocks.add(self.path_f(self.ocp.horizon, X[:, -1], u_end[:, -1], self.P[:, -1]), lo, hi, "path_end")
         if self.ocp.peaks:
             n_e = e.shape[1]
             blocks.add(ca.repmat(self.s, 1, n_e) - e, 0.0, np.inf)
@@ -241,8 +242,11 @@ class MultipleShooting:
         if self.path_curvature:
             step_times = (ocp.grid[:-1, None] + np.arange(ocp.steps) * dt).ravel()
             X, out = self.X, self.out
+            n_p = len(ocp.p)
+            per_step = ca.reshape(ca.repmat(self.P, ocp.steps, 1), n_p, ocp.intervals * ocp.steps)
             curvature = path_constraint_curvature(self.path_f, self.z, self.p, self.offsets, [
-                (step_times, out.xs, out.us, "path"), ([ocp.horizon], X[:, -1], out.u_end[:, -1], "path_end")])
+                (step_times, out.xs, out.us, per_step, "path"),
+                ([ocp.horizon], X[:, -1], out.u_end[:, -1], self.P[:, -1], "path_end")])
         return gauss_newton_hessian(self.z, self.p, self.out.r, self.J - ca.sum2(self.out.q), dt, self.g.numel(),
                                     curvature)
 
@@ -253,7 +257,7 @@ class MultipleShooting:
         variables at the simulation's peaks."""
         ocp, nx, N = self.ocp, self.ocp.model.nx, self.ocp.intervals
         theta0 = ocp_guess(ocp) if initial_guess is None else np.asarray(initial_guess, dtype=float)
-        _, _, E0, x_end0, XS0, _, _, _ = build_simulator(ocp)(theta0, ocp.param_values, ocp.x0)
+        _, _, E0, x_end0, XS0, _, _, _ = build_simulator(ocp)(theta0, parameter_vector(ocp), ocp.x0)
         X0 = np.hstack([np.asarray(XS0)[:, ::ocp.steps], np.asarray(x_end0).reshape(-1, 1)])
         s0 = peak_values(ocp, E0)
         if state_guess is not None:
@@ -269,7 +273,7 @@ class MultipleShooting:
         z0 = self.initial_guess(initial_guess, state_guess)
         build_time = self.build_time_s + time.perf_counter() - start
         t_solve = time.perf_counter()
-        sol = self.nlpsol(x0=z0, lbx=self.lbz, ubx=self.ubz, lbg=self.lbg, ubg=self.ubg, p=self.ocp.param_values)
+        sol = self.nlpsol(x0=z0, lbx=self.lbz, ubx=self.ubz, lbg=self.lbg, ubg=self.ubg, p=parameter_vector(self.ocp))
         solve_time = time.perf_counter() - t_solve
         stats = self.stats(self.nlpsol.stats(), build_time, solve_time)
         result = self.result(np.asarray(sol["x"]).reshape(-1), float(sol["f"]), stats)
@@ -282,7 +286,7 @@ class MultipleShooting:
         Xopt = zopt[: nx * (N + 1)].reshape((nx, N + 1), order="F")
         theta_opt = zopt[nx * (N + 1): nx * (N + 1) + ocp.n_decisions]
         W = ca.Function("W", [self.theta], [self.W])(theta_opt)
-        P = np.repeat(ocp.param_values.reshape(-1, 1), N, axis=1)
+        P = ocp.parameter_matrix()
         out = Intervals(*(np.asarray(v) for v in self.Fmap(Xopt[:, :-1], self.t0, W, P)))
         t, x, u, y = trajectories(ocp, out.xs, out.us, Xopt[:, -1], out.u_end[:, -1])
         return Result(objective, t, x, u, y, theta_opt, stats)

@@ -42,6 +42,7 @@ class Ocp:
         self.horizon, self.intervals, self.steps = horizon, intervals, steps
         self.x, self.u, self.y, self.p, self.t = model.x, model.u, model.y, model.p, model.t
         self.param_values = model.param_values.copy()
+        self.interval_values = None   # len(p) x N: parameters that change per interval (a sampled motion)
         self.integrals, self.terminals, self.peaks, self.bounds = [], [], [], []
         self.residuals = []       # (name, sqrt(weight) r) of least-squares integrals
         self.x0 = model.x0.copy()
@@ -58,6 +59,23 @@ class Ocp:
     @property
     def grid(self):
         return np.linspace(0.0, self.horizon, self.intervals + 1)
+
+    def parameter_matrix(self):
+        """The model's parameters of every interval, len(p) x N: ``interval_values`` when
+        set (a motion given as numbers per interval), else ``param_values`` in each."""
+        if self.interval_values is not None:
+            P = np.asarray(self.interval_values, dtype=float)
+            if P.shape != (len(self.p), self.intervals):
+                raise ValueError(f"interval_values must be {len(self.p)} x {self.intervals}, not {P.shape}")
+            return P
+        return np.repeat(self.param_values.reshape(-1, 1), self.intervals, axis=1)
+
+    def parameters_at(self, t):
+        """The parameter columns at the times ``t`` (the interval holding each; the horizon's
+        end in the last)."""
+        k = np.clip(np.floor(np.asarray(t, dtype=float) / self.interval_length + 1e-9).astype(int), 0,
+                    self.intervals - 1)
+        return self.parameter_matrix()[:, k]
 
     def minimize_integral(self, expr, weight=1.0, name=None):
         """Add weight * int_0^T expr dt."""

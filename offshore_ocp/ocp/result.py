@@ -34,8 +34,7 @@ def trajectories(ocp, xs, us, x_end, u_end):
     t[-1] = ocp.horizon
     X = np.hstack([xs, np.asarray(x_end).reshape(-1, 1)])
     U = np.hstack([us, np.asarray(u_end).reshape(-1, 1)])
-    Y = np.asarray(model.outputs.map(n + 1)(t.reshape(1, -1), X, U,
-                                            np.repeat(ocp.param_values.reshape(-1, 1), n + 1, axis=1)))
+    Y = np.asarray(model.outputs.map(n + 1)(t.reshape(1, -1), X, U, ocp.parameters_at(t)))
     x = {name: X[i] for i, name in enumerate(model.x.names)}
     u = {name: U[i] for i, name in enumerate(model.u.names)}
     y = {name: Y[i] for i, name in enumerate(model.output_names)}
@@ -48,8 +47,7 @@ def max_violation(ocp, result):
     for b in ocp.bounds:
         values = np.asarray(ocp.model.function("b", b.expr).map(result.t.size)(
             result.t.reshape(1, -1), np.vstack([result.x[n] for n in ocp.x.names]),
-            np.vstack([result.u[n] for n in ocp.u.names]),
-            np.repeat(ocp.param_values.reshape(-1, 1), result.t.size, axis=1))).ravel()
+            np.vstack([result.u[n] for n in ocp.u.names]), ocp.parameters_at(result.t))).ravel()
         v = np.maximum(np.maximum(b.lower - values, values - b.upper), 0.0).max() / b.scale
         worst = max(worst, float(v))
     return worst

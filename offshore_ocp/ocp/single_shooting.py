@@ -15,25 +15,32 @@ from .result import Result, trajectories
 
 
 def build_simulator(ocp, steps=None):
-    """Function (theta, p, x0) -> (J_integral+terminal, g, e, x_end, xs, us, x0_residual, u_end).
+    """Function (theta, p, x0) -> (J_integral+terminal, g, e, x_end, xs, us, x0_residual, u_end);
+    p is :meth:`~offshore_ocp.ocp.Ocp.parameter_matrix` column by column (:func:`parameter_vector`).
 
     g holds every bound of the problem (state and control bounds too) at every step; the
     input x0 supplies the start values of the free initial states (others are ignored)."""
     F = ocp.interval_function(steps, as_path=True)
     N = ocp.intervals
     theta = ca.MX.sym("theta", ocp.n_decisions)
-    p = ca.MX.sym("p", len(ocp.p))
+    p = ca.MX.sym("p", len(ocp.p) * N)            # the parameter matrix, column by column
+    P = ca.reshape(p, len(ocp.p), N)
     x_free = ca.MX.sym("x0", ocp.model.nx)
     x0, residual = ocp.initial_state_expr(theta, x_free)
     W = ocp.interval_params(theta)
     t0 = ca.DM(ocp.grid[:-1]).T
     acc = F.mapaccum("horizon", N)
-    XF, Q, G, E, XS, US, UE, _ = acc(x0, t0, W, ca.repmat(p, 1, N))
+    XF, Q, G, E, XS, US, UE, _ = acc(x0, t0, W, P)
     _, _, _, terminal, _ = ocp.functions()
     x_end = XF[:, -1]
-    J = ca.sum2(Q) + terminal(ocp.horizon, x_end, UE[:, -1], p)
+    J = ca.sum2(Q) + terminal(ocp.horizon, x_end, UE[:, -1], P[:, -1])
     return ca.Function("simulate", [theta, p, x_free], [J, G, E, x_end, XS, US, residual, UE[:, -1]],
                        ["theta", "p", "x0"], ["J", "g", "e", "x_end", "xs", "us", "x0_residual", "u_end"])
+
+
+def parameter_vector(ocp):
+    """The parameter matrix column by column: the simulator's and the NLP's p."""
+    return ocp.parameter_matrix().ravel(order="F")
 
 
 def peak_values(ocp, E):
@@ -65,7 +72,7 @@ def simulate(ocp, theta, steps=None, stats=None, initial=None):
     ``initial`` gives the start values of free initial states (default ``ocp.x0``)."""
     sim = build_simulator(ocp, steps)
     x0 = ocp.x0 if initial is None else np.asarray(initial, dtype=float)
-    J, G, E, x_end, XS, US, residual, u_end = sim(theta, ocp.param_values, x0)
+    J, G, E, x_end, XS, US, residual, u_end = sim(theta, parameter_vector(ocp), x0)
     t, x, u, y = trajectories(ocp, np.asarray(XS), np.asarray(US), np.asarray(x_end), np.asarray(u_end))
     residual = np.asarray(residual).reshape(-1)
     info = {"max_violation": constraint_violation(ocp, G),
@@ -88,7 +95,7 @@ def solve_nelder_mead(ocp, max_evaluations=4000, xatol=None, fatol=None, penalty
     t_build = time.perf_counter()
     sim = build_simulator(ocp)
     _, _, path = ocp.variable_bounds(as_path=True)
-    p = ocp.param_values
+    p = parameter_vector(ocp)
     theta0 = ocp_guess(ocp) if initial_guess is None else np.asarray(initial_guess, dtype=float)
     x0 = ocp.x0
     J_idle = max(objective_value(ocp, *[sim(np.zeros(ocp.n_decisions), p, x0)[i] for i in (0, 2)]), 1e-12)

@@ -46,7 +46,7 @@ def test_path_constraint_curvature_is_the_exact_hessian_when_the_states_are_the_
     z = ca.vertcat(ca.vec(Xv), ca.vec(Uv))
     times = np.linspace(0.0, 1.0, m)
     g = ca.vec(path_f.map(m)(ca.DM(times).T, Xv, Uv, ca.repmat(p, 1, m)))
-    term = path_constraint_curvature(path_f, z, p, {"path": 0}, [(times, Xv, Uv, "path")])
+    term = path_constraint_curvature(path_f, z, p, {"path": 0}, [(times, Xv, Uv, ca.repmat(p, 1, m), "path")])
     lam = ca.MX.sym("lam", g.numel())
     ours = ca.Function("ours", [z, p, lam], [term(lam)])
     exact = ca.Function("exact", [z, p, lam], [ca.hessian(ca.dot(lam, g), z)[0]])
@@ -55,7 +55,7 @@ def test_path_constraint_curvature_is_the_exact_hessian_when_the_states_are_the_
                        rtol=1e-12, atol=1e-12)
     # a linear path constraint has no curvature to add
     linear = ca.Function("path", [t, xs, us, ps], [us + xs[0]])
-    assert path_constraint_curvature(linear, z, p, {"path": 0}, [(times, Xv, Uv, "path")]) is None
+    assert path_constraint_curvature(linear, z, p, {"path": 0}, [(times, Xv, Uv, ca.repmat(p, 1, m), "path")]) is None
 
 
 def reel_like_ocp():

@@ -4,6 +4,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...analysis.statistics import half_peak_to_peak
+from ...motion.sampled_pulley import SampledPulleyMotion, sampled_values
 from ...motion.vessel import vessel_motion
 from ...ocp import HarmonicDrive, Ocp, SplineDrive
 from .model import AFrameParameters, aframe_model
@@ -63,10 +64,20 @@ def drive_for(cfg, ocp, method):
     return None
 
 
-def build(cfg, method):
+def build(cfg, method, sampled=None):
+    """The A-frame's Ocp. ``sampled`` (None: when the file has a sea state): the pulley's
+    motion as numbers per interval (``motion/sampled_pulley.py``), not as symbolic sines."""
     params = parameters(cfg)
-    model = aframe_model(params, vessel_motion(cfg))
+    sampled = cfg.vessel.sea_state is not None if sampled is None else sampled
+    motion = vessel_motion(cfg)
+    if sampled:
+        model = aframe_model(params, SampledPulleyMotion(params.pulley, cfg.horizon_s / cfg.intervals))
+    else:
+        model = aframe_model(params, motion)
     ocp = Ocp(model, cfg.horizon_s, cfg.intervals, cfg.steps_per_interval)
+    if sampled:
+        fixed = np.repeat(model.param_values[:3].reshape(-1, 1), cfg.intervals, axis=1)
+        ocp.interval_values = np.vstack([fixed, sampled_values(motion, params.pulley, ocp.grid)])
     depth_error = ocp.y["load_z"] - cfg.target_depth
     if cfg.objective.kind == "omega1":
         ocp.minimize_integral(depth_error**2, name="omega1")                       # (10.37.1)
