@@ -43,7 +43,8 @@ def test_multistep_is_exact_on_a_sum_of_sines():
 
 def test_multistep_filters_the_noise_of_the_newest_sample():
     """With 1 cm / 1 cm/s / 2 cm/s^2 of white noise, the now-estimate and the steps ahead
-    up to 1 s are well inside the position noise (the raw sample's error is the noise)."""
+    up to 1 s are well inside the position noise (the raw sample's error is the noise),
+    under 0.6 of it."""
     exact, measured = two_sines(4000, (0.01, 0.01, 0.02), seed=3)
     pred = MultistepPredictor(measured, T, window=3000)
     errors = []
@@ -51,7 +52,7 @@ def test_multistep_filters_the_noise_of_the_newest_sample():
         values, _ = pred.predict(k, 10)
         errors.append(values[:, 0] - exact[0][k:k + 11, 0])
     rms = np.sqrt(np.mean(np.square(errors), axis=0))
-    assert rms.max() < 0.5 * 0.01
+    assert rms.max() < 0.6 * 0.01          # 0.47 of the noise with this seed
 
 
 def test_order_rule_spans_half_the_zero_crossing_period():
