@@ -9,6 +9,8 @@ values' derivative), and noise on the newest sample passes into every step ahead
 """
 import numpy as np
 
+from .refit import Refitted
+
 
 def fit_ar(x, order):
     """Least-squares AR coefficients a (x_k ~ sum_i a_i x_{k-i}) of a zero-mean series."""
@@ -35,7 +37,7 @@ def prediction_matrix(a, n):
     return M
 
 
-class AutoregressivePredictor:
+class AutoregressivePredictor(Refitted):
     """AR(order) per channel on the measured records of values and rates (the pulley's
     position and velocity, or the vessel's six DOFs and their rates), sampled every ``dt``.
 
@@ -56,9 +58,7 @@ class AutoregressivePredictor:
         if self.order < 1 or self.window <= 2 * self.order or self.refit_every < 1:
             raise ValueError("AR predictor: needs order >= 1, window > 2 order, refit_every >= 1")
         self.still = float(still)
-        self._fitted_at, self._n = None, None
         self._models = None
-        self.fits = 0
 
     def _fit(self, k, n):
         lo = max(0, k + 1 - self.window)
@@ -71,13 +71,11 @@ class AutoregressivePredictor:
                     models.append((mean, None))
                 else:
                     models.append((mean, prediction_matrix(fit_ar(x - mean, self.order), n)))
-        self._models, self._fitted_at, self._n = models, k, n
-        self.fits += 1
+        self._models = models
 
     def predict(self, k, n):
         k = k + self.offset
-        if self._fitted_at is None or k - self._fitted_at >= self.refit_every or n != self._n:
-            self._fit(k, n)
+        self.refit_if_due(k, n)
         out = np.empty((2, n + 1, self.records[0].shape[1]))
         i = 0
         for c, record in enumerate(self.records):

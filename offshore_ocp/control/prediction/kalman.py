@@ -12,6 +12,7 @@ rate rows are stacked at each fit into one matrix. The now-sample is the filtere
 import numpy as np
 
 from .oscillator_model import measurement_rows, sampled_oscillators
+from .refit import Refitted, measured_records
 from .spectral_modes import identify_modes, noise_variance
 
 CHANNELS = ("value", "rate", "acceleration")
@@ -40,17 +41,17 @@ def fit_filter(series, dt, modes, n):
     """The :class:`ChannelFilter` of one channel (``series``: its records on the window),
     or None when it does not move above its noise."""
     used = CHANNELS[:len(series)]
-    noise = [max(noise_variance(s, dt), MIN_NOISE * float(np.var(s))) for s in series]
     try:
-        found = identify_modes(series[0], dt, modes, noise[0])
+        found = identify_modes(series[0], dt, modes, MIN_NOISE * float(np.var(series[0])))
     except ValueError:
         return None
+    noise = [found.noise_variance] + [max(noise_variance(s, dt), MIN_NOISE * float(np.var(s))) for s in series[1:]]
     model = sampled_oscillators(found, dt, used, noise)
     mean = np.r_[series[0].mean(), np.zeros(len(series) - 1)]     # rates and accelerations have none
     return ChannelFilter(model, measurement_rows(found, ("acceleration",))[0], mean, n)
 
 
-class KalmanPredictor:
+class KalmanPredictor(Refitted):
     """Kalman filter and prediction per channel on identified oscillators (module notes).
 
     ``records``: (values, rates) or (values, rates, accelerations) as measured, samples x
@@ -60,23 +61,19 @@ class KalmanPredictor:
     name = "kalman"
 
     def __init__(self, records, dt, modes=12, window=3000, refit_every=100, burn_in=600, offset=0):
-        self.records = tuple(np.asarray(r, dtype=float) for r in records)
-        if len(self.records) < 2 or any(r.shape != self.records[0].shape for r in self.records):
-            raise ValueError("kalman predictor: needs values and rates (and accelerations) of one shape")
+        self.records = measured_records(records, "kalman")
         self.dt, self.modes = float(dt), int(modes)
         self.window, self.refit_every, self.burn_in = int(window), int(refit_every), int(burn_in)
         self.offset = int(offset)
         if self.modes < 1 or self.refit_every < 1 or self.burn_in < 1:
             raise ValueError("kalman predictor: needs modes, refit_every and burn_in >= 1")
-        self._filters, self._fitted_at, self._at, self._n = None, None, None, None
-        self.fits = 0
+        self._filters, self._at = None, None
 
     def _fit(self, k, n):
         lo = max(0, k + 1 - self.window)
         self._filters = [fit_filter([r[lo:k + 1, j] for r in self.records], self.dt, self.modes, n)
                          for j in range(self.records[0].shape[1])]
-        self._fitted_at, self._n, self._at = k, n, max(0, k - self.burn_in)
-        self.fits += 1
+        self._at = max(0, k - self.burn_in)
 
     def _advance(self, k):
         for i in range(self._at + 1, k + 1):
@@ -88,8 +85,7 @@ class KalmanPredictor:
 
     def predict(self, k, n):
         k = k + self.offset
-        if self._fitted_at is None or k - self._fitted_at >= self.refit_every or n != self._n:
-            self._fit(k, n)
+        self.refit_if_due(k, n)
         self._advance(k)
         channels = self.records[0].shape[1]
         values, rates = np.empty((n + 1, channels)), np.empty((n + 1, channels))

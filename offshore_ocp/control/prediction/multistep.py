@@ -32,6 +32,8 @@ motion under independent noise.
 import numpy as np
 from scipy import linalg
 
+from .refit import Refitted, measured_records
+
 MIN_ORDER, MAX_ORDER = 4, 60
 ROWS_PER_COEFFICIENT = 5
 STILL = 1e-9            # a channel whose records all have a smaller std is held
@@ -121,7 +123,7 @@ def fit_channel(series, k, n, window, dt, order=None, others=(), cross_order=0):
     return ChannelModel(p, q, mean_r, mean_t[:2 * n], coef[:, :2 * n], now_value, now_rate)
 
 
-class MultistepPredictor:
+class MultistepPredictor(Refitted):
     """Direct multi-step prediction per channel (see the module notes).
 
     ``records``: the measured records, (values, rates) or (values, rates, accelerations),
@@ -133,16 +135,13 @@ class MultistepPredictor:
     name = "multistep"
 
     def __init__(self, records, dt, order=None, window=3000, refit_every=100, offset=0, cross_order=0):
-        self.records = tuple(np.asarray(r, dtype=float) for r in records)
-        if len(self.records) < 2 or any(r.shape != self.records[0].shape for r in self.records):
-            raise ValueError("multistep predictor: needs values and rates (and accelerations) of one shape")
+        self.records = measured_records(records, "multistep")
         self.dt, self.order, self.window = float(dt), order, int(window)
         self.refit_every, self.offset, self.cross_order = int(refit_every), int(offset), int(cross_order)
         if self.refit_every < 1 or (order is not None and not MIN_ORDER <= order <= MAX_ORDER):
             raise ValueError(f"multistep predictor: needs refit_every >= 1 and order in "
                              f"[{MIN_ORDER}, {MAX_ORDER}] or None")
-        self._models, self._fitted_at, self._n = None, None, None
-        self.fits = 0
+        self._models = None
 
     def _others(self, j):
         return [r[:, i] for r in self.records for i in range(r.shape[1]) if i != j]
@@ -151,13 +150,10 @@ class MultistepPredictor:
         self._models = [fit_channel([r[:, j] for r in self.records], k, n, self.window, self.dt, self.order,
                                     self._others(j) if self.cross_order else (), self.cross_order)
                         for j in range(self.records[0].shape[1])]
-        self._fitted_at, self._n = k, n
-        self.fits += 1
 
     def predict(self, k, n):
         k = k + self.offset
-        if self._fitted_at is None or k - self._fitted_at >= self.refit_every or n != self._n:
-            self._fit(k, n)
+        self.refit_if_due(k, n)
         channels = self.records[0].shape[1]
         values, rates = np.empty((n + 1, channels)), np.empty((n + 1, channels))
         for j, model in enumerate(self._models):

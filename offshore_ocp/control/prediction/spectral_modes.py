@@ -31,11 +31,13 @@ SEGMENT = 1024              # Welch segment, samples (102.4 s at 10 Hz)
 @dataclass(frozen=True)
 class Modes:
     """Damped oscillators standing for one channel's motion: w (rad/s), zeta (-) and
-    variance (the channel's unit squared) per mode."""
+    variance (the channel's unit squared) per mode; the record's white-noise variance
+    taken off before the modes were cut."""
 
     omega: np.ndarray
     zeta: np.ndarray
     variance: np.ndarray
+    noise_variance: float = 0.0
 
 
 def density(x, dt):
@@ -44,20 +46,24 @@ def density(x, dt):
     return signal.welch(x - x.mean(), fs=1.0 / dt, nperseg=min(SEGMENT, x.size), detrend="constant")
 
 
-def noise_variance(x, dt):
-    """The white-noise variance of a record, from its density's floor (module notes)."""
-    f, g = density(x, dt)
+def floor_variance(f, g, dt):
+    """The white-noise variance a density (f, g) has at its floor (module notes)."""
     nyquist = 0.5 / dt
     top = (f >= NOISE_BAND[0] * nyquist) & (f <= NOISE_BAND[1] * nyquist)
     return float(np.median(g[top]) * nyquist)
 
 
-def identify_modes(x, dt, modes, noise_var=None):
-    """The :class:`Modes` of a record (module notes); ``noise_var`` its white-noise
-    variance (None: estimated)."""
+def noise_variance(x, dt):
+    """The white-noise variance of a record, from its density's floor."""
+    return floor_variance(*density(x, dt), dt)
+
+
+def identify_modes(x, dt, modes, min_noise=0.0):
+    """The :class:`Modes` of a record (module notes), its noise variance estimated from the
+    floor and taken at least ``min_noise``."""
     f, g = density(x, dt)
     nyquist = 0.5 / dt
-    noise = noise_variance(x, dt) if noise_var is None else float(noise_var)
+    noise = max(floor_variance(f, g, dt), float(min_noise))
     motion = np.clip(g - noise / nyquist, 0.0, None)
     motion[f >= NOISE_BAND[0] * nyquist] = 0.0
     band = np.flatnonzero(motion >= SIGNAL_FLOOR * motion.max())
@@ -79,4 +85,4 @@ def identify_modes(x, dt, modes, noise_var=None):
         omega.append(w)
         zeta.append(float(np.clip(width / (2.0 * w * CASCADE_BANDWIDTH), *ZETA_RANGE)))
         variance.append(float(e))
-    return Modes(np.array(omega), np.array(zeta), np.array(variance))
+    return Modes(np.array(omega), np.array(zeta), np.array(variance), noise)
