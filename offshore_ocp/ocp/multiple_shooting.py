@@ -31,6 +31,7 @@ import numpy as np
 
 from .controls import PiecewiseConstant
 from .derivatives import constraint_jacobian, gauss_newton_hessian, path_constraint_curvature
+from .interval_derivatives import interval_derivatives
 from .result import Result, max_violation, trajectories
 from .single_shooting import build_simulator, ocp_guess, parameter_vector, peak_values
 
@@ -111,7 +112,14 @@ class ConstraintBlocks:
 class MultipleShooting:
     """The multiple-shooting NLP of an :class:`~offshore_ocp.ocp.Ocp` and its solver, built
     once (the arguments as for :func:`solve_multiple_shooting`); :meth:`solve` solves it
-    from an initial guess."""
+    from an initial guess.
+
+    ``interval_derivatives``: the constraint Jacobian and the exact Hessian assembled
+    interval by interval (``interval_derivatives.py``); False keeps the chain rule through
+    the mapped intervals and CasADi's Hessian of the MX NLP: the same matrices at more
+    cost per iteration (the benchmarks compare the two)."""
+
+    interval_derivatives = True
 
     def __init__(self, ocp, solver="ipopt", options=None, threads=None, jit=False, hessian="exact",
                  path_curvature=False):
@@ -121,9 +129,11 @@ class MultipleShooting:
         self.path_curvature = bool(path_curvature and hessian == "gauss-newton")
         self.threads = default_threads() if threads is None else int(threads)
         self.add_variables()
+        self.add_functions()
+        self.add_start()
+        self.derivatives = interval_derivatives(self, self.jit) if self.interval_derivatives else None
         self.add_intervals()
         self.add_objective()
-        self.add_start()
         self.g, self.lbg, self.ubg, self.offsets = self.constraints(*self.held_outputs())
         self.add_bounds()
         self.options = self.solver_options(options)
@@ -143,22 +153,38 @@ class MultipleShooting:
         self.P = ca.reshape(self.p, len(ocp.p), ocp.intervals)
         self.z = ca.vertcat(ca.vec(self.X), self.theta, self.s)
 
-    def add_intervals(self):
-        """The interval Function mapped over the N intervals, on threads."""
-        ocp, N = self.ocp, self.ocp.intervals
-        F = ocp.interval_function(jit=self.jit)
-        self.Fmap = F.map(N, "thread", self.threads) if self.threads > 1 else F.map(N)
+    def add_functions(self):
+        """The interval Function (SX), the drives' values per interval W, the functions of
+        the horizon's end."""
+        ocp = self.ocp
+        self.F = ocp.interval_function()
         self.W = ocp.interval_params(self.theta)
         self.t0 = ca.DM(ocp.grid[:-1]).T
-        self.out = Intervals(*self.Fmap(self.X[:, :-1], self.t0, self.W, self.P))
         _, self.path_f, _, self.terminal, self.path = ocp.functions()
+        self.u_last = end_control(ocp)(ocp.grid[-2], self.W[:, -1])
+
+    def add_intervals(self):
+        """The interval Function mapped over the N intervals, on threads. With ``jit`` and
+        the intervals' own derivatives, those are compiled (through the disk cache) and F
+        stays SX (CasADi still differentiates f and g once, for the multipliers at the
+        end); without them, CasADi compiles F and its derivatives."""
+        ocp, N = self.ocp, self.ocp.intervals
+        F = self.F
+        if self.jit and self.derivatives is None:
+            F = ocp.interval_function(jit=True)
+        self.Fmap = F.map(N, "thread", self.threads) if self.threads > 1 else F.map(N)
+        self.out = Intervals(*self.Fmap(self.X[:, :-1], self.t0, self.W, self.P))
 
     def add_objective(self):
+        self.J = self.objective(self.out.q)
+
+    def objective(self, q):
+        """f from the intervals' integrals ``q`` (the real ones, or placeholders)."""
         ocp, X = self.ocp, self.X
-        J = ca.sum2(self.out.q) + self.terminal(ocp.horizon, X[:, -1], self.out.u_end[:, -1], self.P[:, -1])
+        J = ca.sum2(q) + self.terminal(ocp.horizon, X[:, -1], self.u_last, self.P[:, -1])
         for j, (_, _, weight) in enumerate(ocp.peaks):
             J = J + weight * self.s[j]
-        self.J = J
+        return J
 
     def add_start(self):
         """How x_0 is given: ``free`` entries are decision variables, ``driven`` ones follow
@@ -172,9 +198,9 @@ class MultipleShooting:
 
     def held_outputs(self):
         """The interval outputs g is built from (the Jacobian's chain rule goes through them)."""
-        return [self.out.xf, self.out.g, self.out.e, self.out.u_end]
+        return [self.out.xf, self.out.g, self.out.e]
 
-    def constraints(self, xf, g, e, u_end):
+    def constraints(self, xf, g, e):
         """g, its bounds and where its named blocks start, from the intervals' outputs
         (the real ones, or placeholders)."""
         X, blocks = self.X, ConstraintBlocks()
@@ -189,7 +215,7 @@ class MultipleShooting:
             steps = g.shape[1]
             blocks.add(g, np.tile(lo, steps), np.tile(hi, steps), "path")
             # and at the end (the intervals' g holds every RK4 step's start, not the final time)
-            blocks.add(self.path_f(self.ocp.horizon, X[:, -1], u_end[:, -1], self.P[:, -1]), lo, hi, "path_end")
+            blocks.add(self.path_f(self.ocp.horizon, X[:, -1], self.u_last, self.P[:, -1]), lo, hi, "path_end")
         if self.ocp.peaks:
             n_e = e.shape[1]
             blocks.add(ca.repmat(self.s, 1, n_e) - e, 0.0, np.inf)
@@ -222,15 +248,24 @@ class MultipleShooting:
         """The solver's options: the defaults, the caller's, then the NLP's derivatives."""
         opts = dict(SOLVER_OPTIONS[self.solver])
         opts.update(options or {})
-        z, p, g = self.z, self.p, self.g
-        jac_g = constraint_jacobian(z, p, g, lambda *held: self.constraints(*held)[0], self.held_outputs())
+        z, p = self.z, self.p
+        intervals = self.derivatives
+        if intervals is not None:
+            g, jac_g = intervals.jac_g()(z, p)
+        else:
+            g = self.g
+            jac_g = constraint_jacobian(z, p, g, lambda *held: self.constraints(*held)[0], self.held_outputs())
         if self.solver == "ipopt":
             opts.setdefault("jac_g", ca.Function("nlp_jac_g", [z, p], [g, jac_g], ["x", "p"], ["g", "jac_g_x"]))
+            if intervals is not None:
+                opts.setdefault("grad_f", intervals.grad_f())
         else:
             opts.setdefault("jac_fg", ca.Function("nlp_jac_fg", [z, p], [self.J, ca.gradient(self.J, z), g, jac_g],
                                                   ["x", "p"], ["f", "grad_f_x", "g", "jac_g_x"]))
         if self.hessian == "gauss-newton":
             opts["hess_lag"] = self.gauss_newton()
+        elif intervals is not None:
+            opts.setdefault("hess_lag", intervals.hess_lag(upper=self.solver == "ipopt"))
         return opts
 
     def gauss_newton(self):
@@ -246,9 +281,11 @@ class MultipleShooting:
             per_step = ca.reshape(ca.repmat(self.P, ocp.steps, 1), n_p, ocp.intervals * ocp.steps)
             curvature = path_constraint_curvature(self.path_f, self.z, self.p, self.offsets, [
                 (step_times, out.xs, out.us, per_step, "path"),
-                ([ocp.horizon], X[:, -1], out.u_end[:, -1], self.P[:, -1], "path_end")])
-        return gauss_newton_hessian(self.z, self.p, self.out.r, self.J - ca.sum2(self.out.q), dt, self.g.numel(),
-                                    curvature)
+                ([ocp.horizon], X[:, -1], self.u_last, self.P[:, -1], "path_end")])
+        rest = self.objective(ca.DM.zeros(1, ocp.intervals))      # the terms outside the integrals
+        if self.derivatives is not None:
+            return self.derivatives.gauss_newton(rest, dt, curvature, upper=self.solver == "ipopt")
+        return gauss_newton_hessian(self.z, self.p, self.out.r, rest, dt, self.g.numel(), curvature)
 
     # ---- the start point, the solve and its result --------------------------------------
     def initial_guess(self, initial_guess=None, state_guess=None):
@@ -303,6 +340,14 @@ class MultipleShooting:
             "path_curvature": self.path_curvature,
             "time_in_derivatives_s": float(sum(v for k, v in st.items() if k in DERIVATIVE_TIMERS)),
         }
+
+
+def end_control(ocp):
+    """SX Function (t0, w) -> the drives' controls at the end of an interval that starts at
+    t0: the last interval's, for the terms at the horizon's end, outside the map."""
+    law, size = ocp.control_law()
+    t0, w = ca.SX.sym("t0"), ca.SX.sym("w", size)
+    return ca.Function("end_control", [t0, w], [law(t0, ocp.interval_length, w)])
 
 
 def default_threads():

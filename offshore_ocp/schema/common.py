@@ -213,8 +213,9 @@ class OcpSolverConfig(Strict):
     """The options ``ocp solve`` shares across devices whose main job is one OCP."""
 
     threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
-    jit: bool = Field(False, description="compile the interval function with the C compiler (a faster "
-                                         "solve, a longer build)")
+    jit: bool = Field(False, description="compile the interval derivatives with the C compiler: a faster "
+                                         "solve; the first run of a model compiles (seconds), later runs load "
+                                         "the compiled code from the disk cache (docs/methods.md)")
     ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")
 
 class BoxSectionConfig(Strict):

@@ -185,7 +185,8 @@ class ReelSolverConfig(Strict):
 
     method: Literal["pid", "ipopt"] = Field("pid", description="pid: closed loops only; ipopt: also the optimal drive")
     threads: int = Field(2, ge=1, le=64, description="threads evaluating the optimal drive's shooting intervals, -")
-    jit: bool = Field(False, description="compile the optimal drive's NLP with the C compiler")
+    jit: bool = Field(False, description="compile the optimal drive's interval derivatives with the C compiler "
+                                         "(cached on disk: only a model's first run compiles)")
     ipopt: ReelIpoptConfig = Field(ReelIpoptConfig(), description="IPOPT's options for the optimal drive")
     continuation: ContinuationConfig | None = Field(
         None, description="the optimal drive by continuation in the power limit; null: one solve with the file's "
