@@ -411,6 +411,13 @@ def simulate_ik(ocp):
     return result
 
 
+def sea_frequency(cfg):
+    """The base frequency of the Fourier analysis in an irregular sea, which has no period:
+    its spectral peak 2 pi / Tp (None for a periodic motion: :func:`base_frequency` finds it)."""
+    sea = getattr(getattr(cfg, "vessel", None), "sea_state", None)
+    return None if sea is None else 2.0 * np.pi / sea.tp
+
+
 def nelder_mead_from_fourier(cfg, ocp, harmonics=None, samples=512, **options):
     """The document's method (10.60)-(10.71): Nelder-Mead on pseudo-harmonic drives started
     from the Fourier analysis of the IK drives, within the bounds (10.66) of :func:`harmonic_box`.
@@ -431,7 +438,7 @@ def nelder_mead_from_fourier(cfg, ocp, harmonics=None, samples=512, **options):
         if nm is not None and getattr(nm, key, None) is not None:
             options.setdefault(key, getattr(nm, key))
     params, motion = _crane(ocp)
-    fits = fourier_fits(params, motion, n, samples=samples)
+    fits = fourier_fits(params, motion, n, samples=samples, omega=sea_frequency(cfg))
     theta0 = set_harmonic_drives(ocp, fits, bounds="box", free_rates=not at_rest, **box)
     initial = ocp.simulate(theta0).objective
     result = ocp.solve("nelder-mead", initial_guess=theta0, **options)

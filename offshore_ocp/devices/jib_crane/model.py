@@ -99,7 +99,8 @@ def point_D(params, motion, t, theta, gamma):
 
 def rest_geometry(params, motion):
     """(r_D(0), r_L0, L_0, c_l, b_l) with the drives at zero and the load hanging at rest
-    (for a motion given as inputs, ``DofInput``: with the vessel at rest)."""
+    (for a motion given as inputs: at its default inputs, the vessel at rest for a ``DofInput``,
+    at the OCP's start for a sampled sea, ``SampledDofMotion``)."""
     t = ca.SX.sym("t")
     symbols, at_rest = motion_inputs(motion)
     rD = ca.Function("rD", [t, *symbols], [point_D(params, motion, t, 0.0, 0.0)])
@@ -117,7 +118,9 @@ def rest_geometry(params, motion):
 
 def jib_crane_model(params: JibCraneParameters, motion) -> Model:
     """``motion``: a vessel motion of time, or a :class:`~offshore_ocp.motion.dof_input.DofInput`
-    whose 24 symbols become parameters after the physical ones (t is then local to an interval)."""
+    whose 24 symbols become parameters after the physical ones (t is then local to an interval),
+    or a :class:`~offshore_ocp.motion.sampled_dofs.SampledDofMotion` (its 25 symbols likewise,
+    t the OCP's own)."""
     t = ca.SX.sym("t")
     x = ca.vertcat(*[ca.SX.sym(n) for n in STATE_NAMES])
     u = ca.vertcat(*[ca.SX.sym(n) for n in CONTROL_NAMES])
@@ -159,20 +162,23 @@ def jib_crane_model(params: JibCraneParameters, motion) -> Model:
     # stretching nor slackening: v_L = v_D + r_B alpha' e (with the drives idle, v_L = v_D)
     x0 = np.concatenate([r_L0, np.zeros(9)])
     names, values = PARAM_NAMES, [params.load_mass, params.rope_EA, b0, params.drag]
+    # completed at t = 0 with the motion's default inputs (a DofInput: the vessel at rest; a
+    # sampled sea: its first interval), the inputs the rest geometry was taken at
+    x0s = ca.SX.sym("x0", len(STATE_NAMES))
+    at, values_at = ca.vertcat(t, x), ca.vertcat(0.0, x0s)
     start = None
     if inputs is not None:      # the start is the one of the first interval's inputs
         p = ca.vertcat(p, inputs)
-        names, values, complete = names + tuple(motion.names), values + list(motion.default_values), None
+        names, values = names + tuple(motion.names), values + list(motion.default_values)
+        at, values_at = ca.vertcat(at, inputs), ca.vertcat(values_at, ca.DM(motion.default_values))
         # the load hanging as at rest, translated with D at tau = 0, moving with it (drives idle)
         idle = ca.vertcat(t, x[6:])
         D0, vD0 = (ca.substitute(v, idle, ca.DM.zeros(idle.shape[0])) for v in (r_D, v_D))
         start = ca.Function("start_state", [inputs], [ca.vertcat(ca.DM(r_L0) + D0 - ca.DM(r_D0), vD0,
                                                                  ca.DM.zeros(6))])
-    else:
-        x0s = ca.SX.sym("x0", len(STATE_NAMES))
-        vL0 = ca.substitute(v_D + r_B * alpha_rate * e, ca.vertcat(t, x), ca.vertcat(0.0, x0s))
-        complete = (ca.Function("complete_initial", [x0s], [ca.vertcat(x0s[0:3], vL0, x0s[6:])]),
-                    ("load_vx", "load_vy", "load_vz"))
+    vL0 = ca.substitute(v_D + r_B * alpha_rate * e, at, values_at)
+    complete = (ca.Function("complete_initial", [x0s], [ca.vertcat(x0s[0:3], vL0, x0s[6:])]),
+                ("load_vx", "load_vy", "load_vz"))
     model = Model("jib_crane", t, x, u, p, xdot, STATE_NAMES, CONTROL_NAMES, names,
                   values, outputs, chains=CHAINS, x0=x0, complete_initial=complete)
     model.rest = JibCraneRest(r_L0, r_D0, L0, c0, b0, start)

@@ -11,9 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...analysis.statistics import half_peak_to_peak
+from ...motion.sampled_dofs import SampledDofMotion, sampled_dof_values
 from ...motion.vessel import vessel_motion
 from ...ocp import Ocp
-from .model import JibCraneParameters, jib_crane_model
+from .model import PARAM_NAMES, JibCraneParameters, jib_crane_model
 
 DRIVE_STATES = ("drum_angle", "drum_speed", "theta", "theta_rate", "gamma", "gamma_rate")
 RATE_STATES = ("drum_speed", "theta_rate", "gamma_rate")
@@ -67,11 +68,29 @@ def add_limits(ocp, cfg, params):
                   name="rope_tension", scale=weight)
 
 
-def build(cfg, method):
-    params = parameters(cfg)
-    motion = vessel_motion(cfg)
-    model = jib_crane_model(params, motion)
+def sampled_ocp(cfg, params, motion):
+    """The Ocp on the deck's six DOFs as numbers per interval (``motion/sampled_dofs.py``):
+    the model built around the vessel's pose at t = 0, as for the motion of time."""
+    grid = np.linspace(0.0, cfg.horizon_s, cfg.intervals + 1)
+    sea = sampled_dof_values(motion, grid)
+    model = jib_crane_model(params, SampledDofMotion(cfg.horizon_s / cfg.intervals, at_start=sea[:, 0]))
     ocp = Ocp(model, cfg.horizon_s, cfg.intervals, cfg.steps_per_interval)
+    physical = np.repeat(model.param_values[:len(PARAM_NAMES)].reshape(-1, 1), cfg.intervals, axis=1)
+    ocp.interval_values = np.vstack([physical, sea])
+    return ocp
+
+
+def build(cfg, method, sampled=None):
+    """The jib crane's Ocp. ``sampled`` (None: when the file has a sea state): the deck's
+    motion as numbers per interval, not as symbolic sines; ``ocp.setup.motion`` is the exact
+    motion either way (the IK and the full model take it)."""
+    params = parameters(cfg)
+    sampled = cfg.vessel.sea_state is not None if sampled is None else sampled
+    motion = vessel_motion(cfg)
+    if sampled:
+        ocp = sampled_ocp(cfg, params, motion)
+    else:
+        ocp = Ocp(jib_crane_model(params, motion), cfg.horizon_s, cfg.intervals, cfg.steps_per_interval)
     ocp.minimize_integral(ocp.y["goal_integrand"], name="goal")                     # (10.59)
     if method in ("ipopt", "sqp"):
         add_limits(ocp, cfg, params)
