@@ -13,7 +13,10 @@ with the Hessian ``--hessian`` (gauss-newton, or exact: the Lagrangian's).
 The short sea is solved on the model with the seabed contact smoothed over ``--smoothing``
 (2 cm; ``solver.contact_smoothing_m``; with ``--path-curvature`` also the path limits'
 curvature in the Gauss-Newton Hessian) and its moment replayed on the plant; the
-reference sea on the plant's own contact. Target: under 2 min (build + solve).
+reference sea on the plant's own contact. Targets (build + solve): the reference sea under
+45 s, the short sea under 2 min. ``--jit``: solver.jit, the interval derivatives compiled
+through the disk cache (``$OFFSHORE_OCP_CACHE``; the first run of a model compiles).
+``--reference-only``: the reference sea alone.
 Writes <out-dir>/reel_optimal.{md,json} (``--quick``: 20 s horizon, *_quick.*; with
 ``--continuation``: *_continuation.*).
 """
@@ -32,13 +35,13 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _environment import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-TARGET_S = 120.0
+TARGETS_S = {8.0: 45.0, 6.0: 120.0}     # build + solve, per sea period
 KEYS = ("delta_U_F_kN", "tension_rms_deviation_kN", "delta_omega_E_pct", "peak_power_kW",
         "peak_moment_kNm", "time_at_limits_s")
 
 
 def config(amplitude, period, horizon, max_iter, hessian, continuation=None, smoothing=None,
-           curvature=False):
+           curvature=False, jit=False):
     data = yaml.safe_load((ROOT / "problems/reel_lay.yaml").read_text())
     data["horizon_s"] = horizon
     data["vessel_swaying"].update(amplitude_deg=amplitude, period_s=period)
@@ -46,6 +49,7 @@ def config(amplitude, period, horizon, max_iter, hessian, continuation=None, smo
     data["solver"]["ipopt"] = {"tol": 1e-6, "max_iter": max_iter, "hessian": hessian,
                                "path_curvature": bool(curvature and hessian == "gauss-newton")}
     data["solver"]["contact_smoothing_m"] = smoothing
+    data["solver"]["jit"] = jit
     if continuation:
         data["solver"]["continuation"] = {"power_factors": list(continuation)}
     return parse_config(data)
@@ -60,6 +64,9 @@ def options(ap):
                     help="the short sea's model contact smoothing [m] (0: the plant's own)")
     ap.add_argument("--path-curvature", action="store_true",
                     help="the short sea with the path limits' curvature in the Gauss-Newton Hessian")
+    ap.add_argument("--jit", action="store_true",
+                    help="solver.jit: the interval derivatives compiled (from the disk cache when filled)")
+    ap.add_argument("--reference-only", action="store_true", help="the reference sea (T = 8 s) only")
 
 
 def main():
@@ -67,11 +74,11 @@ def main():
     horizon = 20.0 if args.quick else 50.0
     load0, start = load_average(), time.perf_counter()
     rows = []
-    for A, T in ((4.0, 8.0), (4.0, 6.0)):
+    for A, T in ((4.0, 8.0),) + (() if args.reference_only else ((4.0, 6.0),)):
         short = T == 6.0
         cfg = config(A, T, horizon, args.max_iter, args.hessian, args.continuation if short else None,
                      (args.smoothing or None) if short else None,
-                     curvature=short and args.path_curvature)
+                     curvature=short and args.path_curvature, jit=args.jit)
         ocp = reel_lay.build(cfg, "ipopt")
         runs, _ = reel_lay.run_cases(cfg, ocp.setup.lay)
         opt = solve_optimal(ocp, runs["active"], cfg)
@@ -95,18 +102,21 @@ def main():
               file=sys.stderr, flush=True)
     total = time.perf_counter() - start
     env = environment(command, load0, load_average())
-    name = "reel_optimal" + ("_quick" if args.quick else "") + ("_continuation" if args.continuation else "")
+    name = ("reel_optimal" + ("_quick" if args.quick else "") + ("_continuation" if args.continuation else "")
+            + ("_reference" if args.reference_only else "") + ("_jit" if args.jit else ""))
     out = Path(args.out_dir) / name
     out.parent.mkdir(parents=True, exist_ok=True)
     write_json(out.with_suffix(".json"), {"environment": env, "horizon_s": horizon, "segments": 10,
                                           "interval_s": 0.1, "steps_per_interval": 4,
-                                          "target_s": TARGET_S, "max_iter": args.max_iter, "hessian": args.hessian,
+                                          "targets_s": TARGETS_S, "max_iter": args.max_iter, "hessian": args.hessian,
+                                          "jit": args.jit,
                                           "continuation": args.continuation, "cases": rows})
     lines = [f"# Optimal reel-drive moment vs the feedforward PI ({horizon:g} s, 10 segments)", ""]
     lines += header_lines(env, total) + ["",
         "IPOPT over the drive moment (piecewise constant, 0.1 s; 4 RK4 steps per interval; power and "
         "structure-force limits at every step), started from the active closed loop (50 Hz); "
-        f"Hessian: {args.hessian}"
+        f"Hessian: {args.hessian}" + ("; solver.jit (the interval derivatives compiled, loaded from the "
+                                      "disk cache when an earlier run filled it)" if args.jit else "")
         + (f"; the short sea through the power limit x {', '.join(f'{f:g}' for f in args.continuation)} "
            "first, its last stage on the exact Hessian" if args.continuation else "") + ".",
         "`optimal_model`: the optimum on the optimisation model; `optimal`: its moment replayed "
@@ -128,10 +138,11 @@ def main():
     lines += ["", "| sea | status | iterations | build [s] | solve [s] | total [s] | target | max violation |",
               "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        met = "met" if r["total_time_s"] < TARGET_S else "missed"
+        target = TARGETS_S[r["period_s"]]
+        met = "met" if r["total_time_s"] < target else "missed"
         lines.append(f"| A = {r['amplitude_deg']:g}, T = {r['period_s']:g} | {r['status']} | {r['iterations']} | "
                      f"{r['build_time_s']:.1f} | {r['solve_time_s']:.1f} | {r['total_time_s']:.1f} | "
-                     f"< {TARGET_S:.0f} s: {met} | {r['max_bound_violation']:.1e} |")
+                     f"< {target:.0f} s: {met} | {r['max_bound_violation']:.1e} |")
     for r in rows:
         for g in r["continuation"]:
             lines.append(f"- A = {r['amplitude_deg']:g}, T = {r['period_s']:g}, stage with the power limit x "

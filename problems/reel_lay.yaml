@@ -43,9 +43,9 @@ sweep:
   amplitudes_deg: [1, 2, 3, 4]
   periods_s: [6, 8, 10, 12]
 solver:
-  method: pid              # ipopt: also the optimal drive moment (about 100 s)
+  method: pid              # ipopt: also the optimal drive moment (minutes; docs/reel-lay.md)
   ipopt:
-    hessian: gauss-newton  # the optimal drive's objective is least squares (exact: about 230 s)
+    hessian: gauss-newton  # the optimal drive's objective is least squares
     path_curvature: false  # true: the power limit's curvature in the Hessian too (no gain measured here)
   contact_smoothing_m: null  # the optimal drive's model contact; 0.02 where the power limit
                              # binds (then the drive is replayed on the plant's 1 mm contact)

@@ -177,7 +177,7 @@ class ReelIpoptConfig(IpoptConfig):
     max_iter: int = Field(200, ge=1, description="iteration limit, -")
     hessian: Literal["exact", "gauss-newton"] = Field(
         "gauss-newton", description="gauss-newton: 2 J^T J of the least-squares objective; exact: the "
-                                    "Lagrangian's Hessian (about 230 s on the reference sea)")
+                                    "Lagrangian's Hessian")
 
 
 class ReelSolverConfig(Strict):
