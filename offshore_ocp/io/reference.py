@@ -83,10 +83,25 @@ def _block(annotation):
     return None, ""
 
 
+# what a user writes for each scalar type (schema/numbers.py: a number is finite, never a bool)
+SCALAR_NAMES = {float: "number", int: "integer", bool: "true/false", str: "text"}
+
+
+def _base(annotation):
+    """(the type under an Annotated, its metadata); (annotation, ()) for any other."""
+    if typing.get_origin(annotation) is typing.Annotated:
+        base, *metadata = typing.get_args(annotation)
+        return base, tuple(metadata)
+    return annotation, ()
+
+
 def _type_name(annotation):
     inner, nullable = _optional(annotation)
+    inner = _base(inner)[0]
     origin, args = typing.get_origin(inner), typing.get_args(inner)
-    if _is_model(inner):
+    if inner in SCALAR_NAMES:
+        name = SCALAR_NAMES[inner]
+    elif _is_model(inner):
         name = "block"
     elif origin is typing.Literal:
         name = " | ".join(str(a) for a in args)
@@ -126,10 +141,33 @@ def _value(v):
     return str(v)
 
 
-def _range(field: FieldInfo):
+def _constraints(metadata):
+    """The annotated_types constraints in ``metadata``, those a ``Field(...)`` in it holds too."""
+    for m in metadata:
+        if isinstance(m, FieldInfo):
+            yield from m.metadata
+        else:
+            yield m
+
+
+def _item_interval(annotation):
+    """The interval of a tuple's or list's items ("each in [a, b]", or one per item of a tuple
+    joined by x), "" when they have none."""
+    inner = _base(_optional(annotation)[0])[0]
+    if typing.get_origin(inner) not in (tuple, list):
+        return ""
+    items = [_interval(_constraints(_base(a)[1])) for a in typing.get_args(inner)]
+    if not any(items):
+        return ""
+    if len(set(items)) == 1:
+        return f"each in {items[0]}" if items[0][0] in "[(" else f"each {items[0]}"
+    return " x ".join(i or "any" for i in items)
+
+
+def _interval(constraints):
+    """'[a, b]', '(a, b]', '> a', '<= b' ... of gt/ge/lt/le constraints, or ""."""
     low = high = ""
-    parts = []
-    for m in field.metadata:
+    for m in constraints:
         if isinstance(m, annotated_types.Gt):
             low = f"> {_number(m.gt)}"
         elif isinstance(m, annotated_types.Ge):
@@ -138,16 +176,19 @@ def _range(field: FieldInfo):
             high = f"< {_number(m.lt)}"
         elif isinstance(m, annotated_types.Le):
             high = f"<= {_number(m.le)}"
-        elif isinstance(m, annotated_types.MinLen):
+    if low and high:
+        return ("(" if low[1] == " " else "[") + low.split()[1] + ", " + high.split()[1] + \
+            (")" if high[1] == " " else "]")
+    return low or high
+
+
+def _range(field: FieldInfo):
+    parts = [p for p in (_interval(field.metadata), _item_interval(field.annotation)) if p]
+    for m in field.metadata:
+        if isinstance(m, annotated_types.MinLen):
             parts.append(f"at least {m.min_length} item{'s' if m.min_length != 1 else ''}")
         elif isinstance(m, annotated_types.MaxLen):
             parts.append(f"at most {m.max_length} item{'s' if m.max_length != 1 else ''}")
-    if low and high:
-        interval = ("(" if low[0] == ">" and low[1] == " " else "[") + low.split()[1] + ", " + \
-                   high.split()[1] + (")" if high[1] == " " else "]")
-        parts.insert(0, interval)
-    elif low or high:
-        parts.insert(0, low or high)
     return "; ".join(parts)
 
 
@@ -250,6 +291,10 @@ def reference() -> str:
              "`(required)` has none. A range is inclusive where it says `>=`, `<=`, `[` or `]`. "
              "Null switches something off or picks another source, as the last column says. "
              "Unknown keys are refused.", "",
+             "A *number* is an integer or a decimal (`500`, `0.5`, `5.0e8`), finite: `.nan` and `.inf` are "
+             "refused everywhere (null is how a key says none). An *integer* is written without a decimal "
+             "point. Neither is `true`/`false`. A range is what is physically sensible: a value outside it is "
+             "taken for a typo ([problem-files.md](problem-files.md#limits-of-problem-files)).", "",
              "Devices: " + ", ".join(f"[{name}](#{_slug(name)})" for name in devices)
              + ("; [shared keys](#shared-keys)" if shared else "") + ".", ""]
     for name in devices:

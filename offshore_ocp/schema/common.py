@@ -2,30 +2,47 @@
 import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, StrictBool, field_validator, model_validator
 
+from .base import Strict
+from .hull import HullConfig, RaoFileKeys
+from .numbers import Count, Finite, bounded
 
-class Strict(BaseModel):
-    """Base of every block of a problem file: unknown keys are refused, values are immutable."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-Vec3 = tuple[float, float, float]
+# a point of the vessel, at rest: no vessel reaches 1 km from its origin
+ShipCoordinate = bounded(ge=-1000, le=1000)
+Vec3 = tuple[ShipCoordinate, ShipCoordinate, ShipCoordinate]
+# a height above the water line (z up): from the deepest trench to 1 km up
+Elevation = bounded(ge=-11000, le=1000)
+# a point hanging from the vessel: x, y near it, z anywhere from the seafloor up
+HangingPoint = tuple[ShipCoordinate, ShipCoordinate, Elevation]
+# a wave frequency: 0.01 rad/s is a 10 min period, 20 rad/s a 0.3 s ripple
+WaveFrequency = bounded(ge=0.01, le=20)
+# the items of an operability study's grid, in the ranges of sea_state's keys
+WaveHeight = bounded(gt=0, le=20)
+PeakPeriod = bounded(ge=2, le=30)
+Heading = bounded(ge=-360, le=360)
+Seed = bounded(Count, ge=0, le=2**32 - 1)
+# the most shooting intervals a horizon may hold: a finer grid is a typo
+MAX_STEPS = 100_000
 
 
 class Harmonic(Strict):
     """One term a sin(omega t + phase) of a pseudo-harmonic series (10.43)."""
 
-    amplitude: float | None = Field(
-        None, description="amplitude a (of a translation or an angle), m or rad; null: amplitude_deg instead")
-    amplitude_deg: float | None = Field(
+    amplitude: Finite | None = Field(
+        None, ge=-30, le=30, description="amplitude a (of a translation or an angle; an angle's within +-pi/2), "
+                                         "m or rad; null: amplitude_deg instead")
+    amplitude_deg: Finite | None = Field(
         None, ge=-90, le=90, description="amplitude a of an angle (roll, pitch, yaw only), deg; "
                                          "null: amplitude instead")
-    period_s: float | None = Field(None, gt=0, description="period 2 pi / omega, s; null: omega_rad_s instead")
-    omega_rad_s: float | None = Field(None, gt=0, description="angular frequency omega, rad/s; null: period_s instead")
-    phase: float | None = Field(None, description="phase, rad; null: phase_deg, or 0 if that is null too")
-    phase_deg: float | None = Field(None, description="phase, deg; null: phase, or 0 if that is null too")
+    period_s: Finite | None = Field(None, ge=0.1, le=1000, description="period 2 pi / omega, s; null: omega_rad_s "
+                                                                       "instead")
+    omega_rad_s: Finite | None = Field(None, ge=0.006, le=63, description="angular frequency omega, rad/s; null: "
+                                                                          "period_s instead")
+    phase: Finite | None = Field(None, ge=-7, le=7, description="phase, rad; null: phase_deg, or 0 if that is "
+                                                                "null too")
+    phase_deg: Finite | None = Field(None, ge=-360, le=360, description="phase, deg; null: phase, or 0 if that "
+                                                                        "is null too")
 
     @model_validator(mode="after")
     def _one_of_each(self):
@@ -65,6 +82,10 @@ class VesselMotionConfig(Strict):
         for dof in ("surge", "sway", "heave"):
             if any(h.amplitude_deg is not None for h in getattr(self, dof)):
                 raise ValueError(f"{dof}: amplitude_deg is for angles; translations take amplitude in m")
+        # an angle's amplitude in rad within amplitude_deg's +-90 deg
+        for dof in ("roll", "pitch", "yaw"):
+            if any(h.amplitude is not None and abs(h.amplitude) > math.pi / 2 for h in getattr(self, dof)):
+                raise ValueError(f"{dof}: an amplitude of an angle must be within +-pi/2 rad (+-90 deg)")
         return self
 
 
@@ -72,56 +93,51 @@ class SwellConfig(Strict):
     """A swell on top of the wind sea (DNV-RP-C205 3.5.7, two-peak seas): a second JONSWAP sea with
     its own phases, through the same RAO table, n_components and discretisation."""
 
-    hs: float = Field(gt=0, le=20, description="significant wave height of the swell, m")
-    tp: float = Field(ge=2, le=30, description="spectral peak period of the swell (its frequency range "
-                                               "[0.5, 4] x 2 pi / tp), s")
-    heading_deg: float | None = Field(None, ge=-360, le=360, description="direction of the swell relative to "
-                                                                         "the vessel, as sea_state.heading_deg, "
-                                                                         "deg; null: the wind sea's heading_deg")
-    gamma: float | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor of the swell, -; "
-                                                              "null: DNV's Tp/sqrt(Hs) rule")
-    spreading_s: float | None = Field(None, gt=0, le=100, description="cos-2s directional spreading exponent s "
-                                                                      "of the swell, -; null: long-crested")
+    hs: Finite = Field(gt=0, le=20, description="significant wave height of the swell, m")
+    tp: Finite = Field(ge=2, le=30, description="spectral peak period of the swell (its frequency range "
+                                                "[0.5, 4] x 2 pi / tp), s")
+    heading_deg: Finite | None = Field(None, ge=-360, le=360, description="direction of the swell relative to "
+                                                                          "the vessel, as sea_state.heading_deg, "
+                                                                          "deg; null: the wind sea's heading_deg")
+    gamma: Finite | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor of the swell, -; "
+                                                               "null: DNV's Tp/sqrt(Hs) rule")
+    spreading_s: Finite | None = Field(None, gt=0, le=100, description="cos-2s directional spreading exponent s "
+                                                                       "of the swell, -; null: long-crested")
 
 
 class SeaChangeConfig(Strict):
     """A sea that changes during the run: from sea_state's (hs, tp) at t = 0 to these at t = duration_s,
     an energy-preserving crossfade of two independently drawn seas."""
 
-    hs: float = Field(gt=0, le=20, description="significant wave height at t = duration_s, m")
-    tp: float | None = Field(None, ge=2, le=30, description="spectral peak period at t = duration_s, s; "
-                                                            "null: sea_state.tp")
-    duration_s: float = Field(gt=0, description="time the change takes (at least the simulated time: past it "
-                                                "the sea turns back), s")
+    hs: Finite = Field(gt=0, le=20, description="significant wave height at t = duration_s, m")
+    tp: Finite | None = Field(None, ge=2, le=30, description="spectral peak period at t = duration_s, s; "
+                                                             "null: sea_state.tp")
+    duration_s: Finite = Field(gt=0, le=86400, description="time the change takes (at least the simulated time: "
+                                                           "past it the sea turns back), s")
 
 
-class SeaStateConfig(Strict):
+class SeaStateConfig(RaoFileKeys):
     """An irregular sea (JONSWAP, DNV-RP-C205) acting on the vessel through its RAOs."""
 
-    hs: float = Field(gt=0, le=20, description="significant wave height Hs, m")
-    tp: float = Field(ge=2, le=30, description="spectral peak period Tp, s")
-    heading_deg: float = Field(180.0, ge=-360, le=360, description="wave direction relative to the vessel, deg "
-                                                                  "(MSS convention: 0 following, 90 waves "
-                                                                  "travelling to starboard, 180 head sea)")
-    seed: int = Field(ge=0, description="seed of the random phases and of the MRU noise (the same seed gives "
-                                        "the same sea), -")
-    gamma: float | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor, -; "
-                                                              "null: DNV's Tp/sqrt(Hs) rule")
-    n_components: int = Field(200, ge=200, le=2000, description="number of wave components, -")
-    spreading_s: float | None = Field(None, gt=0, le=100, description="cos-2s directional spreading exponent s, -; "
-                                                                      "null: long-crested")
-    rao_file: str | None = Field(None, description="RAO table, a CSV file (relative to the problem file) with the "
-                                                   "shipped table's columns; null: the shipped 83 m supply vessel")
-    rao_axes: Literal["mss", "fwd-port-up"] = Field(
-        "mss", description="axes of rao_file: mss (x forward, y starboard, z down) or fwd-port-up (x forward, "
-                           "y port, z up)")
-    omega_range_rad_s: tuple[float, float] | None = Field(
+    hs: Finite = Field(gt=0, le=20, description="significant wave height Hs, m")
+    tp: Finite = Field(ge=2, le=30, description="spectral peak period Tp, s")
+    heading_deg: Finite = Field(180.0, ge=-360, le=360, description="wave direction relative to the vessel, deg "
+                                                                    "(MSS convention: 0 following, 90 waves "
+                                                                    "travelling to starboard, 180 head sea)")
+    seed: Count = Field(ge=0, le=2**32 - 1, description="seed of the random phases and of the MRU noise (the same "
+                                                        "seed gives the same sea), -")
+    gamma: Finite | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor, -; "
+                                                               "null: DNV's Tp/sqrt(Hs) rule")
+    n_components: Count = Field(200, ge=200, le=2000, description="number of wave components, -")
+    spreading_s: Finite | None = Field(None, gt=0, le=100, description="cos-2s directional spreading exponent s, -; "
+                                                                       "null: long-crested")
+    omega_range_rad_s: tuple[WaveFrequency, WaveFrequency] | None = Field(
         None, description="[low, high] wave frequency range, rad/s; null: [0.5, 4] x 2 pi / tp")
     discretisation: Literal["perturbed", "equal_energy"] = Field(
         "perturbed", description="perturbed: a random frequency in each of equal cells; equal_energy: cells of "
                                  "equal spectral energy")
-    min_amplitude: float = Field(0.0, ge=0, description="components of a DOF smaller than this are dropped, "
-                                                        "m or rad")
+    min_amplitude: Finite = Field(0.0, ge=0, le=1, description="components of a DOF smaller than this are dropped, "
+                                                               "m or rad")
     swell: SwellConfig | None = Field(None, description="a swell on top of this wind sea, its phases from seed "
                                                         "(two JONSWAP peaks); null: the wind sea alone")
     change: SeaChangeConfig | None = Field(None, description="the sea changing during the run, from (hs, tp) "
@@ -147,6 +163,9 @@ class VesselConfig(Strict):
     motion: VesselMotionConfig = Field(VesselMotionConfig(), description="pseudo-harmonic series per DOF (10.43)")
     sea_state: SeaStateConfig | None = Field(
         None, description="an irregular sea through the vessel's RAOs, instead of motion; null: the motion series")
+    hull: HullConfig | None = Field(None, description="a hull whose RAOs Capytaine computes, for sea_state "
+                                                      "(instead of its rao_file) and ocp vessel; null: "
+                                                      "sea_state.rao_file's table")
 
     @model_validator(mode="after")
     def _one_source(self):
@@ -154,6 +173,8 @@ class VesselConfig(Strict):
         if self.sea_state is not None and any(getattr(m, d) for d in
                                               ("surge", "sway", "heave", "roll", "pitch", "yaw")):
             raise ValueError("give either motion series or a sea_state, not both")
+        if self.hull is not None and self.sea_state is not None and self.sea_state.rao_file is not None:
+            raise ValueError("hull: give either a hull or sea_state.rao_file, not both")
         return self
 
 
@@ -169,8 +190,8 @@ def check_study_sea(vessel):
 class SplineDriveConfig(Strict):
     """A drive angle as a cubic spline through nodal values (10.38.1)."""
 
-    nodes: int = Field(61, ge=3, description="nodal values M_0..M_p incl. both ends (10.11), -; nodes - 1 must "
-                                             "divide the shooting intervals")
+    nodes: Count = Field(61, ge=3, le=MAX_STEPS + 1, description="nodal values M_0..M_p incl. both ends (10.11), "
+                                                                 "-; nodes - 1 must divide the shooting intervals")
     start: Literal["natural", "clamped"] = Field(
         "natural", description="end condition at t = 0 (10.10.4)/(10.10.5): natural (second derivative 0) or "
                                "clamped (first derivative 0); a drum that starts at rest forces clamped")
@@ -183,20 +204,20 @@ class HarmonicDriveConfig(Strict):
     """A drive angle as a pseudo-harmonic series (10.38.2); the frequencies start at the
     vessel motion's."""
 
-    harmonics: int = Field(2, ge=1, le=20, description="number of sines s, -")
-    amplitude_guess: float = Field(0.5, description="starting amplitude of each sine, rad")
+    harmonics: Count = Field(2, ge=1, le=20, description="number of sines s, -")
+    amplitude_guess: Finite = Field(0.5, ge=-1000, le=1000, description="starting amplitude of each sine, rad")
 
 
 class IpoptConfig(Strict):
     """IPOPT's options for the optimal control problem."""
 
-    tol: float = Field(1e-8, gt=0, lt=1, description="IPOPT's convergence tolerance (tol), -")
-    max_iter: int = Field(1000, ge=1, description="iteration limit, -")
+    tol: Finite = Field(1e-8, ge=1e-14, lt=1, description="IPOPT's convergence tolerance (tol), -")
+    max_iter: Count = Field(1000, ge=1, le=100_000, description="iteration limit, -")
     linear_solver: Literal["mumps"] = Field("mumps", description="IPOPT's linear solver")
     hessian: Literal["exact", "gauss-newton"] = Field(
         "exact", description="exact: the Lagrangian's Hessian; gauss-newton: 2 J^T J of least-squares objectives "
                              "(cheaper per iteration; the reel-lay optimal drive uses it)")
-    path_curvature: bool = Field(
+    path_curvature: StrictBool = Field(
         False, description="gauss-newton only: add the path limits' own curvature in (x, u) "
                            "(about 25 % more time per iteration)")
 
@@ -212,18 +233,18 @@ class IpoptConfig(Strict):
 class OcpSolverConfig(Strict):
     """The options ``ocp solve`` shares across devices whose main job is one OCP."""
 
-    threads: int = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
-    jit: bool = Field(False, description="compile the interval derivatives with the C compiler: a faster "
-                                         "solve; the first run of a model compiles (seconds), later runs load "
-                                         "the compiled code from the disk cache (docs/methods.md)")
+    threads: Count = Field(2, ge=1, le=64, description="threads evaluating the shooting intervals, -")
+    jit: StrictBool = Field(False, description="compile the interval derivatives with the C compiler: a faster "
+                                               "solve; the first run of a model compiles (seconds), later runs load "
+                                               "the compiled code from the disk cache (docs/methods.md)")
     ipopt: IpoptConfig = Field(IpoptConfig(), description="IPOPT's options")
 
 class BoxSectionConfig(Strict):
     """Rectangular steel box section of a beam (defaults are set where it is used)."""
 
-    width: float = Field(gt=0, description="outer width, m")
-    height: float = Field(gt=0, description="outer height, m")
-    wall: float = Field(gt=0, description="wall thickness, m")
+    width: Finite = Field(ge=0.01, le=10, description="outer width, m")
+    height: Finite = Field(ge=0.01, le=10, description="outer height, m")
+    wall: Finite = Field(ge=0.001, le=1, description="wall thickness, m")
 
     @model_validator(mode="after")
     def _wall_fits(self):
@@ -235,10 +256,10 @@ class BoxSectionConfig(Strict):
 class MaterialConfig(Strict):
     """Elastic material of a flexible structure (steel by default)."""
 
-    E: float = Field(2.1e11, gt=0, description="Young's modulus, Pa")
-    G: float = Field(8.1e10, gt=0, description="shear modulus, Pa")
-    density: float = Field(7850.0, gt=0, description="density, kg/m^3")
-    damping_ratio: float = Field(0.02, ge=0, lt=1, description="structural damping ratio of the first mode, -")
+    E: Finite = Field(2.1e11, ge=1e9, le=1e12, description="Young's modulus, Pa")
+    G: Finite = Field(8.1e10, ge=1e8, le=1e12, description="shear modulus, Pa")
+    density: Finite = Field(7850.0, ge=500, le=25000, description="density, kg/m^3")
+    damping_ratio: Finite = Field(0.02, ge=0, lt=1, description="structural damping ratio of the first mode, -")
 
 
 class ProblemBase(Strict):
@@ -246,10 +267,10 @@ class ProblemBase(Strict):
 
     device: str = Field(description="the device this file describes")
     name: str = Field("", description="one-line title (plots, summaries)")
-    horizon_s: float = Field(60.0, gt=0, description="horizon t_k, s")
-    interval_s: float = Field(0.1, gt=0, description="length of one shooting interval, s; the horizon must hold "
-                                                     "a whole number")
-    steps_per_interval: int = Field(2, ge=1, le=100, description="RK4 steps per shooting interval, -")
+    horizon_s: Finite = Field(60.0, gt=0, le=3600, description="horizon t_k, s")
+    interval_s: Finite = Field(0.1, ge=0.001, le=10, description="length of one shooting interval, s; the horizon "
+                                                                 "must hold a whole number")
+    steps_per_interval: Count = Field(2, ge=1, le=100, description="RK4 steps per shooting interval, -")
     vessel: VesselConfig = Field(VesselConfig(), description="the vessel's motion")
 
     @field_validator("name")
@@ -278,4 +299,6 @@ class ProblemBase(Strict):
         if abs(n - round(n)) > 1e-6 * n:
             raise ValueError(f"horizon_s: {self.horizon_s} s is not a whole number of "
                              f"intervals of {self.interval_s} s")
+        if round(n) > MAX_STEPS:
+            raise ValueError(f"horizon_s: {round(n)} intervals of {self.interval_s} s, more than {MAX_STEPS}")
         return self

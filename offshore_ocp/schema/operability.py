@@ -9,16 +9,22 @@ from typing import Literal
 
 from pydantic import Field, field_validator, model_validator
 
-from .common import Strict
+from .common import Heading, PeakPeriod, Seed, Strict, WaveHeight
+from .numbers import Finite
+
+# a criterion past a million in its unit (m, s, kN, kW, deg, %) is a typo
+CRITERION_LIMIT = 1e6
 
 
 class CriterionConfig(Strict):
     """Bounds on one statistic of a case; at least one of min and max."""
 
-    min: float | None = Field(None, description="the statistic must be at least this, in the unit its name "
-                                                "ends in: m, s, kN, kW, deg, % or -")
-    max: float | None = Field(None, description="the statistic must be at most this, in the unit its name "
-                                                "ends in: m, s, kN, kW, deg, % or -")
+    min: Finite | None = Field(None, ge=-CRITERION_LIMIT, le=CRITERION_LIMIT,
+                               description="the statistic must be at least this, in the unit its name "
+                                           "ends in: m, s, kN, kW, deg, % or -")
+    max: Finite | None = Field(None, ge=-CRITERION_LIMIT, le=CRITERION_LIMIT,
+                               description="the statistic must be at most this, in the unit its name "
+                                           "ends in: m, s, kN, kW, deg, % or -")
 
     @model_validator(mode="before")
     @classmethod
@@ -70,14 +76,14 @@ class OperabilityConfig(Strict):
     """The grid of sea states (Hs x Tp x heading x seed) run with each controller, the
     criteria a case must keep, the search for the limiting Hs and the scatter diagram."""
 
-    hs_m: list[float] = Field(min_length=1, description="significant wave heights Hs, ascending, each in "
-                                                        "(0, 20], m")
-    tp_s: list[float] = Field(min_length=1, description="spectral peak periods Tp, ascending, each in [2, 30], s")
-    headings_deg: list[float] = Field([180.0], min_length=1, description="relative wave headings, as "
-                                                                         "vessel.sea_state.heading_deg, deg")
-    seeds: list[int] = Field([1], min_length=1, description="realisations per sea state (a cell passes when "
-                                                            "all pass), each >= 0, -")
-    duration_s: float = Field(1200.0, gt=0, le=36000, description="simulated time per realisation, s")
+    hs_m: list[WaveHeight] = Field(min_length=1, description="significant wave heights Hs, ascending, each in "
+                                                             "(0, 20], m")
+    tp_s: list[PeakPeriod] = Field(min_length=1, description="spectral peak periods Tp, ascending, each in [2, 30], s")
+    headings_deg: list[Heading] = Field([180.0], min_length=1, description="relative wave headings, as "
+                                                                           "vessel.sea_state.heading_deg, deg")
+    seeds: list[Seed] = Field([1], min_length=1, description="realisations per sea state (a cell passes when "
+                                                             "all pass), each >= 0, -")
+    duration_s: Finite = Field(1200.0, gt=0, le=36000, description="simulated time per realisation, s")
     controllers: list[str] = Field(min_length=1, description="controllers to compare, names as ocp simulate "
                                                              "--controller (the reel lay: passive, active)")
     search: Literal["bisect", "grid"] = Field(
@@ -86,10 +92,10 @@ class OperabilityConfig(Strict):
     criteria: dict[str, CriterionConfig] = Field(min_length=1, description="statistic name -> {min, max}; a "
                                                                            "case passes when all hold")
     scatter: ScatterConfig = Field(ScatterConfig(), description="the site's Hs-Tp scatter diagram")
-    alpha_factor: float = Field(1.0, gt=0, le=1, description="operational limit = alpha x limiting Hs "
-                                                             "(DNV-ST-N001 weather-restricted operations), -")
-    mpm_duration_s: float = Field(10800.0, gt=0, description="reference duration of the most probable "
-                                                             "maximum (Rayleigh), s")
+    alpha_factor: Finite = Field(1.0, gt=0, le=1, description="operational limit = alpha x limiting Hs "
+                                                              "(DNV-ST-N001 weather-restricted operations), -")
+    mpm_duration_s: Finite = Field(10800.0, ge=600, le=604800, description="reference duration of the most probable "
+                                                                           "maximum (Rayleigh), s")
 
     @model_validator(mode="before")
     @classmethod

@@ -194,7 +194,8 @@ def test_bisect_finds_the_grid_limits_with_fewer_cases(tmp_path, write_problem, 
 def test_a_case_that_diverges_is_kept_as_failed(tmp_path, write_problem, capsys):
     data = problem_data("aframe_mpc.yaml", operability={**BLOCK, "hs_m": [1.0], "tp_s": [8.0], "seeds": [1],
                                                          "headings_deg": [180.0], "controllers": ["idle"]})
-    data["aframe"]["rope"]["EA"] = 1.0e14           # RK4 at 10 ms cannot hold this rope: the state blows up
+    data["aframe"]["rope"]["EA"] = 1.0e11           # the stiffest rope the schema takes on a 100 kg load:
+    data["aframe"]["load"]["mass"] = 100.0          # RK4 at 10 ms cannot hold it, the state blows up
     path = write_problem(data)
     code, _, err = run(["operability", path, "--out", tmp_path / "o", "--workers", "0", "--no-progress"], capsys)
     assert code == 0, err

@@ -1,11 +1,13 @@
 """Schema of A-frame problem files (section 10.2)."""
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, StrictBool, model_validator
 
 from ...schema.closed_loop import ClosedLoopBase, MpcConfig
 from ...schema.common import (
     BoxSectionConfig,
+    Elevation,
+    HangingPoint,
     HarmonicDriveConfig,
     MaterialConfig,
     OcpSolverConfig,
@@ -14,6 +16,7 @@ from ...schema.common import (
     Strict,
     Vec3,
 )
+from ...schema.numbers import Count, Finite
 from ...schema.operability import OperabilityConfig, check_closed_loop_duration, check_operability
 
 
@@ -21,15 +24,16 @@ class RopeConfig(Strict):
     """The hoist rope from the drum over the pulley to the load: a linear spring-damper
     c_R = EA / l, l the unstretched length paid out."""
 
-    EA: float = Field(5.0265e8, gt=0, description="rope axial stiffness EA, N")
-    damping: float = Field(1.557e4, ge=0, description="rope damping d_R, N s/m")
+    EA: Finite = Field(5.0265e8, ge=1e5, le=1e11, description="rope axial stiffness EA, N")
+    damping: Finite = Field(1.557e4, ge=0, le=1e8, description="rope damping d_R, N s/m")
 
 
 class LoadConfig(Strict):
     """The load hanging from the rope."""
 
-    mass: float = Field(1.0e5, gt=0, description="load mass, kg")
-    start: Vec3 = Field((5.0, 0.0, -300.0), description="load position at t = 0 (at rest, static equilibrium), m")
+    mass: Finite = Field(1.0e5, gt=0, le=1e7, description="load mass, kg")
+    start: HangingPoint = Field((5.0, 0.0, -300.0), description="load position at t = 0 (at rest, static "
+                                                                "equilibrium), m")
 
 
 class AFrameConfig(Strict):
@@ -38,7 +42,7 @@ class AFrameConfig(Strict):
 
     pulley: Vec3 = Field((5.0, 0.0, 13.0), description="pulley centre S, ship frame at rest, m")
     drum_centre: Vec3 = Field((-12.0, 0.0, 4.0), description="drum centre H, ship frame at rest, m")
-    drum_radius: float = Field(1.0, gt=0, description="drum radius r_H, m")
+    drum_radius: Finite = Field(1.0, ge=0.05, le=10, description="drum radius r_H, m")
     rope: RopeConfig = Field(RopeConfig(), description="the hoist rope")
     load: LoadConfig = Field(LoadConfig(), description="the load")
 
@@ -66,24 +70,26 @@ class FullAFrameConfig(Strict):
     section: BoxSectionConfig = Field(BoxSectionConfig(width=0.8, height=0.8, wall=0.02),
                                       description="the frame's steel box section")
     material: MaterialConfig = Field(MaterialConfig(), description="the frame's material")
-    elements_per_beam: int = Field(10, ge=1, le=200, description="spring-damping elements per straight beam "
-                                                                 "(3 beams), -")
-    time_step_s: float = Field(0.005, gt=0, le=0.1, description="Newmark time step, s")
+    elements_per_beam: Count = Field(10, ge=1, le=200, description="spring-damping elements per straight beam "
+                                                                   "(3 beams), -")
+    time_step_s: Finite = Field(0.005, ge=1e-4, le=0.1, description="Newmark time step, s")
     drift_control: Literal["projection", "baumgarte", "none"] = Field(
         "projection", description="how the constraints' drift is held: projection, baumgarte or none")
-    baumgarte_rate: float = Field(20.0, gt=0, description="Baumgarte stabilisation rate (drift_control: "
-                                                          "baumgarte), 1/s")
+    baumgarte_rate: Finite = Field(20.0, ge=0.01, le=1000, description="Baumgarte stabilisation rate (drift_control: "
+                                                                       "baumgarte), 1/s")
 
 
 class LimitsConfig(Strict):
     """Drive limits; null switches a limit off."""
 
-    drum_starts_at_rest: bool = Field(True, description="drum speed 0 at t = 0; false leaves it free")
-    rope_speed: float | None = Field(2.0, gt=0, description="bound on the rope speed |r_H phi_H'|, m/s; null: none")
-    rope_acceleration: float | None = Field(1.0, gt=0, description="bound on the rope acceleration |r_H phi_H''|, "
-                                                                   "m/s^2; null: none")
-    min_rope_tension: float | None = Field(0.0, ge=0, description="lower bound on the rope tension c Delta + d "
-                                                                  "Delta' (the slack-rope constraint), N; null: none")
+    drum_starts_at_rest: StrictBool = Field(True, description="drum speed 0 at t = 0; false leaves it free")
+    rope_speed: Finite | None = Field(2.0, gt=0, le=20, description="bound on the rope speed |r_H phi_H'|, m/s; "
+                                                                    "null: none")
+    rope_acceleration: Finite | None = Field(1.0, gt=0, le=50, description="bound on the rope acceleration |r_H "
+                                                                           "phi_H''|, m/s^2; null: none")
+    min_rope_tension: Finite | None = Field(0.0, ge=0, le=1e8, description="lower bound on the rope tension c Delta + "
+                                                                           "d Delta' (the slack-rope constraint), N; "
+                                                                           "null: none")
 
 
 class ObjectiveConfig(Strict):
@@ -91,10 +97,10 @@ class ObjectiveConfig(Strict):
 
     kind: Literal["omega1", "omega2"] = Field(
         "omega1", description="omega1: integral of the squared depth error (10.37.1); omega2: its peak (10.37.2)")
-    omega1_weight_in_omega2: float = Field(
-        1.0, ge=0, description="weight of Omega1 added to Omega2 (Omega2 alone is degenerate), 1/(m s)")
-    drive_acceleration_weight: float = Field(0.0, ge=0, description="weight w of w int (r_H phi'')^2 dt added to "
-                                                                    "the objective, s^3")
+    omega1_weight_in_omega2: Finite = Field(
+        1.0, ge=0, le=1e6, description="weight of Omega1 added to Omega2 (Omega2 alone is degenerate), 1/(m s)")
+    drive_acceleration_weight: Finite = Field(0.0, ge=0, le=1e6, description="weight w of w int (r_H phi'')^2 dt "
+                                                                             "added to the objective, s^3")
 
 
 class DriveFunctionConfig(Strict):
@@ -115,8 +121,9 @@ class NelderMeadConfig(Strict):
         "harmonic", description="drive Nelder-Mead optimises when drive.kind is piecewise_constant")
     spline: SplineDriveConfig = Field(SplineDriveConfig(nodes=13), description="its spline drive")
     harmonic: HarmonicDriveConfig = Field(HarmonicDriveConfig(), description="its harmonic drive")
-    max_evaluations: int = Field(20000, ge=10, description="cap on objective evaluations, -")
-    penalty: float = Field(1e3, gt=0, description="penalty weight on bound violations, times the idle objective, -")
+    max_evaluations: Count = Field(20000, ge=10, le=1_000_000, description="cap on objective evaluations, -")
+    penalty: Finite = Field(1e3, gt=0, le=1e9, description="penalty weight on bound violations, times the idle "
+                                                           "objective, -")
 
 
 class SolverConfig(OcpSolverConfig):
@@ -124,16 +131,16 @@ class SolverConfig(OcpSolverConfig):
 
     method: Literal["ipopt", "sqp", "nelder-mead"] = Field(
         "ipopt", description="ipopt or sqp (multiple shooting; sqp: CasADi's sqpmethod with qrqp), "
-        "or nelder-mead (the document's method)")
+                             "or nelder-mead (the document's method)")
     nelder_mead: NelderMeadConfig = Field(NelderMeadConfig(), description="Nelder-Mead's options")
 
 
 class AFrameMpcWeightsConfig(Strict):
     """Stage cost: sum of (value / scale)^2 at every node; a scale is what one unit of cost is worth."""
 
-    load_depth_m: float = Field(0.01, gt=0, description="load depth error scale, m")
-    rope_paid_out_m: float = Field(1.0, gt=0, description="rope paid out (drum angle x radius) scale, m")
-    rope_acceleration_m_s2: float = Field(20.0, gt=0, description="rope acceleration scale, m/s^2")
+    load_depth_m: Finite = Field(0.01, ge=1e-4, le=1e4, description="load depth error scale, m")
+    rope_paid_out_m: Finite = Field(1.0, ge=1e-4, le=1e4, description="rope paid out (drum angle x radius) scale, m")
+    rope_acceleration_m_s2: Finite = Field(20.0, ge=1e-4, le=1e4, description="rope acceleration scale, m/s^2")
 
 
 class AFrameMpcConfig(MpcConfig):
@@ -145,10 +152,11 @@ class AFrameMpcConfig(MpcConfig):
 class PidConfig(Strict):
     """Feedforward of the pulley's motion + PID on the load depth + inner speed loop."""
 
-    kp: float = Field(0.02, ge=0, description="proportional gain: rope speed per depth error, 1/s")
-    ki: float = Field(0.0, ge=0, description="integral gain: rope speed per integrated depth error, 1/s^2")
-    kd: float = Field(0.0, ge=0, description="derivative gain: rope speed per depth error rate, -")
-    speed_gain: float = Field(10.0, gt=0, description="inner speed loop: drum acceleration per speed error, 1/s")
+    kp: Finite = Field(0.02, ge=0, le=100, description="proportional gain: rope speed per depth error, 1/s")
+    ki: Finite = Field(0.0, ge=0, le=100, description="integral gain: rope speed per integrated depth error, 1/s^2")
+    kd: Finite = Field(0.0, ge=0, le=100, description="derivative gain: rope speed per depth error rate, -")
+    speed_gain: Finite = Field(10.0, gt=0, le=1000, description="inner speed loop: drum acceleration per speed error, "
+                                                                "1/s")
 
 
 class ClosedLoopConfig(ClosedLoopBase):
@@ -169,7 +177,7 @@ class AFrameProblem(ProblemBase):
     """A problem file with ``device: aframe`` (section 10.2)."""
 
     device: Literal["aframe"] = Field(description="the device: aframe")
-    target_depth: float = Field(-300.0, description="target load depth h of (10.37) (z up, 0 at the water line), m")
+    target_depth: Elevation = Field(-300.0, description="target load depth h of (10.37) (z up, 0 at the water line), m")
     aframe: AFrameConfig = Field(AFrameConfig(), description="the simplified A-frame, rope and load")
     limits: LimitsConfig = Field(LimitsConfig(), description="the drive limits")
     objective: ObjectiveConfig = Field(ObjectiveConfig(), description="the objective")

@@ -1,25 +1,34 @@
 """Schema of reel-lay problem files (section 10.4): pipe, reel, drive limits, controller."""
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, StrictBool, model_validator
 
 from ...schema.common import IpoptConfig, ProblemBase, Strict, VesselConfig
+from ...schema.hull import HullConfig, RaoFileKeys
+from ...schema.numbers import Count, Finite, bounded
 from ...schema.operability import OperabilityConfig, check_operability
 from .operability_names import CONTROLLERS, STATISTICS
+
+# the items of the sweep's and the continuation's lists, in the ranges their validators state
+SwayAmplitude = bounded(gt=0, le=15)
+SwayPeriod = bounded(ge=2, le=30)
+PowerFactor = bounded(gt=1, le=1000)
 
 
 class PipeConfig(Strict):
     """Steel pipe (default 12.75 in x 19.1 mm: EA 3.79e9 N, 147 kg/m, 580 N/m submerged)."""
 
-    outer_diameter: float = Field(0.3239, gt=0, le=2, description="pipe outer diameter, m")
-    wall: float = Field(0.0191, gt=0, description="pipe wall thickness, m")
-    youngs_modulus: float = Field(2.07e11, gt=0, description="steel Young's modulus, Pa")
-    steel_density: float = Field(7850.0, gt=0, description="steel density, kg/m^3")
-    extra_mass_per_length: float = Field(0.0, ge=0, description="coating and contents, mass per length of pipe, kg/m")
-    added_mass_coefficient: float = Field(1.0, ge=0, description="added mass coefficient Ca, normal direction, -")
-    drag_normal: float = Field(1.0, ge=0, description="Morison drag coefficient Cd_n, normal direction, -")
-    drag_tangential: float = Field(0.015, ge=0, description="Morison drag coefficient Cd_t, along the pipe, -")
-    damping_ratio: float = Field(0.05, ge=0, lt=1, description="axial Kelvin-Voigt damping ratio per segment, -")
+    outer_diameter: Finite = Field(0.3239, ge=0.02, le=2, description="pipe outer diameter, m")
+    wall: Finite = Field(0.0191, ge=0.001, le=0.2, description="pipe wall thickness, m")
+    youngs_modulus: Finite = Field(2.07e11, ge=1e9, le=1e12, description="steel Young's modulus, Pa")
+    steel_density: Finite = Field(7850.0, ge=1000, le=20000, description="steel density, kg/m^3")
+    extra_mass_per_length: Finite = Field(0.0, ge=0, le=10000, description="coating and contents, mass per length of "
+                                                                           "pipe, kg/m")
+    added_mass_coefficient: Finite = Field(1.0, ge=0, le=10, description="added mass coefficient Ca, normal "
+                                                                         "direction, -")
+    drag_normal: Finite = Field(1.0, ge=0, le=10, description="Morison drag coefficient Cd_n, normal direction, -")
+    drag_tangential: Finite = Field(0.015, ge=0, le=1, description="Morison drag coefficient Cd_t, along the pipe, -")
+    damping_ratio: Finite = Field(0.05, ge=0, lt=1, description="axial Kelvin-Voigt damping ratio per segment, -")
 
     @model_validator(mode="after")
     def _wall_fits(self):
@@ -31,75 +40,77 @@ class PipeConfig(Strict):
 class SeabedConfig(Strict):
     """The seabed: water depth and a soft contact under the lying pipe."""
 
-    depth: float = Field(300.0, gt=10, le=4000, description="water depth, m")
-    stiffness: float = Field(2.0e5, gt=0, description="contact stiffness per m of pipe, N/m per m")
-    damping: float = Field(2.0e4, ge=0, description="vertical contact damping per m of pipe, N s/m per m")
-    friction: float = Field(0.0, ge=0, description="linear horizontal friction per m of pipe (0: none), "
-                                                   "N s/m per m")
+    depth: Finite = Field(300.0, gt=10, le=4000, description="water depth, m")
+    stiffness: Finite = Field(2.0e5, ge=1e3, le=1e9, description="contact stiffness per m of pipe, N/m per m")
+    damping: Finite = Field(2.0e4, ge=0, le=1e8, description="vertical contact damping per m of pipe, N s/m per m")
+    friction: Finite = Field(0.0, ge=0, le=1e8, description="linear horizontal friction per m of pipe (0: none), "
+                                                            "N s/m per m")
 
 
 class PipelineLayConfig(Strict):
     """The nominal lay from which the static catenary is found: the chain's discretisation,
     the top tension, the lying part and the ramp tip's depth."""
 
-    segments: int = Field(10, ge=4, le=200, description="number N of lumped-mass segments, -")
-    top_tension_kN: float = Field(1300.0, gt=0, description="nominal top tension, kN")
-    lying_length: float = Field(200.0, ge=0, description="pipe on the seabed up to the anchor, m")
-    tip_depth: float = Field(3.0, ge=0, description="ramp tip below the still-water level, m")
+    segments: Count = Field(10, ge=4, le=200, description="number N of lumped-mass segments, -")
+    top_tension_kN: Finite = Field(1300.0, gt=0, le=20000, description="nominal top tension, kN")
+    lying_length: Finite = Field(200.0, ge=0, le=10000, description="pipe on the seabed up to the anchor, m")
+    tip_depth: Finite = Field(3.0, ge=0, le=100, description="ramp tip below the still-water level, m")
 
 
 class ReelConfig(Strict):
     """The rigid reel, its nominal lay speed and the operator's brake."""
 
-    radius: float = Field(8.0, gt=0, description="winding radius r_R, m")
-    inertia: float = Field(3.0e7, gt=0, description="moment of inertia J incl. the wound pipe, kg m^2")
-    lay_speed_m_per_h: float = Field(2000.0, gt=0, le=20000, description="nominal lay speed, m/h")
+    radius: Finite = Field(8.0, ge=1, le=30, description="winding radius r_R, m")
+    inertia: Finite = Field(3.0e7, ge=1e4, le=1e10, description="moment of inertia J incl. the wound pipe, kg m^2")
+    lay_speed_m_per_h: Finite = Field(2000.0, gt=0, le=20000, description="nominal lay speed, m/h")
     brake: Literal["constant", "friction"] = Field(
         "constant", description="constant: a constant moment whatever the reel's direction; friction: a friction "
                                 "brake (cannot turn the reel backwards)")
-    brake_slip_speed: float = Field(0.005, gt=0, description="friction brake's slip speed, rad/s")
+    brake_slip_speed: Finite = Field(0.005, ge=1e-5, le=1, description="friction brake's slip speed, rad/s")
 
 
 class RampTipConfig(Strict):
     """Where the ramp tip (the pipe's top) sits relative to the vessel's rotation centre."""
 
-    aft: float = Field(30.0, description="tip aft of the vessel's rotation centre, m")
-    above: float = Field(15.0, description="tip above the vessel's rotation centre, m")
+    aft: Finite = Field(30.0, ge=-500, le=500, description="tip aft of the vessel's rotation centre, m")
+    above: Finite = Field(15.0, ge=-500, le=500, description="tip above the vessel's rotation centre, m")
 
 
-class SwayingSeaConfig(Strict):
+class SwayingSeaConfig(RaoFileKeys):
     """The swaying in an irregular sea (ocp operability): the vessel's pitch from its RAO
     table in a JONSWAP sea (DNV-RP-C205); Hs, Tp, heading and seed are each case's. The
     reel file has no vessel block, so the other sea-state keys are here."""
 
-    n_components: int = Field(200, ge=200, le=2000, description="wave components, each a harmonic component of "
-                                                               "the swaying in the model's parameters, -")
-    gamma: float | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor, -; null: DNV's "
-                                                              "Tp/sqrt(Hs) rule")
-    rao_file: str | None = Field(None, description="RAO table, a CSV file with the shipped table's columns "
-                                                   "(absolute, or relative to the working directory); null: the "
-                                                   "shipped 83 m supply vessel")
-    rao_axes: Literal["mss", "fwd-port-up"] = Field(
-        "mss", description="axes of rao_file: mss (x forward, y starboard, z down) or fwd-port-up (x forward, "
-                           "y port, z up)")
+    n_components: Count = Field(200, ge=200, le=2000, description="wave components, each a harmonic component of "
+                                                                  "the swaying in the model's parameters, -")
+    gamma: Finite | None = Field(None, ge=1, le=7, description="JONSWAP peak enhancement factor, -; null: DNV's "
+                                                               "Tp/sqrt(Hs) rule")
+    hull: HullConfig | None = Field(None, description="a hull whose RAOs Capytaine computes, instead of "
+                                                      "rao_file; null: rao_file's table")
+
+    @model_validator(mode="after")
+    def _one_table(self):
+        if self.hull is not None and self.rao_file is not None:
+            raise ValueError("hull: give either a hull or rao_file, not both")
+        return self
 
 
 class SwayingConfig(Strict):
     """psi = A sin(2 pi t / T), ramped in over ramp_s; in an irregular sea (ocp
     operability) psi is the vessel's pitch instead, ramped in the same way."""
 
-    amplitude_deg: float = Field(4.0, ge=0, le=15, description="swaying amplitude A, deg")
-    period_s: float = Field(8.0, ge=2, le=30, description="swaying period T, s")
-    ramp_s: float = Field(10.0, ge=0, description="wave ramped in over this time, s")
+    amplitude_deg: Finite = Field(4.0, ge=0, le=15, description="swaying amplitude A, deg")
+    period_s: Finite = Field(8.0, ge=2, le=30, description="swaying period T, s")
+    ramp_s: Finite = Field(10.0, ge=0, le=3600, description="wave ramped in over this time, s")
     sea: SwayingSeaConfig = Field(SwayingSeaConfig(), description="the swaying in an irregular sea (ocp "
-                                                                   "operability)")
+                                                                  "operability)")
 
 
 class ReelDriveConfig(Strict):
     """The reel's electric drive: the frequency converter's limits and who holds the pipe."""
 
-    power_kW: float = Field(670.0, gt=0, description="electric drive's power limit, kW")
-    force_kN: float = Field(2000.0, gt=0, description="limit on the force through the drive structure, kN")
+    power_kW: Finite = Field(670.0, gt=0, le=1e5, description="electric drive's power limit, kW")
+    force_kN: Finite = Field(2000.0, gt=0, le=1e5, description="limit on the force through the drive structure, kN")
     reading: Literal["brake+drive", "all-electric"] = Field(
         "brake+drive", description="brake+drive: the brake holds the mean tension, the drive compensates; "
                                    "all-electric: the drive alone holds the pipe")
@@ -108,22 +119,22 @@ class ReelDriveConfig(Strict):
 class KnowledgeConfig(Strict):
     """What the controller gets wrong (1.0 / 0.0: it knows exactly)."""
 
-    inertia_factor: float = Field(1.0, gt=0.2, lt=5, description="the controller's reel inertia / the true one, -")
-    geometry_factor: float = Field(1.0, gt=0.2, lt=5, description="the controller's ramp-tip lever / the true "
-                                                                 "one, -")
-    delay_s: float = Field(0.0, ge=0, le=2, description="measurement delay, s (whole controller periods)")
+    inertia_factor: Finite = Field(1.0, gt=0.2, lt=5, description="the controller's reel inertia / the true one, -")
+    geometry_factor: Finite = Field(1.0, gt=0.2, lt=5, description="the controller's ramp-tip lever / the true "
+                                                                   "one, -")
+    delay_s: Finite = Field(0.0, ge=0, le=2, description="measurement delay, s (whole controller periods)")
 
 
 class ControllerConfig(Strict):
     """The active drive's controller: a PI on the reel speed with feedforward of the
     measured vessel motion."""
 
-    rate_hz: float = Field(50.0, ge=5, le=1000, description="controller rate, Hz")
-    bandwidth_rad_s: float = Field(2.0, gt=0, le=50, description="speed-loop crossover, rad/s")
-    integral_ratio: float = Field(4.0, gt=0, description="crossover / integral corner, -")
-    payout_gain: float = Field(0.5, ge=0, le=10, description="pay-out position error -> speed reference, 1/s")
-    min_speed_ratio: float = Field(0.15, ge=0, le=1, description="lowest reference / nominal speed (friction "
-                                                                 "brake), -")
+    rate_hz: Finite = Field(50.0, ge=5, le=1000, description="controller rate, Hz")
+    bandwidth_rad_s: Finite = Field(2.0, gt=0, le=50, description="speed-loop crossover, rad/s")
+    integral_ratio: Finite = Field(4.0, ge=0.1, le=1000, description="crossover / integral corner, -")
+    payout_gain: Finite = Field(0.5, ge=0, le=10, description="pay-out position error -> speed reference, 1/s")
+    min_speed_ratio: Finite = Field(0.15, ge=0, le=1, description="lowest reference / nominal speed (friction "
+                                                                  "brake), -")
     knowledge: KnowledgeConfig = Field(KnowledgeConfig(), description="what the controller gets wrong")
 
     @model_validator(mode="after")
@@ -138,10 +149,10 @@ class ControllerConfig(Strict):
 class SweepConfig(Strict):
     """The seas of ``ocp sweep`` (Fig. 10.38): every amplitude with every period."""
 
-    amplitudes_deg: list[float] = Field([1.0, 2.0, 3.0, 4.0], min_length=2, description="swaying amplitudes, "
-                                                                                        "each in (0, 15], deg")
-    periods_s: list[float] = Field([6.0, 8.0, 10.0, 12.0], min_length=2, description="swaying periods, "
-                                                                                     "each in [2, 30], s")
+    amplitudes_deg: list[SwayAmplitude] = Field([1.0, 2.0, 3.0, 4.0], min_length=2,
+                                                       description="swaying amplitudes, each in (0, 15], deg")
+    periods_s: list[SwayPeriod] = Field([6.0, 8.0, 10.0, 12.0], min_length=2,
+                                                  description="swaying periods, each in [2, 30], s")
 
     @model_validator(mode="after")
     def _ranges(self):
@@ -157,7 +168,8 @@ class ContinuationConfig(Strict):
     times each factor (in order, each from the previous solution, the file's Hessian), then
     with the file's limit and ``final_hessian``. For seas where the power limit binds."""
 
-    power_factors: list[float] = Field(min_length=1, description="power limit factors, each > 1, decreasing, -")
+    power_factors: list[PowerFactor] = Field(min_length=1,
+                                                        description="power limit factors, each > 1, decreasing, -")
     final_hessian: Literal["exact", "gauss-newton"] = Field(
         "exact", description="Hessian of the last solve, with the file's power limit")
 
@@ -173,8 +185,8 @@ class ReelIpoptConfig(IpoptConfig):
     """The optimal drive's IPOPT settings; the defaults are the benchmark's (a file's
     ``ipopt:`` block that names only some keys keeps these for the rest)."""
 
-    tol: float = Field(1e-6, gt=0, lt=1, description="IPOPT's convergence tolerance (tol), -")
-    max_iter: int = Field(200, ge=1, description="iteration limit, -")
+    tol: Finite = Field(1e-6, ge=1e-14, lt=1, description="IPOPT's convergence tolerance (tol), -")
+    max_iter: Count = Field(200, ge=1, le=100_000, description="iteration limit, -")
     hessian: Literal["exact", "gauss-newton"] = Field(
         "gauss-newton", description="gauss-newton: 2 J^T J of the least-squares objective; exact: the "
                                     "Lagrangian's Hessian")
@@ -184,14 +196,14 @@ class ReelSolverConfig(Strict):
     """What ``ocp solve`` runs: the closed loops, and optionally the optimal drive."""
 
     method: Literal["pid", "ipopt"] = Field("pid", description="pid: closed loops only; ipopt: also the optimal drive")
-    threads: int = Field(2, ge=1, le=64, description="threads evaluating the optimal drive's shooting intervals, -")
-    jit: bool = Field(False, description="compile the optimal drive's interval derivatives with the C compiler "
-                                         "(cached on disk: only a model's first run compiles)")
+    threads: Count = Field(2, ge=1, le=64, description="threads evaluating the optimal drive's shooting intervals, -")
+    jit: StrictBool = Field(False, description="compile the optimal drive's interval derivatives with the C compiler "
+                                               "(cached on disk: only a model's first run compiles)")
     ipopt: ReelIpoptConfig = Field(ReelIpoptConfig(), description="IPOPT's options for the optimal drive")
     continuation: ContinuationConfig | None = Field(
         None, description="the optimal drive by continuation in the power limit; null: one solve with the file's "
                           "limits")
-    contact_smoothing_m: float | None = Field(None, gt=0, le=0.5, description=(
+    contact_smoothing_m: Finite | None = Field(None, gt=0, le=0.5, description=(
         "seabed contact smoothing of the optimal drive's model, m (the drive found on the smoothed model is "
         "replayed on the plant); null: the plant's own contact (1 mm)"))
 
@@ -200,9 +212,10 @@ class ReelLayProblem(ProblemBase):
     """A problem file with ``device: reel_lay`` (section 10.4)."""
 
     device: Literal["reel_lay"] = Field(description="the device: reel_lay")
-    horizon_s: float = Field(50.0, gt=0, le=600, description="simulated time, s")
-    interval_s: float = Field(0.1, gt=0, description="length of one shooting interval of the optimal drive, s")
-    steps_per_interval: int = Field(4, ge=1, le=100, description="RK4 steps per interval (optimal drive), -")
+    horizon_s: Finite = Field(50.0, gt=0, le=600, description="simulated time, s")
+    interval_s: Finite = Field(0.1, ge=0.001, le=10, description="length of one shooting interval of the optimal "
+                                                                 "drive, s")
+    steps_per_interval: Count = Field(4, ge=1, le=100, description="RK4 steps per interval (optimal drive), -")
     vessel: VesselConfig | None = Field(None, description="not used by reel_lay, must be absent or null: the "
                                                           "vessel's motion is vessel_swaying")
     pipe: PipeConfig = Field(PipeConfig(), description="the steel pipe")
