@@ -9,8 +9,10 @@ __version__ = "0.1.0"
 for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_name, "1")
 
-from .models import Model  # noqa: E402  (after the BLAS setting)
-from .ocp import HarmonicDrive, Ocp, PiecewiseConstant, Result, SplineDrive  # noqa: E402
+#: the API's names and their modules, imported on first use (PEP 562): the ``ocp`` command
+#: installs its signal handlers before CasADi loads, so a Ctrl-C then is handled too
+_LAZY = {"Model": "models", "Ocp": "ocp", "Result": "ocp", "SplineDrive": "ocp", "HarmonicDrive": "ocp",
+         "PiecewiseConstant": "ocp"}
 
 __all__ = ["Model", "Ocp", "Result", "SplineDrive", "HarmonicDrive", "PiecewiseConstant",
            "load_problem", "__version__"]
@@ -21,3 +23,10 @@ def load_problem(path):
     from .devices import build_problem
     from .io.config import load_config
     return build_problem(load_config(path), source=str(path))
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+        return getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

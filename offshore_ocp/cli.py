@@ -11,6 +11,8 @@
     ocp codegen FILE --out DIR [--qp-solver ...] [--build]   (the MPC step as C code)
     ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--fresh]
                  [--no-plot] [--no-progress]        (the file's operability block, on Dask)
+    ocp vessel FILE [--hs M --tp S [--heading-deg D]] [--out DIR] [--no-plot]
+                 (the RAO table, and in a sea the motions of the vessel and the device's points)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
 naming the key and the reason), 130 interrupted.
@@ -19,9 +21,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from .control.prediction import PREDICTORS
-from .control.qp_solvers import QP_SOLVERS
-from .ocp import METHODS
+from .io import signals
+
+#: the files each writing verb puts into --out, checked before the work starts
+OUTPUTS = {"solve": ("summary.json", "trajectories.csv", "result.png"),
+           "verify": ("verify.json", "verify.png"), "sweep": ("sweep.json", "sweep.png"),
+           "simulate": ("summary.json", "trajectories.csv", "solve_times.csv", "simulate.png",
+                        "controller_record.txt"),
+           "vessel": ("vessel.json", "vessel.png")}
 
 
 class InputError(Exception):
@@ -34,6 +41,15 @@ class SolveFailed(Exception):
 
 class Interrupted(Exception):
     """Stopped by the user (Ctrl-C): exit code 130, with what was kept."""
+
+
+def output_folder(args, verb, default):
+    """``--out`` (else ``default``) checked for ``verb``'s files before any work."""
+    from .io.output_folder import output_folder as checked
+    try:
+        return checked(args.out, default, OUTPUTS[verb], problem_file=args.file)
+    except ValueError as err:
+        raise InputError(str(err)) from None
 
 
 def _load(path):
@@ -98,11 +114,12 @@ def solve_file(path, method=None, progress=True):
     finally:
         if bar is not None:
             bar.close()
+    signals.check()                     # a Ctrl-C the solver turned into a status stops here
     idle = ocp.simulate()
     return cfg, ocp, result, idle
 
 
-def cmd_report(args, cfg, device):
+def cmd_report(args, cfg, device, out):
     """``ocp solve`` for devices whose main job is a set of runs, not one OCP (reel lay)."""
     from .io.results import provenance
 
@@ -116,22 +133,31 @@ def cmd_report(args, cfg, device):
         summary, table, plotter, success = problem.report(cfg, ocp, method)
     except RuntimeError as err:
         raise SolveFailed(f"{args.file}: solver {method} failed: {str(err).splitlines()[-1]}") from None
+    signals.check()
     summary.update({"method": method, "provenance": provenance(args.file),
                     "problem": cfg.model_dump(mode="json")})
     print(problem.format_summary(summary))
     if not success:
         raise SolveFailed(f"{args.file}: solver {method} failed with status "
                           f"{summary['optimal']['status']}; nothing written")
-    write_outputs(args, Path(args.file).stem, {"summary.json": summary},
-                  {"trajectories.csv": table}, ("result.png", plotter))
+    write_outputs(args, out, {"summary.json": summary}, {"trajectories.csv": table}, ("result.png", plotter))
 
 
-def write_outputs(args, default_name, json_files, csv_files, plot, writers=None):
-    """Write the files into ``--out`` (default results/<default_name>) atomically;
+def check_finite(path, files):
+    """A NaN or infinity in a result ({file name: data}) fails the run: exit 1, nothing written."""
+    from .io.finite import first_non_finite
+    for name, data in files.items():
+        where = first_non_finite(data)
+        if where:
+            raise SolveFailed(f"{path}: the result is not finite ({name}: {where}); nothing written")
+
+
+def write_outputs(args, out, json_files, csv_files, plot, writers=None):
+    """Write the files into the folder ``out`` (checked by :func:`output_folder`) atomically;
     ``writers``: {file name: write(path)} for other files."""
     from .io.results import AtomicOutput, write_csv, write_json
 
-    out = Path(args.out) if args.out else Path("results") / default_name
+    check_finite(args.file, {**json_files, **csv_files})
     with AtomicOutput(out) as tmp:
         for name, data in json_files.items():
             write_json(tmp / name, data)
@@ -159,13 +185,13 @@ def cmd_sweep(args):
 
     cfg = _load(args.file)
     sweeper = _device_offering(cfg, args.file, "sweep", "sweep").module("sweep")
+    out = output_folder(args, "sweep", Path("results") / (Path(args.file).stem + "_sweep"))
     ocp = _build(cfg, args.file, cfg.solver.method)
     table, plotter = sweeper.sweep(cfg, ocp.setup.lay)
     table["provenance"] = provenance(args.file)
     table["problem"] = cfg.model_dump(mode="json")
     print(sweeper.format_sweep(table))
-    write_outputs(args, Path(args.file).stem + "_sweep", {"sweep.json": table}, {},
-                  ("sweep.png", plotter))
+    write_outputs(args, out, {"sweep.json": table}, {}, ("sweep.png", plotter))
 
 
 def cmd_simulate(args):
@@ -174,6 +200,7 @@ def cmd_simulate(args):
 
     cfg = _load(args.file)
     device = _device_offering(cfg, args.file, "simulate", "closed loop in a sea").module("simulate")
+    out = output_folder(args, "simulate", Path("results") / f"{Path(args.file).stem}_{args.controller}")
     check_record_option(args, InputError)
     compiled = compiled_phases(args, cfg, _device_offering, InputError)
     try:
@@ -184,13 +211,14 @@ def cmd_simulate(args):
         raise InputError(f"{args.file}: {err}") from None
     except (RuntimeError, FloatingPointError) as err:
         raise SolveFailed(f"{args.file}: closed loop failed: {str(err).splitlines()[-1]}; nothing written") from None
+    signals.check()
     summary.update({"provenance": provenance(args.file), "problem": cfg.model_dump(mode="json")})
     print(device.format_summary(summary))
     csv = {"trajectories.csv": device.trajectory_table(result)}
     if result.steps is not None:
         csv["solve_times.csv"] = result.steps
     record = {RECORD_FILE: result.controller_record.write} if args.record else {}
-    write_outputs(args, f"{Path(args.file).stem}_{args.controller}", {"summary.json": summary}, csv,
+    write_outputs(args, out, {"summary.json": summary}, csv,
                   ("simulate.png", lambda path: device.plot(result, summary, path)), record)
 
 
@@ -204,13 +232,19 @@ def cmd_operability(args):
     run_operability(args, _load, _device_offering, InputError, Interrupted)
 
 
+def cmd_vessel(args):
+    from .cli_vessel import run_vessel
+    run_vessel(args, _load, _device_offering, InputError, output_folder, write_outputs)
+
+
 def cmd_solve(args):
     from .devices import device_of
     from .io.results import AtomicOutput, provenance, write_csv, write_json
 
     cfg = _load(args.file)
+    out = output_folder(args, "solve", Path("results") / Path(args.file).stem)
     if device_of(cfg).solve_kind == "runs":
-        return cmd_report(args, cfg, device_of(cfg))
+        return cmd_report(args, cfg, device_of(cfg), out)
     cfg, ocp, result, idle = solve_file(args.file, args.method)
     device = device_of(cfg).problem
     st = result.stats
@@ -230,34 +264,35 @@ def cmd_solve(args):
     if not result.success:
         raise SolveFailed(f"{args.file}: solver {summary['method']} failed with status "
                           f"{summary['status']}; nothing written")
-    out = Path(args.out) if args.out else Path("results") / Path(args.file).stem
+    table = device.trajectory_table(ocp, result, idle)
+    check_finite(args.file, {"summary.json": summary, "trajectories.csv": table})
     with AtomicOutput(out) as tmp:
         write_json(tmp / "summary.json", summary)
-        write_csv(tmp / "trajectories.csv", device.trajectory_table(ocp, result, idle))
+        write_csv(tmp / "trajectories.csv", table)
         if not args.no_plot:
             device.plot(ocp, result, idle, tmp / "result.png")
     print(f"wrote {out}/")
 
 
 def cmd_verify(args):
-    from .io.results import AtomicOutput, provenance, read_csv, write_json
+    from .io.results import AtomicOutput, provenance, write_json
 
     cfg = _load(args.file)
     device = _device_offering(cfg, args.file, "verify", "full model")
     verifier = device.module("verify")
     if cfg.full_model is None:
         raise InputError(f"{args.file}: full_model: required by ocp verify (the full model's data)")
+    out = output_folder(args, "verify", Path(args.source) if args.source
+                        else Path("results") / Path(args.file).stem)
     if args.source:
+        from .io.trajectory_file import read_trajectories
         path = Path(args.source) / "trajectories.csv"
         if not path.is_file():
             raise InputError(f"{args.source}: --from: no trajectories.csv there (run ocp solve first)")
         try:
-            traj = read_csv(path)
-        except (ValueError, IndexError):
-            raise InputError(f"{path}: not a trajectories.csv written by ocp solve") from None
-        missing = set(verifier.COLUMNS) - set(traj)
-        if missing:
-            raise InputError(f"{path}: missing columns {sorted(missing)}")
+            traj = read_trajectories(path, verifier.COLUMNS, cfg.horizon_s)
+        except (ValueError, OSError) as err:
+            raise InputError(str(err) if isinstance(err, ValueError) else f"{path}: {err.strerror}") from None
         horizon, source = float(traj["t_s"][-1]), str(path)
     else:
         _, ocp, result, idle = solve_file(args.file, args.method)
@@ -267,11 +302,11 @@ def cmd_verify(args):
         traj = device.problem.trajectory_table(ocp, result, idle)
         horizon, source = ocp.horizon, "solved now"
     report, plot_data = verifier.verify(cfg, traj, horizon)
+    signals.check()
     report["drive_from"] = source
     report["provenance"] = provenance(args.file)
     print(verifier.format_report(report))
-    out = Path(args.out) if args.out else (Path(args.source) if args.source
-                                           else Path("results") / Path(args.file).stem)
+    check_finite(args.file, {"verify.json": report})
     with AtomicOutput(out) as tmp:
         write_json(tmp / "verify.json", report)
         if not args.no_plot:
@@ -295,6 +330,9 @@ class OneLineParser(argparse.ArgumentParser):
 
 def parser():
     from . import __version__
+    from .control.prediction import PREDICTORS
+    from .control.qp_solvers import QP_SOLVERS
+    from .ocp import METHODS
     ap = OneLineParser(prog="ocp", description="Optimal control of offshore cranes.")
     ap.add_argument("--version", action="version", version=f"ocp (offshore_ocp) {__version__}")
     ap.add_argument("--traceback", action="store_true",
@@ -362,32 +400,60 @@ def parser():
     o.add_argument("--no-plot", action="store_true", help="skip operability.png and polar.png")
     o.add_argument("--no-progress", action="store_true", help="no progress bar")
     o.set_defaults(func=cmd_operability)
+    e = sub.add_parser("vessel", help="the RAO table, and in a sea the significant motions of the vessel and "
+                                      "the device's points")
+    e.add_argument("file")
+    e.add_argument("--hs", type=float, default=None, help="a sea of this Hs, m (default: the file's sea state)")
+    e.add_argument("--tp", type=float, default=None, help="and this Tp, s")
+    e.add_argument("--heading-deg", type=float, default=None, help="and this heading, deg (default 180)")
+    e.add_argument("--out", default=None, help="output folder (default results/<file stem>_vessel)")
+    e.add_argument("--no-plot", action="store_true", help="skip vessel.png")
+    e.set_defaults(func=cmd_vessel)
     return ap
 
 
 def main(argv=None):
-    args = parser().parse_args(argv)
+    signals.install()
     try:
-        args.func(args)
-    except InputError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    except SolveFailed as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 1
-    except Interrupted as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 130
+        args = parser().parse_args(argv)
+        return _run(args)
     except KeyboardInterrupt:
-        print("error: interrupted; nothing written", file=sys.stderr)
-        return 130
+        return _stopped()
+
+
+def _run(args):
+    """The verb's exit code; a signal turns whatever it caused into 'interrupted'."""
+    from .io.quiet import plain_text_plots, quiet_libraries
+    try:
+        with quiet_libraries(not args.traceback):
+            if not getattr(args, "no_plot", True):
+                plain_text_plots()
+            args.func(args)
+    except InputError as err:
+        return _stopped() if signals.received() else _fail(err, 2)
+    except SolveFailed as err:
+        return _stopped() if signals.received() else _fail(err, 1)
+    except Interrupted as err:
+        return _fail(err, signals.EXIT_CODES.get(signals.received(), 130))
+    except KeyboardInterrupt:
+        return _stopped()
     except Exception as err:  # a bug, not bad input: one line unless the developer asks for the stack
+        if signals.received():
+            return _stopped()
         if args.traceback:
             raise
-        print(f"error: internal error ({type(err).__name__}: {err}); nothing written", file=sys.stderr)
-        return 1
-    return 0
+        return _fail(f"internal error ({type(err).__name__}: {err}); nothing written", 1)
+    return _stopped() if signals.received() else 0
 
+
+def _fail(message, code):
+    print(f"error: {message}", file=sys.stderr)
+    return code
+
+
+def _stopped():
+    signum = signals.received()
+    return _fail(f"{signals.describe(signum)}; nothing written", signals.EXIT_CODES.get(signum, 130))
 
 if __name__ == "__main__":
     sys.exit(main())

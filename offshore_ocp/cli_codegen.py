@@ -1,7 +1,6 @@
 """``ocp codegen FILE --out DIR``: the C code of the file's real-time MPC step, and the
 ``--compiled``/``--record`` options of ``ocp simulate`` that use it."""
 import shutil
-from pathlib import Path
 
 CODEGEN_DEVICES_NOTE = "closed loop with an MPC"
 RECORD_FILE = "controller_record.txt"
@@ -29,12 +28,16 @@ def _manifest(args, rti):
 
 def run_codegen(args, load, device_offering, input_error):
     from .control.codegen import build, write_sources
+    from .io.output_folder import output_folder
     from .io.results import AtomicOutput
     cfg = load(args.file)
-    rti, limit = device_controller(cfg, args.file, device_offering, input_error, args.qp_solver)
-    out = Path(args.out)
+    try:
+        out = output_folder(args.out, None, (), problem_file=args.file)
+    except ValueError as err:
+        raise input_error(str(err)) from None
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise input_error(f"--out {out}: exists and is not an empty folder (nothing is overwritten)")
+    rti, limit = device_controller(cfg, args.file, device_offering, input_error, args.qp_solver)
     compiler = shutil.which("cc") if args.build else None
     if args.build and compiler is None:
         raise input_error("--build: no C compiler (cc) on this machine; the sources can be built elsewhere")

@@ -3,11 +3,17 @@ import os
 import sys
 from pathlib import Path
 
+OUTPUTS = ("cases.csv", "operability.json", "operability.png", "polar.png", "cases.jsonl")
+
 
 def _output_folder(args, input_error):
-    out = Path(args.out) if args.out else Path("results") / (Path(args.file).stem + "_operability")
-    if out.exists() and not out.is_dir():
-        raise input_error(f"--out {out}: exists and is not a folder")
+    """The study's folder (also the store of finished cases, so it is made at the start)."""
+    from .io.output_folder import output_folder
+    try:
+        out = output_folder(args.out, Path("results") / (Path(args.file).stem + "_operability"), OUTPUTS,
+                            problem_file=args.file)
+    except ValueError as err:
+        raise input_error(str(err)) from None
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as err:
@@ -27,6 +33,16 @@ def _diagram(cfg, path, input_error):
         return read_scatter(file)
     except (ValueError, OSError) as err:
         raise input_error(f"{path}: operability.scatter.file: {err}") from None
+
+
+def _vessel_table(cfg, path, device, input_error):
+    """Read (or, for a hull, compute and cache) the RAO table once here, before the workers
+    start: a bad file is refused now, and a hull is not computed by every worker at once."""
+    if device.offers("vessel"):
+        try:
+            device.module("vessel").view(cfg)
+        except ValueError as err:
+            raise input_error(f"{path}: {err}") from None
 
 
 def _executor(args, input_error):
@@ -65,6 +81,7 @@ def run_operability(args, load, device_offering, input_error, interrupted):
         raise input_error(f"{args.file}: operability: ocp operability needs this block (see docs/operability.md)")
     diagram = _diagram(cfg, args.file, input_error)
     out = _output_folder(args, input_error)
+    _vessel_table(cfg, args.file, device, input_error)
     store = CaseStore(out / "cases.jsonl", fresh=args.fresh)
     executor = _executor(args, input_error)
     bar = _progress(args)

@@ -17,13 +17,15 @@ The modules a verb names, inside the device's package:
 - ``sweep``: ``sweep(cfg, lay)``, ``format_sweep``;
 - ``operability``: the cases of ``ocp operability`` (``analysis/cases.py`` says what it holds);
 - ``codegen``: ``controller(cfg, qp_solver) -> (RealTimeIteration, limiter Function)``, the
-  MPC step ``ocp codegen`` writes as C.
+  MPC step ``ocp codegen`` writes as C;
+- ``vessel``: ``view(cfg, sea=None) -> VesselView`` (``analysis/vessel_response.py``): the file's
+  RAO table, its sea (or ``sea``) and the device's points on the deck, for ``ocp vessel``.
 """
 import importlib
 from dataclasses import dataclass, field
 from types import ModuleType
 
-VERBS = ("verify", "simulate", "sweep", "operability", "codegen")
+VERBS = ("verify", "simulate", "sweep", "operability", "codegen", "vessel")
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from . import signals
+
 
 def provenance(source=None):
     """What produced a result: problem file (and its hash), versions, machine."""
@@ -94,8 +96,13 @@ class AtomicOutput:
     def __exit__(self, exc_type, exc, tb):
         try:
             if exc_type is None:
+                signals.check()                    # a Ctrl-C swallowed on the way: nothing moved in
                 self.out_dir.mkdir(parents=True, exist_ok=True)
-                for f in self.tmp.iterdir():
+                files = sorted(self.tmp.iterdir())
+                blocked = [f.name for f in files if (self.out_dir / f.name).is_dir()]
+                if blocked:                        # checked before the first move: all or nothing
+                    raise OSError(f"{self.out_dir / blocked[0]} is a folder; nothing written")
+                for f in files:
                     os.replace(f, self.out_dir / f.name)
         finally:
             shutil.rmtree(self.tmp, ignore_errors=True)

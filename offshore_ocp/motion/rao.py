@@ -27,7 +27,6 @@ there: heave 0.9998 at 0.105 rad/s); above the last frequency the RAO is 0 (wave
 shorter than the vessel; the shipped table is below 0.014 there).
 """
 import csv
-import warnings
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -97,8 +96,7 @@ class RaoTable:
         z up, heading counter-clockwise (WAMIT/ShipX style); converted to MSS axes on
         reading. A table given for headings 0..180 only is completed by port/starboard
         symmetry. The long-wave heave is checked: once in MSS axes (z down) it must tend to
-        -1 (phase pi); a table whose heave tends to +1 there is refused (wrong ``axes``),
-        one whose lowest frequency is too high to tell gives a warning.
+        -1 (phase pi); a table whose heave tends to +1 there is refused (wrong ``axes``).
         """
         path = Path(path)
         if axes not in ("mss", "fwd-port-up"):
@@ -130,38 +128,7 @@ class RaoTable:
                     raise ValueError(f"{path}:{line}: duplicate entry for {dof} at "
                                      f"heading {heading} deg, omega {omega} rad/s")
                 records[key] = amp * np.exp(1j * phase)
-        headings = np.array(sorted({k[0] for k in records}))
-        omegas = np.array(sorted({k[1] for k in records}))
-        values = np.full((6, headings.size, omegas.size), np.nan, dtype=complex)
-        hi = {h: i for i, h in enumerate(headings)}
-        wi = {w: i for i, w in enumerate(omegas)}
-        for (h, w, d), v in records.items():
-            values[d, hi[h], wi[w]] = v
-        if np.isnan(values).any():
-            raise ValueError(f"{path}: the table is not a full grid: every dof needs a value at "
-                             f"every heading ({headings.size}) and frequency ({omegas.size})")
-        if headings[0] == 0.0 and headings[-1] == 180.0:      # half table: mirror it
-            inner = (headings > 0) & (headings < 180)
-            mirrored = values[:, inner, :][:, ::-1, :] * _MIRROR[:, None, None]
-            headings = np.concatenate([headings, 360.0 - headings[inner][::-1]])
-            values = np.concatenate([values, mirrored], axis=1)
-        if axes == "fwd-port-up":
-            values = values * FWD_PORT_UP_TO_MSS[:, None, None]
-            headings = (-headings) % 360.0
-            order = np.argsort(headings)
-            headings, values = headings[order], values[:, order, :]
-        table = cls(headings, omegas, values, source=str(path))
-        check = long_wave_check(table)
-        if check["heave_z"] == "unclear":
-            warnings.warn(f"{path}: the heave RAO at the lowest frequency ({omegas[0]:.3g} rad/s) "
-                          "is not near -1 (z down) or +1: the sign of z could not be checked")
-        elif check["heave_z"] == "up":
-            raise ValueError(
-                f"{path}: at the lowest frequency ({omegas[0]:.3g} rad/s) the heave RAO is "
-                f"{check['heave_mss_mean']:.3f} in the axes declared ({axes!r}); with z down it "
-                "should be about -1 (phase pi). Check the axes of the table "
-                "(axes='mss' or 'fwd-port-up').")
-        return table
+        return table_from_records(records, path, axes)
 
     # ------------------------------------------------------------ interpolation
     def __call__(self, omega, heading_deg, frame="project"):
@@ -204,9 +171,68 @@ class RaoTable:
         """Complex RAO of one DOF (by name), shape of broadcast(omega, heading_deg)."""
         return self(omega, heading_deg, frame)[DOF_NAMES.index(name)]
 
+    def at_point(self, offset_mss):
+        """The table of the motion of the point ``offset_mss`` (m, MSS axes) from the table's
+        reference point: translations t + theta x r, rotations unchanged (small angles)."""
+        r = np.asarray(offset_mss, dtype=float).reshape(3)
+        t, theta = self.values[:3], self.values[3:]
+        moved = t + np.cross(theta, r[:, None, None], axis=0)
+        return RaoTable(self.headings_deg, self.omegas, np.concatenate([moved, theta]), source=self.source)
+
     def tabulated(self, frame="project"):
         """The grid values in the given frame, shape (6, headings, omegas)."""
         return self.values * _frame_signs(frame)[:, None, None]
+
+
+def table_from_records(records, path, axes="mss"):
+    """A checked :class:`RaoTable` from ``{(heading_deg, omega, dof index): complex RAO}`` in
+    the file's ``axes`` ("mss" or "fwd-port-up"): a full grid, a 0..180 table mirrored to
+    360, converted to MSS axes, its long-wave heave sign checked."""
+    headings = np.array(sorted({k[0] for k in records}))
+    omegas = np.array(sorted({k[1] for k in records}))
+    values = np.full((6, headings.size, omegas.size), np.nan, dtype=complex)
+    hi = {h: i for i, h in enumerate(headings)}
+    wi = {w: i for i, w in enumerate(omegas)}
+    for (h, w, d), v in records.items():
+        values[d, hi[h], wi[w]] = v
+    _check_full_grid(values, headings, omegas, path)
+    if headings[0] == 0.0 and headings[-1] == 180.0:      # half table: mirror it
+        inner = (headings > 0) & (headings < 180)
+        mirrored = values[:, inner, :][:, ::-1, :] * _MIRROR[:, None, None]
+        headings = np.concatenate([headings, 360.0 - headings[inner][::-1]])
+        values = np.concatenate([values, mirrored], axis=1)
+    if axes == "fwd-port-up":
+        values = values * FWD_PORT_UP_TO_MSS[:, None, None]
+        headings = (-headings) % 360.0
+        order = np.argsort(headings)
+        headings, values = headings[order], values[:, order, :]
+    if headings.size < 2 or omegas.size < 2:
+        raise ValueError(f"{path}: the table needs at least two headings and two frequencies, not "
+                         f"{headings.size} and {omegas.size}")
+    table = RaoTable(headings, omegas, values, source=str(path))
+    _check_heave_sign(table, path, axes)
+    return table
+
+
+def _check_full_grid(values, headings, omegas, path):
+    missing = np.argwhere(np.isnan(values))
+    if missing.size:
+        d, h, w = missing[0]
+        raise ValueError(f"{path}: the table is not a full grid: no {DOF_NAMES[d]} at heading {headings[h]:g} deg, "
+                         f"omega {omegas[w]:.6g} rad/s ({len(missing)} values missing; every dof needs a value "
+                         f"at every heading and frequency)")
+
+
+def _check_heave_sign(table, path, axes):
+    """Refuse a table whose long-wave heave shows z up in MSS axes. A table whose lowest
+    frequency is too high to tell passes (``ocp vessel`` reports it as unclear)."""
+    check = long_wave_check(table)
+    if check["heave_z"] == "up":
+        raise ValueError(
+            f"{path}: at the lowest frequency ({table.omegas[0]:.3g} rad/s) the heave RAO is "
+            f"{check['heave_mss_mean'].real:.3f} in the axes declared ({axes!r}); with z down it "
+            "should be about -1 (phase pi). Check the axes of the table "
+            "(axes='mss' or 'fwd-port-up').")
 
 
 def long_wave_check(table):

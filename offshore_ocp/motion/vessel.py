@@ -14,7 +14,7 @@ DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 def vessel_motion(cfg):
     """VesselMotion from ``vessel.motion`` (10.40)/(10.43), or from ``vessel.sea_state``."""
     if cfg.vessel.sea_state is not None:
-        return sea_state_motion(cfg.vessel.sea_state)
+        return sea_state_motion(cfg.vessel.sea_state, vessel_rao(cfg.vessel))
     series = {}
     for dof in DOFS:
         terms = getattr(cfg.vessel.motion, dof)
@@ -23,11 +23,23 @@ def vessel_motion(cfg):
     return VesselMotion(**series)
 
 
-def sea_state_motion(sea):
-    """The VesselMotion of a ``SeaStateConfig``: its sea, plus its swell, or crossfaded to its change."""
-    from .rao import load_rao
+def vessel_rao(vessel):
+    """The RAO table of a ``VesselConfig``: its sea state's rao_file, its hull, or the shipped one."""
+    from .rao_files import sea_rao_table
+    sea = vessel.sea_state
+    try:
+        return sea_rao_table(sea, vessel.hull)
+    except ValueError as err:
+        key = "vessel.sea_state." if sea is not None and sea.rao_file is not None else "vessel."
+        raise ValueError(f"{key}{err}") from None
+
+
+def sea_state_motion(sea, rao=None):
+    """The VesselMotion of a ``SeaStateConfig``: its sea, plus its swell, or crossfaded to its change,
+    through ``rao`` (a RaoTable; None: ``sea.rao_file``'s table, else the shipped vessel's)."""
+    from .rao_files import sea_rao_table
     from .sea_mix import CHANGE_STREAM, SWELL_STREAM, crossfade, derived_seed, superpose
-    rao = load_rao(sea.rao_file, axes=sea.rao_axes) if sea.rao_file else load_rao()
+    rao = sea_rao_table(sea) if rao is None else rao
     motion = _draw(sea, rao, sea.hs, sea.tp, sea.seed)
     if sea.swell is not None:
         s = sea.swell

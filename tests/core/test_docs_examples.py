@@ -49,10 +49,10 @@ ROOT = Path(__file__).resolve().parents[2]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 LANGUAGES = {"python", "bash", "sh", "console", "yaml", "text"}
 QUICK_START = ['pip install . && ocp solve problems/aframe_heave.yaml',
-               'pip install ".[test]" && python -m pytest -q']
+               'pip install ".[test,bem,crosscheck]" && python -m pytest -q']
 # pages that another tool writes (offshore_ocp/io/reference.py): a link to one may dangle
 GENERATED = {ROOT / "docs" / "problem-file-keys.md"}
-WRITING_VERBS = ("solve", "verify", "sweep", "simulate", "operability", "codegen")
+WRITING_VERBS = ("solve", "verify", "sweep", "simulate", "operability", "codegen", "vessel")
 TIMEOUT_S = 600
 
 #: The shortened copies the examples run on: file -> {dotted key: value}.
@@ -61,6 +61,7 @@ SHORT = {
     "aframe_heave.yaml": {"horizon_s": 30.0, "solver.nelder_mead.max_evaluations": 400},
     "aframe_heave_unlimited.yaml": {"solver.nelder_mead.max_evaluations": 400},
     "aframe_mpc.yaml": {"closed_loop.duration_s": 10.0, "closed_loop.settle_s": 2.0},
+    "aframe_barge.yaml": {"closed_loop.duration_s": 10.0, "closed_loop.settle_s": 2.0},
     # a study of hours: two sea states, the compiled controllers, 30 s realisations
     "aframe_operability.yaml": {"operability.hs_m": [1.0, 3.0], "operability.tp_s": [9.0],
                                 "operability.headings_deg": [180.0], "operability.seeds": [1],

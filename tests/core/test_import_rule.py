@@ -7,7 +7,7 @@ import offshore_ocp
 
 PACKAGE = Path(offshore_ocp.__file__).resolve().parent
 CORE = ("ocp", "models", "drives", "motion", "rfem", "control", "schema")
-FRONT = ("cli", "cli_operability", "cli_codegen", "io", "analysis", "__init__")
+FRONT = ("cli", "cli_operability", "cli_codegen", "cli_vessel", "io", "analysis", "__init__")
 REGISTRY_MODULES = {"offshore_ocp.devices", "offshore_ocp.devices.base"}
 
 

@@ -4,4 +4,4 @@ from ..base import Device
 from .schema import ReelLayProblem
 
 DEVICE = Device(name="reel_lay", schema=ReelLayProblem, package=__name__,
-                methods=("pid", "ipopt"), solve_kind="runs", verbs=frozenset({"sweep", "operability"}))
+                methods=("pid", "ipopt"), solve_kind="runs", verbs=frozenset({"sweep", "operability", "vessel"}))

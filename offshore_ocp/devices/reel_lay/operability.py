@@ -28,11 +28,11 @@ from ...analysis.cases import batch_controller
 from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import significant_amplitude
 from ...control import sampled_loop
-from ...motion.rao import load_rao
 from .irregular_swaying import pitch_components
 from .metrics import reel_metrics
 from .operability_names import CONTROLLERS, STATISTICS
 from .problem import knowledge_from_config, lay_from_config, loop_from_config
+from .vessel import swaying_rao
 
 __all__ = ["CONTROLLERS", "STATISTICS", "COMPILED", "run_cases", "run_seas", "case_statistics"]
 
@@ -57,17 +57,6 @@ def _build(cfg, duration_s):
 
 def _knowledge(cfg, controller):
     return knowledge_from_config(cfg) if controller == "active" else None
-
-
-def _rao(cfg):
-    """The RAO table of ``vessel_swaying.sea`` (None: the shipped vessel)."""
-    sea = cfg.vessel_swaying.sea
-    if sea.rao_file is None:
-        return None
-    try:
-        return load_rao(sea.rao_file, axes=sea.rao_axes)
-    except (OSError, ValueError) as err:
-        raise ValueError(f"vessel_swaying.sea.rao_file: {err}") from None
 
 
 def case_statistics(y, omega0, dt, ramp_s):
@@ -119,7 +108,7 @@ def run_cases(cfg, cases):
     if cfg.operability is None:
         raise ValueError("operability: the file has no operability block")
     controller = batch_controller(cases, CONTROLLERS)
-    sea, rao = cfg.vessel_swaying.sea, _rao(cfg)
+    sea, rao = cfg.vessel_swaying.sea, swaying_rao(cfg)
     outcomes, drawn = [None] * len(cases), {}
     for i, c in enumerate(cases):
         try:

@@ -1,0 +1,144 @@
+"""The vessel's response to a sea, spectrally: motion spectra, significant amplitudes and
+zero-crossing periods of the six DOFs and of points on the deck.
+
+A response with transfer function H(w, beta) in a sea of spectrum S(w) and spreading D(theta)
+has the spectrum S_r(w) = int |H(w, beta + theta)|^2 D(theta) dtheta S(w) and the moments
+m_n = int w^n S_r dw; its significant amplitude is 2 sqrt(m0) (the mean of the highest third
+of the amplitudes of a narrow-band Gaussian response, DNV-RP-C205 3.3) and its mean
+zero-upcrossing period 2 pi sqrt(m0 / m2). A swell adds its own spectrum (the responses of
+independent seas add in variance).
+
+A point r of the deck (project frame: x aft, y starboard, z up, from the vessel origin)
+moves by t + theta x r for small angles (the first order of (10.41)'s T_D).
+"""
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..motion import spectrum as sp
+from ..motion.harmonic import DOF_NAMES
+from ..motion.irregular import default_omega_range
+
+AXES = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class VesselView:
+    """What ``ocp vessel`` shows of a problem file: its RAO table, its sea, the device's points."""
+
+    rao: object                             # RaoTable
+    sea: object = None                      # SeaStateConfig or None
+    points: dict = field(default_factory=dict)   # name -> (x, y, z), project frame, m
+
+
+@dataclass(frozen=True)
+class SeaPart:
+    """One JONSWAP sea of a sea state (the wind sea or its swell)."""
+
+    hs: float
+    tp: float
+    heading_deg: float
+    gamma: float | None
+    spreading_s: float | None
+
+
+def sea_parts(sea):
+    """The wind sea and, if any, the swell of a SeaStateConfig (a changing sea: its start)."""
+    parts = [SeaPart(sea.hs, sea.tp, sea.heading_deg, sea.gamma, sea.spreading_s)]
+    if sea.swell is not None:
+        s = sea.swell
+        heading = sea.heading_deg if s.heading_deg is None else s.heading_deg
+        parts.append(SeaPart(s.hs, s.tp, heading, s.gamma, s.spreading_s))
+    return parts
+
+
+def point_rao(dof_rao, point):
+    """Translation RAOs (3, ...) of a deck point from the six DOFs' RAOs (6, ...), project frame."""
+    t, theta = dof_rao[:3], dof_rao[3:]
+    r = np.asarray(point, dtype=float).reshape((3,) + (1,) * (dof_rao.ndim - 1))
+    return t + np.cross(theta, r, axis=0)
+
+
+def _directions(part, points=91):
+    """Relative directions (rad) and their weights (sum 1) of a part's spreading."""
+    if part.spreading_s is None:
+        return np.zeros(1), np.ones(1)
+    th = np.linspace(-math.pi, math.pi, points)
+    d = np.asarray(sp.cos2s_spreading(th, float(part.spreading_s)))
+    w = d * np.gradient(th)
+    return th, w / w.sum()
+
+
+def part_response(view, part, omega):
+    """|H|^2 of the DOFs (6, n) and of every point's axes ({name: (3, n)}) in one sea part,
+    averaged over its directions."""
+    th, weights = _directions(part)
+    dofs = np.zeros((6, omega.size))
+    points = {name: np.zeros((3, omega.size)) for name in view.points}
+    for angle, weight in zip(th, weights):
+        h = view.rao(omega, part.heading_deg + math.degrees(angle), "project")
+        dofs += weight * np.abs(h) ** 2
+        for name, r in view.points.items():
+            points[name] += weight * np.abs(point_rao(h, r)) ** 2
+    return dofs, points
+
+
+def omega_grid(view, points=2001):
+    """The frequencies the spectra are integrated over: every part's range, within the table's."""
+    ranges = [default_omega_range(p.tp) for p in sea_parts(view.sea)]
+    low = min(r[0] for r in ranges)
+    high = min(max(r[1] for r in ranges), float(view.rao.omegas[-1]))
+    return np.linspace(low, high, points)
+
+
+def response_spectra(view, omega):
+    """(wave spectrum (n,), DOF spectra (6, n), {point: (3, n)}) of the view's sea."""
+    wave = np.zeros(omega.size)
+    dofs = np.zeros((6, omega.size))
+    points = {name: np.zeros((3, omega.size)) for name in view.points}
+    for part in sea_parts(view.sea):
+        s = np.asarray(sp.jonswap(omega, part.hs, part.tp, part.gamma))
+        d, p = part_response(view, part, omega)
+        wave += s
+        dofs += d * s
+        for name in points:
+            points[name] += p[name] * s
+    return wave, dofs, points
+
+
+def statistics(spectrum, omega):
+    """Significant amplitude 2 sqrt(m0) and zero-upcrossing period 2 pi sqrt(m0 / m2)."""
+    m0 = float(np.trapezoid(spectrum, omega))
+    m2 = float(np.trapezoid(omega ** 2 * spectrum, omega))
+    period = 2.0 * math.pi * math.sqrt(m0 / m2) if m2 > 0 else None
+    return {"significant_amplitude": 2.0 * math.sqrt(max(m0, 0.0)), "zero_crossing_period_s": period}
+
+
+def sea_statistics(view, omega=None):
+    """The significant amplitudes and zero-crossing periods of the sea, the DOFs and the points."""
+    omega = omega_grid(view) if omega is None else omega
+    wave, dofs, points = response_spectra(view, omega)
+    return {
+        "wave": statistics(wave, omega),
+        "dofs": {name: statistics(dofs[i], omega) for i, name in enumerate(DOF_NAMES)},
+        "points": {name: {axis: statistics(p[k], omega) for k, axis in enumerate(AXES)}
+                   for name, p in points.items()},
+    }
+
+
+def table_summary(table):
+    """Per DOF, the largest RAO amplitude of the table with its period and heading."""
+    from ..motion.rao import long_wave_check
+    values = np.abs(table.tabulated("project"))
+    out = {}
+    for i, name in enumerate(DOF_NAMES):
+        h, k = np.unravel_index(np.argmax(values[i]), values[i].shape)
+        out[name] = {"max_amplitude": float(values[i, h, k]),
+                     "period_s": float(2.0 * math.pi / table.omegas[k]),
+                     "heading_deg": float(table.headings_deg[h])}
+    check = long_wave_check(table)
+    return {"source": table.source, "headings": int(table.headings_deg.size),
+            "frequencies": int(table.omegas.size),
+            "omega_range_rad_s": [float(table.omegas[0]), float(table.omegas[-1])],
+            "long_wave_heave_z": check["heave_z"], "peaks": out}
