@@ -28,6 +28,7 @@ import numpy as np
 
 from offshore_ocp.io.results import write_json
 from offshore_ocp.motion import hull_bem
+from offshore_ocp.motion.hull_periods import matrix_about, natural_frequency, refined_peak
 from offshore_ocp.motion.rao import long_wave_check
 from offshore_ocp.schema.hull import HullConfig
 
@@ -46,27 +47,6 @@ CASES.append(("barge 90 x 24 x 5 m, schema defaults", HullConfig(box={"length": 
                                                                 centre_of_gravity=(0.0, 0.0, 2.0))))
 
 
-def peak(omegas, amplitude):
-    k = int(np.argmax(amplitude))
-    y0, y1, y2 = amplitude[k - 1:k + 2]
-    return omegas[k] + 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2) * (omegas[1] - omegas[0])
-
-
-def fixed_point(omegas, added, stiffness, inertia):
-    w = math.sqrt(stiffness / inertia)
-    for _ in range(200):
-        w = math.sqrt(stiffness / (inertia + np.interp(w, omegas, added)))
-    return w
-
-
-def about(matrices, point):
-    """Added-mass matrices about the origin, expressed about ``point``."""
-    x, y, z = point
-    shift = np.eye(6)
-    shift[:3, 3:] = [[0, -z, y], [z, 0, -x], [-y, x, 0]]
-    return shift.T @ matrices @ shift
-
-
 def resonances(hull, ds, table):
     b = hull.box
     m, volume, area = RHO * b.length * b.beam * b.draft, b.length * b.beam * b.draft, b.length * b.beam
@@ -74,7 +54,7 @@ def resonances(hull, ds, table):
     beam_sea = list(table.headings_deg).index(90.0)
     added = ds["added_mass"].sel(influenced_dof=list(hull_bem.CAPYTAINE_DOFS),
                                  radiating_dof=list(hull_bem.CAPYTAINE_DOFS)).values
-    heave_analytic = 2 * math.pi / fixed_point(omegas, added[:, 2, 2], RHO * G * area, m)
+    heave_analytic = 2 * math.pi / natural_frequency(omegas, added[:, 2, 2], RHO * G * area, m)
     heave = table.values[2, beam_sea]
     force = ds["excitation_force"].sel(influenced_dof="Heave").sel(wave_direction=math.pi / 2, method="nearest")
     stiffness = (force.values / np.conj(-heave)).real
@@ -82,12 +62,12 @@ def resonances(hull, ds, table):
     crossing = omegas[k] + (omegas[k + 1] - omegas[k]) * stiffness[k] / (stiffness[k] - stiffness[k + 1])
     zg = hull.centre_of_gravity[2]
     gm = b.draft / 2 + b.beam**2 / (12 * b.draft) - (b.draft + zg)
-    a44 = about(added, hull.centre_of_gravity)[:, 3, 3]
-    roll_analytic = 2 * math.pi / fixed_point(omegas, a44, RHO * G * volume * gm, m * (0.35 * b.beam) ** 2)
+    a44 = matrix_about(added, hull.centre_of_gravity)[:, 3, 3]
+    roll_analytic = 2 * math.pi / natural_frequency(omegas, a44, RHO * G * volume * gm, m * (0.35 * b.beam) ** 2)
     roll = np.abs(table.values[3, beam_sea])
-    return {"heave_analytic_s": heave_analytic, "heave_peak_s": 2 * math.pi / peak(omegas, np.abs(heave)),
+    return {"heave_analytic_s": heave_analytic, "heave_peak_s": 2 * math.pi / refined_peak(omegas, np.abs(heave)),
             "heave_peak_rao": float(np.abs(heave).max()), "heave_crossing_s": 2 * math.pi / crossing,
-            "gm_m": gm, "roll_analytic_s": roll_analytic, "roll_peak_s": 2 * math.pi / peak(omegas, roll),
+            "gm_m": gm, "roll_analytic_s": roll_analytic, "roll_peak_s": 2 * math.pi / refined_peak(omegas, roll),
             "roll_peak_rao_deg_per_m": math.degrees(float(roll.max())),
             "c44_over_rho_g_v_gm": float(ds["hydrostatic_stiffness"].values[3, 3] / (RHO * G * volume * gm))}
 

@@ -15,7 +15,7 @@
                  (the RAO table, and in a sea the motions of the vessel and the device's points)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
-naming the key and the reason), 130 interrupted.
+naming the key and the reason), 130 interrupted, 143 terminated (SIGTERM).
 """
 import argparse
 import sys

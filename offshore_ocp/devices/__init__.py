@@ -22,6 +22,8 @@ def offering(verb: str) -> list[str]:
 
 def build_problem(cfg, source=None, method=None):
     """The Ocp a problem file describes (for ``method``; default the file's own)."""
+    from ..ocp.size import check_ocp_size
     ocp = device_of(cfg).problem.build(cfg, method or cfg.solver.method)
+    check_ocp_size(ocp)
     ocp.source = source
     return ocp

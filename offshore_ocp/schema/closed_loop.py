@@ -95,6 +95,11 @@ class MpcConfig(Strict):
                                                "build, faster solves)")
 
 
+#: plant RK4 steps of one closed loop (duration / period x substeps): each keeps a row of the
+#: trajectories (about 25 numbers), so 10 million steps are about 2 GB
+MAX_PLANT_STEPS = 10_000_000
+
+
 class ClosedLoopBase(Strict):
     """The loop's timing, the plant's mismatch and the MRU; a device adds its ``mpc``
     (with its cost weights) and its other controllers."""
@@ -124,6 +129,10 @@ class ClosedLoopBase(Strict):
                              f"periods (period_s = {self.period_s} s)")
         if self.settle_s >= self.duration_s:
             raise ValueError("settle_s: must be shorter than duration_s")
+        steps = round((self.duration_s + self.history_s) / self.period_s) * self.substeps
+        if steps > MAX_PLANT_STEPS:
+            raise ValueError(f"duration_s: (duration_s + history_s) / period_s x substeps = {steps:,} plant steps, "
+                             f"more than {MAX_PLANT_STEPS:,} (about 2 GB of trajectories)")
         m = self.mpc
         if m.qp_solver is not None and m.solver not in ("sqp", "sqp-rti"):
             raise ValueError(f"mpc.qp_solver: applies to solver sqp or sqp-rti, not {m.solver}")

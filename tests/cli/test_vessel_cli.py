@@ -87,3 +87,19 @@ def test_a_bad_wamit_file_is_refused_with_key_file_and_line(tmp_path, write_prob
 def test_vessel_is_offered_by_every_device():
     from offshore_ocp.devices import offering
     assert set(offering("vessel")) == {"aframe", "jib_crane", "reel_lay"}
+
+
+def test_jib_crane_point_is_the_tip_of_10_52(tmp_path, write_problem, capsys):
+    import math
+    data = problem_data("jib_crane_mpc.yaml")
+    path = write_problem(data)
+    code, _, err = run_cli(["vessel", path, "--out", tmp_path / "j", "--no-plot"], capsys)
+    assert code == 0, err
+    summary = json.loads((tmp_path / "j" / "vessel.json").read_text())
+    j = data["jib_crane"]
+    d, psi, phi = j.get("jib_length", 14.0), math.radians(j["luffing_angle_deg"]), math.radians(
+        j.get("slewing_angle_deg", 0.0))
+    tip = [j["pedestal"][0] + d * math.cos(psi) * math.cos(phi), j["pedestal"][1] + d * math.cos(psi) * math.sin(phi),
+           j["pedestal"][2] + d * math.sin(psi)]
+    assert summary["points"]["crane_tip"] == pytest.approx(tip, abs=1e-9)
+    assert summary["statistics"]["points"]["crane_tip"]["z"]["significant_amplitude"] > 0.1

@@ -15,6 +15,7 @@ import pytest
 
 from offshore_ocp.motion import hull_bem, hull_cache
 from offshore_ocp.motion.hull import hull_rao_table
+from offshore_ocp.motion.hull_periods import matrix_about, natural_frequency, refined_peak
 from offshore_ocp.motion.rao import MSS_TO_PROJECT, long_wave_check
 from offshore_ocp.schema.hull import HullConfig
 
@@ -46,31 +47,6 @@ def heading(table, beta):
     return list(table.headings_deg).index(beta)
 
 
-def transfer_to(matrix, point):
-    """A 6 x 6 added-mass matrix about the origin, expressed about ``point`` (motions there)."""
-    x, y, z = point
-    shift = np.eye(6)
-    shift[:3, 3:] = [[0, -z, y], [z, 0, -x], [-y, x, 0]]      # origin's motion = point's + r x theta
-    return shift.T @ matrix @ shift
-
-
-def fixed_point(omegas, added, stiffness, inertia):
-    """w solving w^2 (inertia + added(w)) = stiffness, added interpolated over the grid."""
-    w = math.sqrt(stiffness / inertia)
-    for _ in range(200):
-        w = math.sqrt(stiffness / (inertia + np.interp(w, omegas, added)))
-    return w
-
-
-def peak(omegas, amplitude):
-    """The frequency of the largest amplitude, refined by a parabola through its neighbours."""
-    k = int(np.argmax(amplitude))
-    y0, y1, y2 = amplitude[k - 1:k + 2]
-    return omegas[k] + 0.5 * (y0 - y2) / (y0 - 2 * y1 + y2) * (omegas[1] - omegas[0])
-
-
-# ---- conventions -----------------------------------------------------------------------
-@pytest.mark.slow          # the barge's BEM run (seconds), shared
 def test_long_waves_heave_follows_the_surface_and_pitch_leads_by_90_degrees(barge):
     table, _ = barge
     check = long_wave_check(table)
@@ -122,9 +98,9 @@ def test_heave_natural_period_of_a_box(barge):
     table, ds = barge
     omegas = table.omegas
     a33 = ds["added_mass"].sel(influenced_dof="Heave", radiating_dof="Heave").values
-    analytic = 2 * math.pi / fixed_point(omegas, a33, RHO * G * L * B, RHO * L * B * T)
+    analytic = 2 * math.pi / natural_frequency(omegas, a33, RHO * G * L * B, RHO * L * B * T)
     beam = table.values[HEAVE, heading(table, 90.0)]
-    assert 2 * math.pi / peak(omegas, np.abs(beam)) == pytest.approx(analytic, rel=0.05)
+    assert 2 * math.pi / refined_peak(omegas, np.abs(beam)) == pytest.approx(analytic, rel=0.05)
     heave_cpt = np.conj(beam * MSS_TO_PROJECT[HEAVE])            # back to Capytaine's z up, exp(-i w t)
     force = ds["excitation_force"].sel(influenced_dof="Heave").sel(wave_direction=math.pi / 2, method="nearest")
     stiffness = (force.values / heave_cpt).real      # MSS 90 = Capytaine 270 deg, heave the same as at 90
@@ -145,9 +121,9 @@ def test_roll_resonance_where_the_metacentric_height_puts_it(barge):
     gm = T / 2 + B**2 / (12 * T) - (T + ZG)
     added = ds["added_mass"].sel(influenced_dof=list(hull_bem.CAPYTAINE_DOFS),
                                  radiating_dof=list(hull_bem.CAPYTAINE_DOFS)).values
-    a44 = np.array([transfer_to(a, (0.0, 0.0, ZG))[3, 3] for a in added])
-    analytic = 2 * math.pi / fixed_point(omegas, a44, RHO * G * volume * gm, m * (0.35 * B) ** 2)
-    computed = 2 * math.pi / peak(omegas, np.abs(table.values[ROLL, heading(table, 90.0)]))
+    a44 = np.array([matrix_about(a, (0.0, 0.0, ZG))[3, 3] for a in added])
+    analytic = 2 * math.pi / natural_frequency(omegas, a44, RHO * G * volume * gm, m * (0.35 * B) ** 2)
+    computed = 2 * math.pi / refined_peak(omegas, np.abs(table.values[ROLL, heading(table, 90.0)]))
     assert computed == pytest.approx(analytic, rel=0.05)
 
 

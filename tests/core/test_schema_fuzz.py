@@ -522,3 +522,39 @@ def test_shipped_files_pass(problem):
 def test_the_bases_with_added_blocks_pass():
     for label, _, data in variants():
         assert valid(data), label
+
+
+CLI_CASES = 60                  # the sample run through ``ocp validate`` in this process
+CONSOLE_CASES = 4               # and through the installed console script
+
+
+def _refused_sample(seed, n):
+    rng = random.Random(seed)
+    return rng.sample([c for c in generate(SEED) if _as_file(c) and c.mutation.refuse], n)
+
+
+def test_a_sample_through_ocp_validate_is_one_line_exit_2(tmp_path, capsys):
+    from offshore_ocp.cli import main
+    for i, case in enumerate(_refused_sample(SEED + 2, CLI_CASES)):
+        path = tmp_path / f"case{i}.yaml"
+        path.write_text(yaml.safe_dump(case.data, sort_keys=False))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            code = main(["validate", str(path)])
+        out, err = capsys.readouterr()
+        expected = validate(copy.deepcopy(case.data), "fuzz.yaml").replace("fuzz.yaml", str(path), 1)
+        assert (code, out, err) == (2, "", f"error: {expected}\n"), f"case {i} (seed {SEED}): {case.label}"
+
+
+@pytest.mark.slow
+def test_a_sample_through_the_console_script(tmp_path):
+    import shutil
+    import subprocess
+    ocp = shutil.which("ocp")
+    assert ocp, "the ocp console script is not installed"
+    for i, case in enumerate(_refused_sample(SEED + 3, CONSOLE_CASES)):
+        path = tmp_path / f"case{i}.yaml"
+        path.write_text(yaml.safe_dump(case.data, sort_keys=False))
+        run = subprocess.run([ocp, "validate", str(path)], capture_output=True, text=True, timeout=120)
+        assert run.returncode == 2 and run.stdout == "", case.label
+        assert len(run.stderr.splitlines()) == 1 and "Traceback" not in run.stderr, case.label

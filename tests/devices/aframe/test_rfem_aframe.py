@@ -76,9 +76,11 @@ def test_stiff_frame_converges_to_the_simplified_model():
     data["horizon_s"] = 20.0
     simple = build_problem(parse_config(data)).simulate()
     errors = []
+    base = config(material={"E": 2.1e11, "G": 8.1e10, "density": 7850.0, "damping_ratio": 0.02})
     for scale in (1.0, 1e2, 1e4):
-        cfg = config(material={"E": 2.1e11 * scale, "G": 8.1e10 * scale, "density": 7850.0,
-                               "damping_ratio": 0.02})
+        # past any steel (the schema's range stops at 1e12 Pa): the rigid limit, set unvalidated
+        material = base.full_model.material.model_copy(update={"E": 2.1e11 * scale, "G": 8.1e10 * scale})
+        cfg = base.model_copy(update={"full_model": base.full_model.model_copy(update={"material": material})})
         out = full_aframe_from_config(cfg).simulate(vessel_motion(cfg), idle, 20.0, 0.005)
         z_simple = np.interp(out["t"], simple.t, simple.y["load_z"])
         errors.append(np.sqrt(np.mean((out["load_z"] - z_simple) ** 2)))
