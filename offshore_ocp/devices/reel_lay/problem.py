@@ -42,6 +42,7 @@ def lay_from_config(cfg, contact_smoothing=None, swaying_components=0):
                               friction=sb.friction)
     if contact_smoothing is not None:
         seabed = dataclasses.replace(seabed, smoothing=float(contact_smoothing))
+    check_lay_physics(pipe, pl.top_tension_kN * 1e3, sb.depth - pl.tip_depth)
     config, _ = nominal_config(pl.segments, top_tension=pl.top_tension_kN * 1e3,
                                lying_length=pl.lying_length, top_z=-pl.tip_depth,
                                pipe=pipe, seabed=seabed)
@@ -52,7 +53,32 @@ def lay_from_config(cfg, contact_smoothing=None, swaying_components=0):
                           brake_slip_speed=r.brake_slip_speed)
     limits = DriveLimits(power=cfg.drive.power_kW * 1e3, force=cfg.drive.force_kN * 1e3,
                          reading=cfg.drive.reading)
-    return ReelLay(reel, Pipeline(config), limits=limits, swaying_components=swaying_components)
+    try:
+        return ReelLay(reel, Pipeline(config), limits=limits, swaying_components=swaying_components)
+    except (ValueError, RuntimeError, ArithmeticError) as err:     # the static shape is solved here
+        raise ValueError(f"pipeline: the lay's static shape was not found for these pipe, seabed and pipeline "
+                         f"keys ({str(err).splitlines()[0]})") from None
+
+
+#: the largest axial strain at the top a lay is computed for: steel yields near 0.2 %
+MAX_TOP_STRAIN = 0.01
+
+
+def check_lay_physics(pipe, top_tension, height):
+    """The lay the keys describe must exist: a pipe that sinks, a top tension that carries the
+    suspended pipe and stretches it within reason. ValueError naming the keys otherwise."""
+    w = pipe.submerged_weight
+    if w <= 0:
+        raise ValueError(f"pipe: the pipe floats (submerged weight {w:.0f} N/m): a thicker wall, denser steel or "
+                         "extra_mass_per_length (pipe.outer_diameter, wall, steel_density)")
+    if top_tension <= w * height:
+        raise ValueError(f"pipeline.top_tension_kN: {top_tension / 1e3:g} kN cannot hold the suspended pipe: it "
+                         f"must exceed the submerged weight times the height, {w * height / 1e3:.0f} kN")
+    strain = top_tension / pipe.EA
+    if strain > MAX_TOP_STRAIN:
+        raise ValueError(f"pipeline.top_tension_kN: {top_tension / 1e3:g} kN stretches the pipe by "
+                         f"{100 * strain:.1f} % (EA {pipe.EA:.3g} N from pipe.youngs_modulus and the section), "
+                         f"more than {100 * MAX_TOP_STRAIN:g} %: far past steel's yield")
 
 
 def loop_from_config(cfg, lay=None, t_end=None):
