@@ -23,16 +23,31 @@ def test_an_ocp_larger_than_the_machine_is_refused_with_the_estimate(monkeypatch
     assert build_problem(cfg).intervals == 100_000
 
 
+# The peak is the process's own memory's high-water mark (VmHWM): getrusage's ru_maxrss keeps
+# the parent's across fork and exec, which in a test run is the whole pytest process's.
 MEASURE = """
 import resource, sys
 from conftest import problem_data
 from offshore_ocp.devices import build_problem
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.ocp import size
+
+
+def peak_bytes():
+    try:
+        with open("/proc/self/status") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak if sys.platform == "darwin" else peak * 1024
+
+
 ocp = build_problem(parse_config(problem_data("aframe_heave.yaml", horizon_s=float(sys.argv[1]))))
 ocp.solve("ipopt")
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-print(peak, size.ocp_memory_bytes(ocp.intervals, ocp.steps, ocp.model.nx, ocp.model.nu))
+print(peak_bytes(), size.ocp_memory_bytes(ocp.intervals, ocp.steps, ocp.model.nx, ocp.model.nu))
 """
 
 
