@@ -522,7 +522,7 @@ def render(path):
     import argparse
     data = json.loads(path.read_text())
     total = data.get("total_s")
-    if total is None:       # a run from before total_s was kept: from its .md
+    if total is None:       # a results file without total_s: the .md states it
         m = re.search(r"total runtime: ([0-9.]+) s", path.with_suffix(".md").read_text())
         total = float(m.group(1)) if m else float("nan")
     args = argparse.Namespace(out_dir=str(path.parent), quick=path.stem.endswith("_quick"))

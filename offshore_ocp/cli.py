@@ -413,12 +413,14 @@ def parser():
 
 
 def main(argv=None):
-    signals.install()
+    previous = signals.install()
     try:
         args = parser().parse_args(argv)
         return _run(args)
     except KeyboardInterrupt:
         return _stopped()
+    finally:
+        signals.restore(previous)
 
 
 def _run(args):

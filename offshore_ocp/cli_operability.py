@@ -37,7 +37,7 @@ def _diagram(cfg, path, input_error):
 
 def _vessel_table(cfg, path, device, input_error):
     """Read (or, for a hull, compute and cache) the RAO table once here, before the workers
-    start: a bad file is refused now, and a hull is not computed by every worker at once."""
+    start: a bad file is refused at once, and a hull is not computed by every worker."""
     if device.offers("vessel"):
         try:
             device.module("vessel").view(cfg)

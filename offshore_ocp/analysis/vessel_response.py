@@ -19,6 +19,7 @@ import numpy as np
 from ..motion import spectrum as sp
 from ..motion.harmonic import DOF_NAMES
 from ..motion.irregular import default_omega_range
+from ..motion.rao import point_rao
 
 AXES = ("x", "y", "z")
 
@@ -51,13 +52,6 @@ def sea_parts(sea):
         heading = sea.heading_deg if s.heading_deg is None else s.heading_deg
         parts.append(SeaPart(s.hs, s.tp, heading, s.gamma, s.spreading_s))
     return parts
-
-
-def point_rao(dof_rao, point):
-    """Translation RAOs (3, ...) of a deck point from the six DOFs' RAOs (6, ...), project frame."""
-    t, theta = dof_rao[:3], dof_rao[3:]
-    r = np.asarray(point, dtype=float).reshape((3,) + (1,) * (dof_rao.ndim - 1))
-    return t + np.cross(theta, r, axis=0)
 
 
 def _directions(part, points=91):

@@ -18,10 +18,15 @@ def _handler(signum, frame):
 
 
 def install():
-    """Handle SIGINT and SIGTERM in this (the main) process."""
+    """Handle SIGINT and SIGTERM in this (the main) process; returns the handlers replaced."""
     _RECEIVED.clear()
-    for signum in EXIT_CODES:
-        signal.signal(signum, _handler)
+    return {signum: signal.signal(signum, _handler) for signum in EXIT_CODES}
+
+
+def restore(previous):
+    """Put back the handlers :func:`install` replaced (``ocp``'s main called from Python)."""
+    for signum, handler in previous.items():
+        signal.signal(signum, handler)
 
 
 def received():

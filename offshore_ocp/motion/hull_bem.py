@@ -30,9 +30,9 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from .irregular import GRAVITY  # the same g as the waves of the irregular seas
 from .rao_capytaine import CAPYTAINE_DOFS, capytaine_table, dataset_coefficients, equation_of_motion
 
-GRAVITY = 9.81
 NEEDS_CAPYTAINE = "hull: needs Capytaine, install it with pip install '.[bem]'"
 #: Indices (in CAPYTAINE_DOFS) of the DOFs without hydrostatic stiffness, and of roll among them.
 _PLANAR = [0, 1, 3, 5]

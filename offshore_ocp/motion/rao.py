@@ -174,14 +174,21 @@ class RaoTable:
     def at_point(self, offset_mss):
         """The table of the motion of the point ``offset_mss`` (m, MSS axes) from the table's
         reference point: translations t + theta x r, rotations unchanged (small angles)."""
-        r = np.asarray(offset_mss, dtype=float).reshape(3)
-        t, theta = self.values[:3], self.values[3:]
-        moved = t + np.cross(theta, r[:, None, None], axis=0)
-        return RaoTable(self.headings_deg, self.omegas, np.concatenate([moved, theta]), source=self.source)
+        moved = point_rao(self.values, offset_mss)
+        return RaoTable(self.headings_deg, self.omegas, np.concatenate([moved, self.values[3:]]),
+                        source=self.source)
 
     def tabulated(self, frame="project"):
         """The grid values in the given frame, shape (6, headings, omegas)."""
         return self.values * _frame_signs(frame)[:, None, None]
+
+
+def point_rao(dof_rao, point):
+    """Translation RAOs (3, ...) of a point r of the hull from the six DOFs' RAOs (6, ...), in
+    the axes of both: t + theta x r, the first order of (10.41)'s T_D."""
+    t, theta = dof_rao[:3], dof_rao[3:]
+    r = np.asarray(point, dtype=float).reshape((3,) + (1,) * (dof_rao.ndim - 1))
+    return t + np.cross(theta, r, axis=0)
 
 
 def table_from_records(records, path, axes="mss"):

@@ -197,3 +197,9 @@ def test_a_name_that_is_broken_mathtext_is_drawn_as_plain_text(tmp_path, write_p
     code, _, err = run_cli(["solve", path, "--out", tmp_path / "o"], capsys)
     assert code == 0, err
     assert (tmp_path / "o" / "result.png").stat().st_size > 10_000
+
+
+def test_main_called_from_python_gives_back_the_signal_handlers(tmp_path, capsys):
+    before = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    run_cli(["validate", tmp_path / "missing.yaml"], capsys)
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before

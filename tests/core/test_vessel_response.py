@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from offshore_ocp.analysis.vessel_response import VesselView, point_rao, sea_statistics, table_summary
+from offshore_ocp.analysis.vessel_response import VesselView, sea_statistics, table_summary
 from offshore_ocp.motion.irregular import irregular_sea, point_kinematics, response_std
-from offshore_ocp.motion.rao import load_rao
+from offshore_ocp.motion.rao import load_rao, point_rao
 from offshore_ocp.schema.common import SeaStateConfig
 
 PULLEY = (38.0, 0.0, 13.0)           # 38 m aft of the origin, 13 m up (problems/aframe_mpc.yaml)
