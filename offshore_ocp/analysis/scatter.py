@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .limit_rule import limit_in_tp
+
 
 @dataclass(frozen=True)
 class ScatterDiagram:
@@ -135,10 +137,10 @@ def read_scatter(path=None):
 def workable(diagram, tp_s, limiting_hs_m, alpha=1.0):
     """The n_hs x n_tp mask of cells below the operational limit alpha x limiting Hs.
 
-    ``tp_s``, ``limiting_hs_m``: the operability table's Tp values and limiting Hs there,
-    interpolated linearly in Tp and held constant beyond its ends.
+    ``tp_s``, ``limiting_hs_m``: the operability table's Tp values and limiting Hs there, read
+    between them by the rule of ``limit_rule.py`` (the one the weather windows use).
     """
-    limit = alpha * np.interp(diagram.tp_centres_s, np.asarray(tp_s, float), np.asarray(limiting_hs_m, float))
+    limit = alpha * limit_in_tp(tp_s, limiting_hs_m, diagram.tp_centres_s)
     return diagram.hs_edges_m[1:, None] <= limit[None, :] + 1e-12
 
 

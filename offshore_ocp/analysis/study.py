@@ -24,9 +24,10 @@ def criteria_of(block):
 
 def problem_identity(cfg):
     """What a case's numbers depend on besides its own parameters: the whole problem except
-    the study's grid, criteria, search and scatter (changing a criterion reuses every case)."""
+    the study's grid, criteria, search and scatter (changing a criterion reuses every case),
+    and the weather windows (read from the finished study)."""
     op = cfg.operability
-    data = cfg.model_dump(mode="json", exclude={"operability"})
+    data = cfg.model_dump(mode="json", exclude={"operability", "windows"})
     data["operability"] = {"duration_s": op.duration_s, "mpm_duration_s": op.mpm_duration_s}
     return json.dumps(data, sort_keys=True)
 

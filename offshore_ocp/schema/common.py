@@ -7,6 +7,7 @@ from pydantic import Field, StrictBool, field_validator, model_validator
 from .base import Strict
 from .hull import HullConfig, RaoFileKeys
 from .numbers import Count, Finite, bounded
+from .windows import WindowsConfig
 
 # a point of the vessel, at rest: no vessel reaches 1 km from its origin
 ShipCoordinate = bounded(ge=-1000, le=1000)
@@ -272,6 +273,7 @@ class ProblemBase(Strict):
                                                                  "must hold a whole number")
     steps_per_interval: Count = Field(2, ge=1, le=100, description="RK4 steps per shooting interval, -")
     vessel: VesselConfig = Field(VesselConfig(), description="the vessel's motion")
+    windows: WindowsConfig | None = Field(None, description="the weather windows of ocp windows; null: none")
 
     @field_validator("name")
     @classmethod
