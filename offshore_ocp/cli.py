@@ -13,6 +13,8 @@
                  [--no-plot] [--no-progress]        (the file's operability block, on Dask)
     ocp vessel FILE [--hs M --tp S [--heading-deg D]] [--out DIR] [--no-plot]
                  (the RAO table, and in a sea the motions of the vessel and the device's points)
+    ocp windows FILE [--study DIR] [--run-study [--workers N]] [--out DIR] [--no-plot]
+                 (weather windows, waiting times and campaigns on a hindcast)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
 naming the key and the reason), 130 interrupted, 143 terminated (SIGTERM).
@@ -28,7 +30,8 @@ OUTPUTS = {"solve": ("summary.json", "trajectories.csv", "result.png"),
            "verify": ("verify.json", "verify.png"), "sweep": ("sweep.json", "sweep.png"),
            "simulate": ("summary.json", "trajectories.csv", "solve_times.csv", "simulate.png",
                         "controller_record.txt"),
-           "vessel": ("vessel.json", "vessel.png")}
+           "vessel": ("vessel.json", "vessel.png"),
+           "windows": ("windows.json", "windows.csv", "windows.png", "campaign.png", "report.html")}
 
 
 class InputError(Exception):
@@ -237,6 +240,19 @@ def cmd_vessel(args):
     run_vessel(args, _load, _device_offering, InputError, output_folder, write_outputs)
 
 
+def cmd_windows(args):
+    from types import SimpleNamespace
+
+    from .cli_operability import run_operability
+    from .cli_windows import run_windows_verb
+
+    def run_study(folder):
+        study_args = SimpleNamespace(file=args.file, out=str(folder), workers=args.workers, scheduler=None,
+                                     fresh=False, no_plot=False, no_progress=args.no_progress)
+        run_operability(study_args, _load, _device_offering, InputError, Interrupted)
+    run_windows_verb(args, _load, InputError, output_folder, check_finite, run_study)
+
+
 def cmd_solve(args):
     from .devices import device_of
     from .io.results import AtomicOutput, provenance, write_csv, write_json
@@ -409,6 +425,18 @@ def parser():
     e.add_argument("--out", default=None, help="output folder (default results/<file stem>_vessel)")
     e.add_argument("--no-plot", action="store_true", help="skip vessel.png")
     e.set_defaults(func=cmd_vessel)
+    n = sub.add_parser("windows", help="weather windows, waiting times per month and campaigns on a hindcast, from "
+                                       "a finished operability study or a fixed Hs limit")
+    n.add_argument("file")
+    n.add_argument("--study", default=None, metavar="DIR",
+                   help="the finished operability study (default results/<file stem>_operability)")
+    n.add_argument("--run-study", action="store_true",
+                   help="run the study into that folder first when it holds no finished one")
+    n.add_argument("--workers", type=int, default=None, help="with --run-study: as ocp operability --workers")
+    n.add_argument("--out", default=None, help="output folder (default results/<file stem>_windows)")
+    n.add_argument("--no-plot", action="store_true", help="skip windows.png, campaign.png and report.html")
+    n.add_argument("--no-progress", action="store_true", help="no progress bar (with --run-study)")
+    n.set_defaults(func=cmd_windows)
     return ap
 
 

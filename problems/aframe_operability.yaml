@@ -64,3 +64,10 @@ operability:
     max_rope_tension_kN: {max: 1500}
   scatter: {file: null}                  # the shipped MET Norway hindcast example
   alpha_factor: 1.0
+
+windows:                                 # ocp windows: waiting times on the shipped 22-year hindcast
+  duration_h: 12                         # T_POP, one lift
+  contingency_h: 0                       # T_C (T_R = T_POP + T_C)
+  alpha: null                            # null: operability.alpha_factor
+  heading: best                          # a DP vessel turns to the study's best heading for each sea
+  campaign: {operations: 10, baseline: pid}

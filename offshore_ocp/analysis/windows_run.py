@@ -50,8 +50,7 @@ def masks(windows, hindcast, table, alpha):
 
 def run_windows(windows, hindcast, table=None):
     """{source: SourceResult} and the summary tables of ``windows`` (a WindowsConfig) on ``hindcast``."""
-    alpha = windows.alpha if windows.alpha is not None else (table.alpha_factor if table and windows.limit is None
-                                                             else 1.0)
+    alpha = _alpha(windows, table)
     step_h = hindcast.step_s / 3600.0
     m = steps_of(windows.reference_h, hindcast.step_s)
     months = hindcast.months
@@ -63,6 +62,15 @@ def run_windows(windows, hindcast, table=None):
         days = campaign_days(win, windows.campaign.operations, day0, step_h)
         results[name] = SourceResult(name, float(work.mean()), win, by_start_month(days, months[day0]), days)
     return results, _summary(windows, hindcast, table, alpha, m, results)
+
+
+def _alpha(windows, table):
+    """The operation's alpha (a number or an AlphaTable): its own, else the study's, else 1."""
+    if windows.alpha is not None:
+        return windows.alpha
+    if windows.alpha_table is not None:
+        return windows.alpha_table
+    return table.alpha_factor if table is not None and windows.limit is None else 1.0
 
 
 def _baseline(windows, results):

@@ -166,3 +166,20 @@ def _resolve_rao_file(data, path):
             if not file.is_file():
                 raise ConfigError(f"{path}: {'.'.join(keys)}: no such file {file}")
             block[keys[-1]] = str(file)
+
+
+def load_windows_file(path):
+    """A file of a fixed-limit ``windows`` block and no device (``schema/windows.py``'s
+    WindowsFile), or None when the file names a device (read it with :func:`load_config`)."""
+    from ..schema.windows import WindowsFile
+    path = Path(path)
+    try:
+        data = read_problem_text(path)
+    except ProblemTextError as err:
+        raise ConfigError(f"{path}: {err}") from None
+    if not isinstance(data, dict) or "device" in data or "windows" not in data:
+        return None
+    try:
+        return WindowsFile.model_validate(data)
+    except ValidationError as err:
+        raise ConfigError(f"{path}: {_format(err)}") from None

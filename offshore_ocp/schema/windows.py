@@ -51,12 +51,16 @@ class FixedLimit(Strict):
 
 
 class HindcastConfig(Strict):
+    """The wave series the windows are counted on (analysis/hindcast.py reads it)."""
+
     file: str | None = Field(None, description="a series (relative to the problem file): CSV (time or year, month, "
                                                "day, hour; hs_m; tp_s; dirp_deg), netCDF (xarray) or the NORA10 "
                                                "text; null: the shipped NORA10 hindcast 1958-1979, every 3 h")
 
 
 class CampaignConfig(Strict):
+    """N operations in a row, started on every day of every year of the series."""
+
     operations: Count = Field(10, ge=1, le=1000, description="operations in a row, each T_R once a window opens, -")
     baseline: str | None = Field(None, description="the controller the others' days saved are counted against; "
                                                    "null: the study's first controller with a finished campaign")
@@ -68,9 +72,11 @@ class WindowsConfig(Strict):
 
     duration_h: Hours = Field(description="planned operation period T_POP, h")
     contingency_h: Finite = Field(0.0, ge=0, le=8760, description="contingency time T_C, h (T_R = T_POP + T_C)")
-    alpha: AlphaValue | AlphaTable | None = Field(
-        None, description="operational limit = alpha x limiting Hs: a number in (0, 1], or a table by T_POP and Hs; "
-                          "null: operability.alpha_factor (1 for a fixed limit)")
+    alpha: AlphaValue | None = Field(
+        None, description="operational limit = alpha x limiting Hs, in (0, 1], -; null: alpha_table if given, "
+                          "else operability.alpha_factor (1 for a fixed limit)")
+    alpha_table: AlphaTable | None = Field(None, description="alpha by T_POP and the limiting Hs instead of one "
+                                                             "alpha; null: alpha")
     heading: Literal["best", "relative", "geographic"] = Field(
         "best", description="best: the vessel turns to the study's best heading for each sea; relative: heading_deg "
                             "relative to the waves (180: head seas); geographic: the vessel's heading heading_deg "
@@ -89,8 +95,11 @@ class WindowsConfig(Strict):
             raise ValueError(f"heading_deg: required with heading {self.heading}")
         if self.limit is not None and self.heading != "best":
             raise ValueError("heading: a fixed limit has no heading (leave heading out)")
-        if isinstance(self.alpha, AlphaTable) and self.duration_h > self.alpha.t_pop_h[-1] + 1e-9:
-            raise ValueError(f"alpha.t_pop_h: the last row ({self.alpha.t_pop_h[-1]:g} h) is shorter than "
+        if self.alpha is not None and self.alpha_table is not None:
+            raise ValueError("alpha: give alpha or alpha_table, not both")
+        table = self.alpha_table
+        if table is not None and self.duration_h > table.t_pop_h[-1] + 1e-9:
+            raise ValueError(f"alpha_table.t_pop_h: the last row ({table.t_pop_h[-1]:g} h) is shorter than "
                              f"duration_h ({self.duration_h:g} h)")
         return self
 

@@ -60,8 +60,9 @@ def test_alpha_table_row_by_t_pop_and_linear_in_hs():
 @pytest.mark.parametrize("keys, message", [
     ({"heading": "relative"}, "heading_deg: required"),
     ({"heading_deg": 10}, "heading_deg: only with heading"),
-    ({"alpha": {"t_pop_h": [6], "hs_m": [1], "values": [[0.8]]}}, "shorter than duration_h"),
-    ({"alpha": {"t_pop_h": [24], "hs_m": [1, 2], "values": [[0.8]]}}, "row 1 has 1 values"),
+    ({"alpha_table": {"t_pop_h": [6], "hs_m": [1], "values": [[0.8]]}}, "shorter than duration_h"),
+    ({"alpha_table": {"t_pop_h": [24], "hs_m": [1, 2], "values": [[0.8]]}}, "row 1 has 1 values"),
+    ({"alpha": 0.8, "alpha_table": {"t_pop_h": [24], "hs_m": [1], "values": [[0.8]]}}, "not both"),
     ({"alpha": 1.5}, "alpha"),
     ({"duration_h": True}, "duration_h"),
 ])
