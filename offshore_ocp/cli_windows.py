@@ -67,10 +67,10 @@ def run_windows_verb(args, load, input_error, output_folder, check_finite, run_o
     from .io.results import AtomicOutput, provenance, write_json
 
     cfg = _config(args.file, load, input_error)
+    out = output_folder(args, "windows", Path("results") / (Path(args.file).stem + "_windows"))
     series = _hindcast(cfg, args.file, input_error)
     table, study, matched, folder = _study(args, cfg, input_error, run_operability)
     _check_baseline(cfg, args.file, table.controllers if table is not None else ("fixed",), input_error)
-    out = output_folder(args, "windows", Path("results") / (Path(args.file).stem + "_windows"))
     _, summary = run_windows(cfg.windows, series, table)
     summary.update({"provenance": provenance(args.file), "problem": cfg.model_dump(mode="json")})
     if study is not None:

@@ -7,7 +7,7 @@ import sys
 import time
 
 import pytest
-from conftest import problem_data, run_cli
+from conftest import ROOT, problem_data, run_cli
 
 # each writing verb with a file of a device that offers it and the options that keep it short
 VERBS = {
@@ -18,6 +18,7 @@ VERBS = {
     "vessel": ("aframe_mpc.yaml", []),
     "operability": ("aframe_operability.yaml", ["--workers", "0"]),
     "codegen": ("aframe_mpc.yaml", []),
+    "windows": ("aframe_operability.yaml", ["--study", ROOT / "benchmarks" / "results" / "operability_aframe"]),
 }
 
 
@@ -42,6 +43,7 @@ def out_cases(tmp_path, problem_file):
     (holder / "verify.json").mkdir()
     (holder / "sweep.json").mkdir()
     (holder / "cases.csv").mkdir()
+    (holder / "windows.json").mkdir()
     return [
         ("an existing file", regular, [regular]),
         ("a dangling link", dangling, []),
