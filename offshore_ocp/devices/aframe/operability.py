@@ -21,33 +21,38 @@ import numpy as np
 from ...analysis.cases import batch_controller, with_sea_state
 from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
-from ...control.compiled_fed_loop import SymbolicIdle, fed_loop_function, run_fed_cases
+from ...control.compiled_fed_loop import SymbolicIdle
+from ...control.loop_engine import loop_engine, run_compiled
 from ...control.symbolic_heave_pid import SymbolicFeedforwardPid
 from ...motion.pulley_input import interval_inputs
 from .loop import plant_model
 from .model import STATE_NAMES
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
 from .problem import parameters
-from .simulate import mru_record, scenario, simulate
+from .simulate import mpc_law, mpc_prediction_columns, mru_record, scenario, simulate
 
 SENSORS = tuple(f"pulley_{kind}{axis}" for kind in ("", "v", "a") for axis in "xyz")
 LIMIT_TOLERANCE = 1e-3
 _LOOPS = LoopCache(4)               # compiled loops of this process, by what they depend on
 
 
-def _build(cfg, controller, sc):
-    plant = plant_model(sc)
+def _law(cfg, controller, sc):
     if controller == "pid":
         p = cfg.closed_loop.pid
-        law = SymbolicFeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
-                                     sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
-                                     speed_gain=p.speed_gain)
-    else:
-        law = SymbolicIdle(1)
-    n_inputs = len(plant.p) - 3
-    F = fed_loop_function(plant, law, sc.period_s, sc.substeps, STATE_NAMES, sc.periods, n_inputs,
-                          SENSORS, sc.delay_periods)
-    return F, plant
+        return SymbolicFeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
+                                      sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
+                                      speed_gain=p.speed_gain)
+    if controller == "mpc":
+        return mpc_law(cfg, sc, compile=True)
+    return SymbolicIdle(1)
+
+
+def _build(cfg, controller, sc):
+    plant = plant_model(sc)
+    law = _law(cfg, controller, sc)
+    engine = loop_engine(plant, law, sc.period_s, sc.substeps, STATE_NAMES, len(plant.p) - 3, SENSORS,
+                         sc.delay_periods)
+    return engine, engine.run_function(sc.periods), plant, law
 
 
 def _loop(cfg, controller, sc):
@@ -57,13 +62,17 @@ def _loop(cfg, controller, sc):
     return _LOOPS.get(key, lambda: _build(cfg, controller, sc))
 
 
-def _case_data(cfg, sc):
-    """The plant's motion inputs and the MRU's (noisy) channels of one case, as ``ocp simulate``."""
+def _case_data(cfg, sc, law=None):
+    """The loop's columns of one case (the plant's motion inputs, the MRU's noisy channels
+    and, for the MPC, its predictions), as ``ocp simulate`` makes them."""
     mru = mru_record(cfg, sc)
     n, o = sc.periods, mru.offset
     inputs = interval_inputs(mru.position[o:o + n + 1], mru.velocity[o:o + n + 1])
     sensors = np.vstack([record[o:o + n].T for record in mru.measured])
-    return inputs, sensors
+    parts = [inputs, sensors]
+    if getattr(law, "n_inputs", 0):
+        parts.append(mpc_prediction_columns(cfg, sc, mru, law))
+    return np.vstack(parts)
 
 
 def statistics(cfg, sc, y, u, solver_failures=0):
@@ -99,22 +108,26 @@ def _run_compiled(cfg, cases):
     out = [None] * len(cases)
     configs = [with_sea_state(cfg, c, cfg.operability.duration_s) for c in cases]
     scenarios = [scenario(c) for c in configs]
-    F, plant = _loop(cfg, cases[0].controller, scenarios[0])
-    data = [_case_data(c, s) for c, s in zip(configs, scenarios)]
+    engine, F, plant, law = _loop(cfg, cases[0].controller, scenarios[0])
+    columns = [_case_data(c, s, law) for c, s in zip(configs, scenarios)]
+    fixed = plant.param_values[:3]
+    acc0 = np.column_stack([engine.initial_acc(plant.x0, law.initial_state(), fixed, col[:, 0]) for col in columns])
     start = time.perf_counter()
-    Y, U, _, X = run_fed_cases(F, plant.x0, plant.param_values[:3], [d[0] for d in data], [d[1] for d in data])
+    outs = run_compiled(engine, acc0, fixed, columns, function=F)
     share = (time.perf_counter() - start) / len(cases)
     for i, (c, sc) in enumerate(zip(configs, scenarios)):
-        bad = np.flatnonzero(~np.all(np.isfinite(X[i]), axis=0))
+        Y, U, LOG, X = engine.split(outs[i])
+        bad = np.flatnonzero(~np.all(np.isfinite(X), axis=0))
         if bad.size:
             out[i] = {"error": f"the closed loop diverged at t = {bad[0] * sc.period_s:.6g} s"}
             continue
-        y = {name: Y[i, j] for j, name in enumerate(plant.output_names)}
-        out[i] = {**statistics(c, sc, y, U[i, 0]), "run_time_s": share}
+        y = {name: Y[j] for j, name in enumerate(plant.output_names)}
+        failures = int(np.count_nonzero(LOG[0] < 0.5)) if law.log_names[:1] == ("qp_ok",) else 0
+        out[i] = {**statistics(c, sc, y, U[0], failures), "run_time_s": share}
     return out
 
 
-def _run_mpc(cfg, case):
+def _run_python(cfg, case):
     start = time.perf_counter()
     try:
         stats, _ = python_loop_case(cfg, case)
@@ -123,11 +136,18 @@ def _run_mpc(cfg, case):
     return {**stats, "run_time_s": time.perf_counter() - start}
 
 
+def compiles(cfg, controller):
+    """Whether ``controller`` runs as a compiled loop: the drum idle, the PID, and the MPC
+    when it is the real-time iteration without a wall-clock step budget."""
+    m = cfg.closed_loop.mpc
+    return controller != "mpc" or (m.solver == "sqp-rti" and m.max_step_ms is None)
+
+
 def run_cases(cfg, cases):
     """The statistics of each case (all of one controller), in order (``analysis/cases.py``)."""
-    if batch_controller(cases, CONTROLLERS) in COMPILED:
+    if compiles(cfg, batch_controller(cases, CONTROLLERS)):
         return _run_compiled(cfg, cases)
-    return [_run_mpc(cfg, c) for c in cases]
+    return [_run_python(cfg, c) for c in cases]
 
 
 def python_loop_case(cfg, case):

@@ -18,6 +18,7 @@ from ...control.heave_controllers import FeedforwardPid, Idle, MpcController, Op
 from ...control.mpc import horizon_from_config, interval_function
 from ...control.prediction import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
+from ...control.rti_law import RtiLaw, prediction_columns
 from ...motion.pulley_input import NAMES, PulleyInput, interval_inputs
 from ...motion.vessel import vessel_motion
 from .loop import HeaveScenario, MruRecord, run
@@ -96,6 +97,22 @@ def mpc_controller(cfg, sc, mru, solver=None, predictor=None, qp_solver=None, co
     return MpcController(horizon, pred,
                          interval_function(model, sc.period_s, m.steps_per_interval),
                          sc.delay_periods, STATE_NAMES, limiter, interval_inputs)
+
+
+def mpc_law(cfg, sc, compile=False):
+    """The file's MPC as a law of the loop engine (the real-time iteration, ``control/rti_law.py``)."""
+    from .codegen import controller
+
+    rti, limit = controller(cfg)
+    step = interval_function(rti.model, sc.period_s, cfg.closed_loop.mpc.steps_per_interval)
+    return RtiLaw(rti, step, limit, STATE_NAMES, sc.delay_periods, compile=compile)
+
+
+def mpc_prediction_columns(cfg, sc, mru, law, predictor=None):
+    """The MPC law's inputs per period: the file's predictor on the case's MRU record."""
+    m = cfg.closed_loop.mpc
+    pred = predictor_from_config(m, sc.period_s, (mru.position, mru.velocity), mru.measured, mru.offset, predictor)
+    return prediction_columns(pred, interval_inputs, sc.periods, sc.delay_periods, law.layout.N)
 
 
 def pid_controller(cfg, sc):
