@@ -7,9 +7,7 @@ or the vessel's motion as Hermite data, ``motion/pulley_input.py``, ``motion/dof
 with its time local to the period, or, with ``n_inputs = 0``, a Model in global time. The
 controller is a *law*: an object with
 
-- ``n_state`` (its memory) and ``initial_state()`` (or ``initial_state(x0, column0)`` with
-  ``data_initial_state = True``: a memory that depends on the run, such as the first plan
-  of a receding horizon);
+- ``n_state`` (its memory) and ``initial_state()``;
 - ``n_inputs`` (optional, default 0): rows of exogenous input per period that the law reads
   undelayed (a motion prediction made from what the MRU had measured by then);
 - ``step(t, m, state[, inputs]) -> (u, next state, log)`` in CasADi operations;
@@ -42,13 +40,17 @@ class LoopEngine:
     """The period Function ``step`` (acc, fixed, column) -> (next acc, out) and its layout.
 
     acc = [t, x, u_prev, law memory, delay buffer]; column = [plant inputs, sensors, law
-    inputs] of one period; out = [y, u, log, x] at t_k (y with u_k)."""
+    inputs] of one period; out = [y, u, log, x] at t_k (y with u_k), and with ``fine`` the
+    states at the period's RK4 steps (nx x substeps, by columns)."""
 
     step: ca.Function
     first: ca.Function | None      # the delay buffer's first contents, from period 0
     nx: int
     nu: int
     ny: int
+    n_log: int
+    substeps: int
+    fine: bool
     n_state: int
     n_buffer: int
     n_fixed: int
@@ -71,13 +73,22 @@ class LoopEngine:
     def split(self, out):
         """(Y, U, LOG, X) rows of an ``out`` matrix (rows x periods)."""
         out = np.asarray(out)
-        ny, nu, nx = self.ny, self.nu, self.nx
-        nl = out.shape[0] - ny - nu - nx
-        return out[:ny], out[ny:ny + nu], out[ny + nu:ny + nu + nl], out[ny + nu + nl:]
+        ends = np.cumsum([self.ny, self.nu, self.n_log, self.nx])
+        return out[:ends[0]], out[ends[0]:ends[1]], out[ends[1]:ends[2]], out[ends[2]:ends[3]]
+
+    def x_end(self, acc):
+        return np.asarray(acc).ravel()[1:1 + self.nx]
+
+    def fine_states(self, out, x_end):
+        """The states on the fine grid (nx x periods * substeps + 1) of a ``fine`` run."""
+        n, S = out.shape[1], self.substeps
+        xs = np.asarray(out)[-self.nx * S:].reshape(self.nx, S, n, order="F")
+        return np.column_stack([xs.transpose(0, 2, 1).reshape(self.nx, n * S), np.ravel(x_end)])
 
 
-def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(), delay_periods=0):
-    """The :class:`LoopEngine` of ``law`` on ``model`` (module docstring)."""
+def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(), delay_periods=0, fine=False):
+    """The :class:`LoopEngine` of ``law`` on ``model`` (module docstring); ``fine``: also
+    give the states at every RK4 step."""
     sym = getattr(law, "symbol", ca.SX)
     step_plant = period_step_function(model, period, substeps)
     exprs = [model.x[n] if n in model.x else model.y[n] for n in measured]
@@ -101,20 +112,15 @@ def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(
     m = dict(zip(names, ca.vertsplit(seen)))
     u, c_next, log = law.step(t, m, c, column[ni + ns:]) if nl else law.step(t, m, c)
     u = ca.vertcat(u)
-    xf, _ = step_plant(tm, x, u, p)
+    xf, xs = step_plant(tm, x, u, p)
     y = model.outputs(tm, x, u, p)
+    log = ca.vertcat(log)
     acc = ca.vertcat(t, x, u_prev, c, buf)
-    step = ca.Function("loop_step", [acc, fixed, column],
-                       [ca.vertcat(t + period, xf, u, c_next, buf_next), ca.vertcat(y, u, log, x)])
+    out = ca.vertcat(y, u, log, x, ca.vec(xs)) if fine else ca.vertcat(y, u, log, x)
+    step = ca.Function("loop_step", [acc, fixed, column], [ca.vertcat(t + period, xf, u, c_next, buf_next), out])
     first = ca.Function("first", [x, u_prev, fixed, column], [ca.repmat(m_now, d, 1)]) if d else None
-    return LoopEngine(step, first, model.nx, model.nu, len(model.output_names), int(law.n_state), nm * d, nf,
-                      ni + ns + nl, float(period))
-
-
-def initial_memory(law, x0, column0):
-    if getattr(law, "data_initial_state", False):
-        return np.ravel(law.initial_state(x0, column0))
-    return np.ravel(law.initial_state())
+    return LoopEngine(step, first, model.nx, model.nu, len(model.output_names), log.numel(), int(substeps), fine,
+                      int(law.n_state), nm * d, nf, ni + ns + nl, float(period))
 
 
 def run_stepped(engine, acc0, fixed, columns):
@@ -130,13 +136,13 @@ def run_stepped(engine, acc0, fixed, columns):
 def run_compiled(engine, acc0, fixed, columns, threads=1, function=None):
     """A batch of runs through one ``mapaccum`` Function mapped over cases: ``acc0`` (rows x
     cases), ``columns`` a list of per-case (n_column x n) matrices; returns the per-case
-    ``out`` matrices. ``function``: the engine's :meth:`~LoopEngine.run_function` for n
+    (acc_end, out) of each. ``function``: the engine's :meth:`~LoopEngine.run_function` for n
     periods, when it is kept."""
     n_cases, n = len(columns), columns[0].shape[1]
     F = engine.run_function(n) if function is None else function
     if n_cases > 1:
         F = F.map(n_cases, "thread", max(1, min(int(threads), n_cases)))
     P = np.repeat(np.asarray(fixed, float).reshape(-1, 1), n_cases, axis=1)
-    _, out = F(np.asarray(acc0, float).reshape(-1, n_cases), P, np.hstack(columns))
-    out = np.asarray(out)
-    return [out[:, i * n:(i + 1) * n] for i in range(n_cases)]
+    acc, out = F(np.asarray(acc0, float).reshape(-1, n_cases), P, np.hstack(columns))
+    acc, out = np.asarray(acc), np.asarray(out)
+    return [(acc[:, i], out[:, i * n:(i + 1) * n]) for i in range(n_cases)]

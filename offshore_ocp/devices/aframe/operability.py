@@ -116,7 +116,7 @@ def _run_compiled(cfg, cases):
     outs = run_compiled(engine, acc0, fixed, columns, function=F)
     share = (time.perf_counter() - start) / len(cases)
     for i, (c, sc) in enumerate(zip(configs, scenarios)):
-        Y, U, LOG, X = engine.split(outs[i])
+        Y, U, LOG, X = engine.split(outs[i][1])
         bad = np.flatnonzero(~np.all(np.isfinite(X), axis=0))
         if bad.size:
             out[i] = {"error": f"the closed loop diverged at t = {bad[0] * sc.period_s:.6g} s"}

@@ -27,12 +27,13 @@ import numpy as np
 from ...analysis.cases import batch_controller, with_sea_state
 from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
-from ...control.compiled_fed_loop import SymbolicIdle, fed_loop_function, run_fed_cases
+from ...control.compiled_fed_loop import SymbolicIdle
+from ...control.loop_engine import loop_engine, run_compiled
 from ...motion.dof_input import DofInput, interval_inputs
 from .model import PARAM_NAMES, STATE_NAMES, rest_geometry
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
 from .problem import parameters
-from .simulate import DRIVES, closed_loop_limits, models, pid_gains, record, simulate
+from .simulate import DRIVES, closed_loop_limits, models, mpc_law, mpc_prediction_columns, pid_gains, record, simulate
 from .symbolic_feedforward import SENSORS, SymbolicIkFeedforwardPid
 from .symbolic_limiter import SymbolicLimiter
 
@@ -43,6 +44,8 @@ _LOOPS = LoopCache(4)               # compiled loops of this process, by what th
 def _law(cfg, controller, nominal):
     if controller == "idle":
         return SymbolicIdle(3)
+    if controller == "mpc":
+        return mpc_law(cfg, compile=True)
     c, g = cfg.closed_loop, cfg.closed_loop.pid
     return SymbolicIkFeedforwardPid(nominal, DofInput(c.period_s), c.period_s, _delay(cfg),
                                     SymbolicLimiter(cfg, nominal), pid_gains(cfg), g.z_filter_rad_s,
@@ -67,19 +70,22 @@ def _loop(cfg, controller, n):
 def _build(cfg, controller, n):
     _, plant, nominal, _ = models(cfg)
     c = cfg.closed_loop
-    F = fed_loop_function(plant, _law(cfg, controller, nominal), c.period_s, c.substeps, STATE_NAMES,
-                          n, len(DofInput.names), SENSORS, _delay(cfg))
-    return F, plant
+    law = _law(cfg, controller, nominal)
+    engine = loop_engine(plant, law, c.period_s, c.substeps, STATE_NAMES, len(DofInput.names), SENSORS, _delay(cfg))
+    return engine, engine.run_function(n), plant, law
 
 
-def _case_data(cfg, plant):
-    """The plant's start, its motion inputs and the MRU's channels of one case, as ``ocp simulate``."""
+def _case_data(cfg, plant, law):
+    """The plant's start and the loop's columns of one case (its motion inputs, the MRU's
+    channels and, for the MPC, its predictions), as ``ocp simulate`` makes them."""
     n, rec = _periods(cfg), record(cfg)
     o = rec.offset
     inputs = interval_inputs(rec.values[o:o + n + 1], rec.rates[o:o + n + 1])
-    sensors = np.vstack([rec.measured[0][o:o + n].T, rec.measured[1][o:o + n].T])
+    parts = [inputs, rec.measured[0][o:o + n].T, rec.measured[1][o:o + n].T]
+    if getattr(law, "n_inputs", 0):
+        parts.append(mpc_prediction_columns(cfg, rec, law))
     x0 = np.asarray(plant.rest.start_state(inputs[:, 0])).ravel()
-    return x0, inputs, sensors
+    return x0, np.vstack(parts)
 
 
 def statistics(cfg, y, solver_failures=0):
@@ -124,24 +130,40 @@ def _run_compiled(cfg, cases):
     out = [None] * len(cases)
     configs = [with_sea_state(cfg, case, cfg.operability.duration_s) for case in cases]
     n = _periods(configs[0])
-    F, plant = _loop(cfg, cases[0].controller, n)
-    data = [_case_data(c, plant) for c in configs]
+    engine, F, plant, law = _loop(cfg, cases[0].controller, n)
+    data = [_case_data(c, plant, law) for c in configs]
+    fixed = plant.param_values[:len(PARAM_NAMES)]
+    acc0 = np.column_stack([engine.initial_acc(x0, law.initial_state(), fixed, col[:, 0]) for x0, col in data])
     start = time.perf_counter()
-    Y, _, LOG, X = run_fed_cases(F, np.column_stack([d[0] for d in data]), plant.param_values[:len(PARAM_NAMES)],
-                                 [d[1] for d in data], [d[2] for d in data])
+    outs = run_compiled(engine, acc0, fixed, [col for _, col in data], function=F)
     share = (time.perf_counter() - start) / len(cases)
     T = cfg.closed_loop.period_s
     for i, c in enumerate(configs):
-        bad = np.flatnonzero(~np.all(np.isfinite(X[i]), axis=0))
+        Y, _, LOG, X = engine.split(outs[i][1])
+        bad = np.flatnonzero(~np.all(np.isfinite(X), axis=0))
         if bad.size:
             out[i] = {"error": f"the closed loop diverged at t = {bad[0] * T:.6g} s"}
             continue
-        y = {name: Y[i, j] for j, name in enumerate(plant.output_names)}
+        y = {name: Y[j] for j, name in enumerate(plant.output_names)}
         try:
-            out[i] = {**statistics(c, y, LOG[i].sum() if LOG.shape[1] else 0), "run_time_s": share}
+            out[i] = {**statistics(c, y, _failures(law, LOG)), "run_time_s": share}
         except (ArithmeticError, ValueError) as err:
             out[i] = {"error": _one_line(err)}
     return out
+
+
+def _failures(law, log):
+    """The MPC's failed QPs, or the feedforward's Newton iterations that did not converge."""
+    if law.log_names[:1] == ("qp_ok",):
+        return int(np.count_nonzero(log[0] < 0.5))
+    return log.sum() if log.shape[0] else 0
+
+
+def compiles(cfg, controller):
+    """Whether ``controller`` runs as a compiled loop: the drives idle, the feedforward + PID,
+    and the MPC when it is the real-time iteration without a wall-clock step budget."""
+    m = cfg.closed_loop.mpc
+    return controller != "mpc" or (m.solver == "sqp-rti" and m.max_step_ms is None)
 
 
 def _one_line(err):
@@ -171,6 +193,6 @@ def _run_python(cfg, case):
 
 def run_cases(cfg, cases):
     """The statistics of each case (all of one controller), in order (``analysis/cases.py``)."""
-    if batch_controller(cases, CONTROLLERS) in COMPILED:
+    if compiles(cfg, batch_controller(cases, CONTROLLERS)):
         return _run_compiled(cfg, cases)
     return [_run_python(cfg, c) for c in cases]

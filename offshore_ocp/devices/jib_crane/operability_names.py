@@ -1,7 +1,8 @@
 """What a jib crane operability case is run with and gives back (no CasADi needed to read it)."""
 
 CONTROLLERS = ("idle", "pid", "mpc")
-COMPILED = frozenset({"idle", "pid"})
+# the MPC too: a file whose MPC cannot be compiled runs its cases one by one in the batch
+COMPILED = frozenset({"idle", "pid", "mpc"})
 
 # every statistic of a case, the columns of cases.csv and the names a criterion may use
 STATISTICS = (

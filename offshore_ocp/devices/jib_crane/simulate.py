@@ -29,6 +29,7 @@ from ...control.mpc import horizon_from_config, interval_function
 from ...control.mru_filter import complementary_filter
 from ...control.prediction import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
+from ...control.rti_law import RtiLaw, prediction_columns
 from ...motion.dof_input import NAMES, DofInput, interval_inputs
 from ...motion.irregular import dof_kinematics
 from ...motion.vessel import vessel_motion
@@ -157,6 +158,24 @@ def mpc_controller(cfg, rec, model, params, solver=None, predictor=None, delay=N
             return np.asarray(compiled["limit"](x, u)).ravel()
     return MpcController(horizon, pred, interval_function(model, c.period_s, m.steps_per_interval), d,
                          STATE_NAMES, limiter, interval_inputs)
+
+
+def mpc_law(cfg, compile=False):
+    """The file's MPC as a law of the loop engine (the real-time iteration, ``control/rti_law.py``)."""
+    from .codegen import controller
+
+    rti, limit = controller(cfg)
+    c = cfg.closed_loop
+    step = interval_function(rti.model, c.period_s, c.mpc.steps_per_interval)
+    return RtiLaw(rti, step, limit, STATE_NAMES, int(round(c.delay_s / c.period_s)), compile=compile)
+
+
+def mpc_prediction_columns(cfg, rec, law, predictor=None):
+    """The MPC law's inputs per period: the file's predictor on the case's MRU record."""
+    c = cfg.closed_loop
+    pred = predictor_from_config(c.mpc, c.period_s, (rec.values, rec.rates), rec.measured, rec.offset, predictor)
+    n, d = int(round(c.duration_s / c.period_s)), int(round(c.delay_s / c.period_s))
+    return prediction_columns(pred, interval_inputs, n, d, law.layout.N)
 
 
 def pid_gains(cfg):

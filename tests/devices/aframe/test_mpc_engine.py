@@ -42,7 +42,7 @@ def test_stepped_and_compiled_runs_of_the_mpc_are_equal(predictor):
     engine, acc0, fixed, columns = case_engine(cfg, Case("mpc", 150.0, 9.0, 2.5, 3))
     columns = columns[:, :150]                       # 15 s: past the predictor's first refit
     _, stepped = run_stepped(engine, acc0, fixed, columns)
-    (compiled,) = run_compiled(engine, acc0, fixed, [columns])
+    ((_, compiled),) = run_compiled(engine, acc0, fixed, [columns])
     scale = np.abs(stepped).max(axis=1, keepdims=True) + 1e-300
     assert np.all(np.abs(compiled - stepped) <= 1e-12 * scale)
     _, U, LOG, _ = engine.split(compiled)

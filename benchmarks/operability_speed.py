@@ -1,0 +1,118 @@
+"""Operability case speed: one A-frame case per controller, run by the compiled loop
+engine (mapaccum) and stepped from Python, at 120 s and 1200 s.
+
+The case: problems/aframe_operability.yaml's set-up with the MPC as sqp-rti (hpipm) and
+the multistep predictor, Hs 2 m, Tp 9 s, head seas, seed 1, the file's plant, noise and
+delay at 10 Hz. Modes, run in turn (A B A B) in this one process:
+
+- ``compiled``: ``operability.run_cases`` as a study's worker runs it (the MPC's phases
+  as C from the compile cache, the period Function mapaccum-ed over the run);
+- ``stepped``: the MPC as ``ocp simulate`` runs it, period by period from Python
+  (``operability.python_loop_case``), for the MPC only.
+
+Each figure is the wall time of the whole case (sea synthesis, MRU record, predictions,
+the loop, statistics), after a first untimed run that builds the loop (what a worker
+pays once per controller and duration). Target: an MPC case of 1200 s in <= 10 s.
+"""
+import os
+
+# one BLAS thread, as a study's workers run (set before numpy loads: the predictor's fits
+# are small, and a threaded BLAS on a busy machine spins)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import json  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+
+from offshore_ocp.analysis.cases import Case  # noqa: E402
+from offshore_ocp.devices.aframe import operability  # noqa: E402
+from offshore_ocp.io.config import load_config  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+PROBLEM = ROOT / "problems" / "aframe_operability.yaml"
+TARGET_S = 10.0
+
+
+def config():
+    cfg = load_config(PROBLEM)
+    mpc = cfg.closed_loop.mpc.model_copy(update={"solver": "sqp-rti", "predictor": "multistep"})
+    return cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"mpc": mpc})})
+
+
+def with_duration(cfg, duration_s):
+    return cfg.model_copy(update={"operability": cfg.operability.model_copy(update={"duration_s": duration_s})})
+
+
+def timed(run):
+    start = time.perf_counter()
+    out = run()
+    return time.perf_counter() - start, out
+
+
+def modes(controller):
+    compiled = lambda cfg, case: operability.run_cases(cfg, [case])[0]          # noqa: E731
+    stepped = lambda cfg, case: operability.python_loop_case(cfg, case)[0]      # noqa: E731
+    return {"compiled": compiled, "stepped": stepped} if controller == "mpc" else {"compiled": compiled}
+
+
+def measure(durations, repeats, stepped_repeats):
+    base, rows = config(), []
+    for duration in durations:
+        cfg = with_duration(base, duration)
+        for controller in ("idle", "pid", "mpc"):
+            case = Case(controller, 180.0, 9.0, 2.0, 1)
+            runs = modes(controller)
+            build_s, _ = timed(lambda: runs["compiled"](cfg, case))
+            times = {mode: [] for mode in runs}
+            results = {}
+            for i in range(repeats):
+                for mode, run in runs.items():
+                    if mode == "stepped" and i >= stepped_repeats:
+                        continue
+                    t, results[mode] = timed(lambda: run(cfg, case))
+                    times[mode].append(t)
+            row = {"duration_s": duration, "controller": controller, "first_run_s": build_s,
+                   "times_s": times, "median_s": {m: statistics.median(v) for m, v in times.items()},
+                   "efficiency_pct": {m: r["efficiency_pct"] for m, r in results.items()}}
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    return rows
+
+
+def markdown(rows, env, total_s):
+    lines = ["# Operability case speed: the loop engine compiled against stepped", "", *header_lines(env, total_s),
+             "", __doc__.split("\n\n", 1)[1].strip(), "",
+             "| duration [s] | controller | compiled, median [s] | stepped, median [s] | x real time (compiled) "
+             "| first run [s] | efficiency [%] |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        med = r["median_s"]
+        stepped = f"{med['stepped']:.2f}" if "stepped" in med else "-"
+        lines.append(f"| {r['duration_s']:g} | {r['controller']} | {med['compiled']:.2f} | {stepped} | "
+                     f"{r['duration_s'] / med['compiled']:.0f} | {r['first_run_s']:.1f} | "
+                     f"{r['efficiency_pct']['compiled']:.2f} |")
+    mpc = [r for r in rows if r["controller"] == "mpc" and r["duration_s"] == 1200.0]
+    if mpc:
+        t = mpc[0]["median_s"]["compiled"]
+        lines += ["", f"Target: an MPC case of 1200 s in <= {TARGET_S:g} s: {t:.2f} s, "
+                      f"{'met' if t <= TARGET_S else 'MISSED'}."]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    args, command = arguments("operability_speed.py", __doc__, "120 s only, 1 repeat", argv)
+    load_start, start = load_average(), time.perf_counter()
+    durations = (120.0,) if args.quick else (120.0, 1200.0)
+    rows = measure(durations, 1 if args.quick else 3, 1)
+    env = environment(command, load_start, load_average())
+    out = Path(args.out_dir)
+    name = "operability_speed_quick" if args.quick else "operability_speed"
+    (out / f"{name}.json").write_text(json.dumps({"environment": env, "rows": rows}, indent=2) + "\n")
+    (out / f"{name}.md").write_text(markdown(rows, env, time.perf_counter() - start))
+
+
+if __name__ == "__main__":
+    main()
