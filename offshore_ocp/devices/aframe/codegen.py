@@ -2,7 +2,7 @@
 (speed window, then acceleration limit: ``simulate.mpc_controller``'s limiter)."""
 import casadi as ca
 
-from ...control.symbolic_heave_pid import clamp_acceleration_expr
+from .heave_pid import clamp_acceleration_expr
 from .model import STATE_NAMES
 from .problem import parameters
 from .simulate import receding_horizon, scenario

@@ -23,8 +23,8 @@ from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
 from ...control.compiled_fed_loop import SymbolicIdle
 from ...control.loop_engine import loop_engine, run_compiled
-from ...control.symbolic_heave_pid import SymbolicFeedforwardPid
 from ...motion.pulley_input import interval_inputs
+from .heave_pid import SymbolicFeedforwardPid
 from .loop import plant_model
 from .model import STATE_NAMES
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
