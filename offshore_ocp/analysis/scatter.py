@@ -11,6 +11,7 @@ exceed the operational limit alpha x limiting Hs at the bin's Tp centre. The upp
 the conservative reading of a bin: every sea state in it is at most that high.
 """
 import csv
+import io
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -59,11 +60,24 @@ def _edges(bins, path, what):
     return np.r_[lows, highs[-1]]
 
 
+def _rows(path):
+    """The non-empty CSV rows of a scatter table, read through the reader of every input file
+    (a regular file within :data:`~offshore_ocp.io.input_file.TABLE_BYTES`, UTF-8)."""
+    from ..io.input_file import read_input_text
+    text = read_input_text(path, what="scatter table")
+    try:
+        return [r for r in csv.reader(io.StringIO(text, newline="")) if r]
+    except csv.Error as err:
+        raise ValueError(f"{path}: not a CSV table ({err})") from None
+
+
 def read_metocean_stats(path=None):
     """The diagram of a scatter table in the metocean-stats format (default: the shipped one)."""
     path = Path(path) if path is not None else default_scatter_file()
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = [r for r in csv.reader(f) if r]
+    return _metocean_stats(_rows(path), path)
+
+
+def _metocean_stats(rows, path):
     if len(rows) < 2 or not rows[0] or rows[0][0].strip().upper() != "HS/TP":
         raise ValueError(f"{path}: not a metocean-stats scatter table (first cell must be HS/TP)")
     tp_bins = [_bin(c, path) for c in rows[0][1:]]
@@ -91,8 +105,10 @@ def read_long_format(path):
     the next lower Hs of the table, or 0), its Tp as the column's Tp; the Tp bins' edges
     lie halfway between the table's Tp values."""
     path = Path(path)
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = [r for r in csv.reader(f) if r]
+    return _long_format(_rows(path), path)
+
+
+def _long_format(rows, path):
     header = [c.strip() for c in rows[0]] if rows else []
     missing = [c for c in LONG_COLUMNS if c not in header]
     if missing:
@@ -122,14 +138,11 @@ def read_scatter(path=None):
     if path is None:
         return read_metocean_stats()
     path = Path(path)
-    try:
-        with open(path, newline="", encoding="utf-8") as f:
-            first = next(csv.reader(f), [""])
-    except (OSError, UnicodeDecodeError) as err:
-        raise ValueError(f"{path}: cannot read the scatter table ({type(err).__name__})") from None
+    rows = _rows(path)
+    first = rows[0] if rows else [""]
     if first and first[0].strip().upper() == "HS/TP":
-        return read_metocean_stats(path)
-    return read_long_format(path)
+        return _metocean_stats(rows, path)
+    return _long_format(rows, path)
 
 
 def workable(diagram, tp_s, limiting_hs_m, alpha=1.0):

@@ -1,8 +1,10 @@
 """Reading a problem file's text: its bytes, their encoding and the YAML in them.
 
 A problem file is a few kilobytes of UTF-8 YAML. What is not is refused with one line before
-it costs anything: a file past :data:`MAX_BYTES` without reading it all, an image or an
-archive by its first bytes, another encoding by its byte-order mark or its first bad byte,
+it costs anything: by the reader of every input file (:mod:`.input_file`), anything but a
+regular file, a file past :data:`MAX_BYTES` without reading it all, an image or an archive by
+its first bytes, another encoding by its byte-order mark or its first bad byte; here,
+a control character the YAML reader refuses (its line and column named),
 and YAML whose aliases would expand past :data:`MAX_NODES` values ("billion laughs": a few
 lines whose aliases nest a billion values) while it is being composed, before anything is
 built from it. A key given twice in a block is refused too: YAML keeps the last one silently.
@@ -10,45 +12,24 @@ built from it. A key given twice in a block is refused too: YAML keeps the last 
 Numbers with an exponent and no dot (``5.0265e8``) are numbers here, as in YAML 1.2; PyYAML,
 a YAML 1.1 reader, takes them as text.
 """
-import os
 import re
-import stat
 
 import yaml
 
 from ..schema.numbers import EXPONENT_FORM
+from .input_file import InputFileError, decode_text, read_input_bytes
 
 MAX_BYTES = 4 * 1024 * 1024
 MAX_NODES = 10_000
 MAX_DEPTH = 50
 
-# first bytes of the files most often given by mistake (none of them starts a YAML text)
-MAGIC = (
-    (b"\x89PNG\r\n\x1a\n", "a binary file (PNG image)"),
-    (b"\xff\xd8\xff", "a binary file (JPEG image)"),
-    (b"GIF87a", "a binary file (GIF image)"),
-    (b"GIF89a", "a binary file (GIF image)"),
-    (b"%PDF-", "a binary file (PDF document)"),
-    (b"\x1f\x8b", "a gzip file: decompress it first"),
-    *((b"BZh%d1AY&SY" % level, "a bzip2 file: decompress it first") for level in range(1, 10)),
-    (b"\xfd7zXZ\x00", "an xz file: decompress it first"),
-    (b"\x28\xb5\x2f\xfd", "a zstd file: decompress it first"),
-    (b"PK\x03\x04", "a zip archive (or an Office document)"),
-    (b"7z\xbc\xaf\x27\x1c", "a 7-zip archive"),
-    (b"\x7fELF", "a binary file (an executable)"),
-    (b"\x89HDF\r\n\x1a\n", "a binary file (HDF5 or netCDF-4 data)"),
-    (b"CDF\x01", "a binary file (netCDF data)"),
-    (b"CDF\x02", "a binary file (netCDF data)"),
-    (b"\x93NUMPY", "a binary file (NumPy array)"),
-)
-BOMS = (
-    (b"\xff\xfe\x00\x00", "a UTF-32 file: save it as UTF-8"),
-    (b"\x00\x00\xfe\xff", "a UTF-32 file: save it as UTF-8"),
-    (b"\xff\xfe", "a UTF-16 file: save it as UTF-8"),
-    (b"\xfe\xff", "a UTF-16 file: save it as UTF-8"),
-)
-UTF8_BOM = b"\xef\xbb\xbf"
 MERGE_TAG = "tag:yaml.org,2002:merge"
+# YAML types no key of a problem file holds, refused where they are written (pydantic would
+# take a set's items, in no order, as a vector's, and the bytes of !!binary as a text)
+FOREIGN_TAGS = {"tag:yaml.org,2002:set": "a set (!!set) has no order: write a list [x, y, z]",
+                "tag:yaml.org,2002:omap": "an ordered map (!!omap): write a block of keys",
+                "tag:yaml.org,2002:pairs": "a list of pairs (!!pairs): write a block of keys",
+                "tag:yaml.org,2002:binary": "binary data (!!binary): no key of a problem file holds it"}
 
 
 class ProblemTextError(ValueError):
@@ -60,59 +41,23 @@ def read_problem_text(path):
     return load_yaml(decode(read_bytes(path)))
 
 
-# ----------------------------------------------------------------------------- bytes
+# ----------------------------------------------------------------------------- bytes and encoding
 
 
 def read_bytes(path):
-    """The file's bytes, at most MAX_BYTES of them; every OSError as one line."""
+    """The file's bytes (a regular file of at most MAX_BYTES); every OSError as one line."""
     try:
-        with open(path, "rb") as f:
-            info = os.fstat(f.fileno())
-            if stat.S_ISREG(info.st_mode) and info.st_size > MAX_BYTES:
-                raise ProblemTextError(_too_large(info.st_size))
-            data = f.read(MAX_BYTES + 1)       # a pipe or a device tells no size
-    except FileNotFoundError:
-        raise ProblemTextError("no such problem file") from None
-    except IsADirectoryError:
-        raise ProblemTextError("a directory, not a problem file") from None
-    except OSError as err:
-        raise ProblemTextError(f"cannot read it: {err.strerror or err}") from None
-    if len(data) > MAX_BYTES:
-        raise ProblemTextError(_too_large(None))
-    return data
-
-
-def _too_large(size):
-    shown = f" ({size / 1e6:.1f} MB)" if size is not None else ""
-    return f"larger than {MAX_BYTES // (1024 * 1024)} MB{shown}: not a problem file"
-
-
-# ----------------------------------------------------------------------------- encoding
+        return read_input_bytes(path, limit=MAX_BYTES, what="problem file")
+    except InputFileError as err:
+        raise ProblemTextError(err.reason) from None
 
 
 def decode(data):
     """The text of ``data``: UTF-8, a UTF-8 byte-order mark dropped."""
-    for head, what in BOMS + MAGIC:
-        if data.startswith(head):
-            raise ProblemTextError(what)
-    data = data.removeprefix(UTF8_BOM)
-    if b"\x00" in data:
-        raise ProblemTextError(_what_has_nul(data))
     try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as err:
-        line = data.count(b"\n", 0, err.start) + 1
-        raise ProblemTextError(f"not UTF-8 text (byte 0x{data[err.start]:02x} at line {line}): "
-                               f"save it as UTF-8") from None
-
-
-def _what_has_nul(data):
-    """UTF-16 without a byte-order mark has a NUL in every other byte of ASCII text."""
-    head = data[:512]
-    if head[1::2].count(0) > 0.4 * len(head[1::2]) or head[0::2].count(0) > 0.4 * len(head[0::2]):
-        return "a UTF-16 file: save it as UTF-8"
-    line = data.count(b"\n", 0, data.index(b"\x00")) + 1
-    return f"a binary file (a NUL byte at line {line})"
+        return decode_text(data)
+    except ValueError as err:
+        raise ProblemTextError(str(err)) from None
 
 
 # ----------------------------------------------------------------------------- YAML
@@ -143,6 +88,9 @@ class ProblemLoader(yaml.SafeLoader):
         before = self._nodes
         node = super().compose_node(parent, index)
         self._depth -= 1
+        if node.tag in FOREIGN_TAGS:
+            raise ProblemTextError(f"line {node.start_mark.line + 1}, column {node.start_mark.column + 1}: "
+                                   f"{FOREIGN_TAGS[node.tag]}")
         self._count(1, node.start_mark.line + 1, "")
         self._sizes[id(node)] = self._nodes - before
         return node
@@ -189,9 +137,14 @@ def _no_duplicate_keys(loader, node):
 
 def load_yaml(text):
     """The one YAML document in ``text``; ProblemTextError naming the line of what is wrong."""
-    loader = ProblemLoader(text)
+    try:
+        loader = ProblemLoader(text)        # the reader refuses a control character at once
+    except yaml.reader.ReaderError as err:
+        raise ProblemTextError(_control_character(text, err)) from None
     try:
         return loader.get_single_data()
+    except yaml.reader.ReaderError as err:
+        raise ProblemTextError(_control_character(text, err)) from None
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark or err.context_mark
         where = f" at line {mark.line + 1}" if mark is not None else ""
@@ -201,3 +154,13 @@ def load_yaml(text):
         raise ProblemTextError(f"not valid YAML: {' '.join(str(err).split())}") from None
     finally:
         loader.dispose()
+
+
+def _control_character(text, err):
+    """Where the YAML reader found a character YAML does not allow (a BEL, an escape ...)."""
+    at = max(0, min(err.position, len(text)))
+    line = text.count("\n", 0, at) + 1
+    column = at - (text.rfind("\n", 0, at) + 1) + 1
+    char = err.character if isinstance(err.character, int) else ord(str(err.character)[:1] or "?")
+    return (f"line {line}, column {column}: the control character U+{char:04X}, which YAML does not allow; "
+            "remove it")

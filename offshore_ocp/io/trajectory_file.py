@@ -4,16 +4,14 @@ import csv
 
 import numpy as np
 
+from .input_file import read_input_text
+
 MAX_BYTES = 200 * 2**20       # a 3600 s horizon at 1 ms steps and ten columns is about 60 MB
 
 
 def read_trajectories(path, columns, horizon_s):
     """{column: array} of the file, or ValueError("<path>: reason") naming what is wrong."""
-    size = path.stat().st_size
-    if size > MAX_BYTES:
-        raise ValueError(f"{path}: {size / 2**20:.0f} MB, more than a trajectories.csv of ocp solve "
-                         f"({MAX_BYTES // 2**20} MB)")
-    text = _text(path)
+    text = read_input_text(path, limit=MAX_BYTES, what="trajectories.csv of ocp solve")
     if not text.endswith("\n"):
         raise ValueError(f"{path}: the last line has no end: the file is cut off")
     rows = list(csv.reader(text.splitlines()))
@@ -25,13 +23,6 @@ def read_trajectories(path, columns, horizon_s):
     table = {n: values[:, i] for i, n in enumerate(names)}
     _check_time(table["t_s"], path, horizon_s)
     return table
-
-
-def _text(path):
-    try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise ValueError(f"{path}: not a text file") from None
 
 
 def _numbers(rows, path):

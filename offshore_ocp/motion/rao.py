@@ -27,6 +27,7 @@ there: heave 0.9998 at 0.105 rad/s); above the last frequency the RAO is 0 (wave
 shorter than the vessel; the shipped table is below 0.014 there).
 """
 import csv
+import io
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -48,6 +49,10 @@ FWD_PORT_UP_TO_MSS = np.array([1.0, -1.0, -1.0, 1.0, -1.0, -1.0])
 _MIRROR = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 
 FRAMES = ("project", "mss")
+#: the largest |RAO| a table may hold, m/m and rad/m: a moored or floating vessel's resonant
+#: heave or roll is a few metres (radians) per metre of wave; a hundred is a unit or a column
+#: mistaken (a WAMIT MOD of 1e300 would turn every statistic into inf)
+MAX_RAO = 100.0
 COLUMNS = ("heading_deg", "omega_rad_s", "dof", "amplitude", "phase_rad")
 
 
@@ -101,33 +106,12 @@ class RaoTable:
         path = Path(path)
         if axes not in ("mss", "fwd-port-up"):
             raise ValueError(f"axes must be 'mss' or 'fwd-port-up', not {axes!r}")
-        with open(path, newline="") as f:
-            reader = csv.DictReader(f)
-            missing = [c for c in COLUMNS if c not in (reader.fieldnames or ())]
-            if missing:
-                raise ValueError(f"{path}: missing column(s) {', '.join(missing)}; "
-                                 f"expected {', '.join(COLUMNS)}")
-            records = {}
-            for line, row in enumerate(reader, start=2):
-                try:
-                    heading = float(row["heading_deg"]) % 360.0
-                    omega = float(row["omega_rad_s"])
-                    amp = float(row["amplitude"])
-                    phase = float(row["phase_rad"])
-                except (TypeError, ValueError):
-                    raise ValueError(f"{path}:{line}: not a number in {row}") from None
-                dof = (row["dof"] or "").strip().lower()
-                if dof not in DOF_NAMES:
-                    raise ValueError(f"{path}:{line}: dof {row['dof']!r} is not one of {DOF_NAMES}")
-                if not (np.isfinite(amp) and np.isfinite(phase) and np.isfinite(omega)):
-                    raise ValueError(f"{path}:{line}: non-finite value")
-                if amp < 0 or omega <= 0:
-                    raise ValueError(f"{path}:{line}: amplitude must be >= 0 and omega > 0")
-                key = (round(heading, 9), round(omega, 9), DOF_NAMES.index(dof))
-                if key in records:
-                    raise ValueError(f"{path}:{line}: duplicate entry for {dof} at "
-                                     f"heading {heading} deg, omega {omega} rad/s")
-                records[key] = amp * np.exp(1j * phase)
+        from ..io.input_file import read_input_text
+        text = read_input_text(path, what="RAO table")
+        try:
+            records = _csv_records(csv.DictReader(io.StringIO(text, newline="")), path)
+        except csv.Error as err:
+            raise ValueError(f"{path}: not a CSV table ({err})") from None
         return table_from_records(records, path, axes)
 
     # ------------------------------------------------------------ interpolation
@@ -183,6 +167,36 @@ class RaoTable:
         return self.values * _frame_signs(frame)[:, None, None]
 
 
+def _csv_records(reader, path):
+    """{(heading, omega, dof index): complex RAO} of the rows of an RAO CSV table."""
+    missing = [c for c in COLUMNS if c not in (reader.fieldnames or ())]
+    if missing:
+        raise ValueError(f"{path}: missing column(s) {', '.join(missing)}; "
+                         f"expected {', '.join(COLUMNS)}")
+    records = {}
+    for line, row in enumerate(reader, start=2):
+        try:
+            heading = float(row["heading_deg"]) % 360.0
+            omega = float(row["omega_rad_s"])
+            amp = float(row["amplitude"])
+            phase = float(row["phase_rad"])
+        except (TypeError, ValueError):
+            raise ValueError(f"{path}:{line}: not a number in {row}") from None
+        dof = (row["dof"] or "").strip().lower()
+        if dof not in DOF_NAMES:
+            raise ValueError(f"{path}:{line}: dof {row['dof']!r} is not one of {DOF_NAMES}")
+        if not (np.isfinite(amp) and np.isfinite(phase) and np.isfinite(omega)):
+            raise ValueError(f"{path}:{line}: non-finite value")
+        if amp < 0 or omega <= 0:
+            raise ValueError(f"{path}:{line}: amplitude must be >= 0 and omega > 0")
+        key = (round(heading, 9), round(omega, 9), DOF_NAMES.index(dof))
+        if key in records:
+            raise ValueError(f"{path}:{line}: duplicate entry for {dof} at "
+                             f"heading {heading} deg, omega {omega} rad/s")
+        records[key] = amp * np.exp(1j * phase)
+    return records
+
+
 def point_rao(dof_rao, point):
     """Translation RAOs (3, ...) of a point r of the hull from the six DOFs' RAOs (6, ...), in
     the axes of both: t + theta x r, the first order of (10.41)'s T_D."""
@@ -194,7 +208,11 @@ def point_rao(dof_rao, point):
 def table_from_records(records, path, axes="mss"):
     """A checked :class:`RaoTable` from ``{(heading_deg, omega, dof index): complex RAO}`` in
     the file's ``axes`` ("mss" or "fwd-port-up"): a full grid, a 0..180 table mirrored to
-    360, converted to MSS axes, its long-wave heave sign checked."""
+    360, converted to MSS axes, its long-wave heave sign checked, every RAO finite and within
+    :data:`MAX_RAO`."""
+    if not records:
+        raise ValueError(f"{path}: no rows: the table holds no RAO")
+    _check_bound(records, path)
     headings = np.array(sorted({k[0] for k in records}))
     omegas = np.array(sorted({k[1] for k in records}))
     values = np.full((6, headings.size, omegas.size), np.nan, dtype=complex)
@@ -219,6 +237,14 @@ def table_from_records(records, path, axes="mss"):
     table = RaoTable(headings, omegas, values, source=str(path))
     _check_heave_sign(table, path, axes)
     return table
+
+
+def _check_bound(records, path):
+    for (h, w, d), v in records.items():
+        if not np.isfinite(v) or abs(v) > MAX_RAO:
+            unit = "m/m" if d < 3 else "rad/m"
+            raise ValueError(f"{path}: the {DOF_NAMES[d]} RAO {abs(v):.3g} {unit} at heading {h:g} deg, omega "
+                             f"{w:.6g} rad/s is beyond any physical bound ({MAX_RAO:g} {unit}): not a motion RAO")
 
 
 def _check_full_grid(values, headings, omegas, path):

@@ -134,8 +134,8 @@ def _open(path):
     except ImportError:
         raise ValueError(f"{path}: reading a Capytaine dataset needs xarray, install it with "
                          "pip install '.[bem]'") from None
-    if not path.is_file():
-        raise ValueError(f"{path}: no such file")
+    from ..io.input_file import check_input_file
+    check_input_file(path, what="Capytaine dataset")
     try:
         with xr.open_dataset(path) as ds:
             return ds.load()

@@ -67,13 +67,10 @@ def _records(path, ulen):
 
 
 def _text(path):
-    try:
-        return path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as err:
-        raise ValueError(f"{path}: not a text file (byte {err.object[err.start]:#04x} at offset "
-                         f"{err.start})") from None
-    except OSError as err:
-        raise ValueError(f"{path}: cannot be read: {err.strerror or err}") from None
+    """The file's text, through the reader of every input file (a regular UTF-8 file of at
+    most :data:`~offshore_ocp.io.input_file.TABLE_BYTES`)."""
+    from ..io.input_file import read_input_text
+    return read_input_text(path, what="WAMIT file")
 
 
 def _parse_line(fields, path, line_no):

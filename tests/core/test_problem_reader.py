@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from conftest import run_cli
 
-from offshore_ocp.io import problem_text
+from offshore_ocp.io import input_file, problem_text
 from offshore_ocp.io.config import ConfigError, load_config
 from offshore_ocp.io.problem_text import MAX_BYTES, MAX_DEPTH, MAX_NODES, read_problem_text
 
@@ -182,7 +182,7 @@ def test_a_name_too_long(tmp_path):
 def test_any_os_error_is_one_line(tmp_path, monkeypatch, code):
     def refuse(*args, **kwargs):
         raise OSError(code, os.strerror(code))
-    monkeypatch.setattr(problem_text, "open", refuse, raising=False)
+    monkeypatch.setattr(input_file.os, "open", refuse)
     path = written(tmp_path, TEXT)
     assert refusal(path) == f"cannot read it: {os.strerror(code)}"
 

@@ -185,7 +185,7 @@ def test_a_file_of_other_text_is_refused(tmp_path):
         read_wamit(path)
     path = tmp_path / "binary.4"
     path.write_bytes(b"\x89PNG\r\n\x1a\n\x00\xff")
-    with pytest.raises(ValueError, match=r"binary\.4: not a text file"):
+    with pytest.raises(ValueError, match=r"binary\.4: a binary file \(PNG image\)"):
         read_wamit(path)
 
 
