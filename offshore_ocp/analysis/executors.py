@@ -10,6 +10,7 @@ import socket
 import time
 
 from ..devices import REGISTRY
+from .store import case_provenance
 
 
 def worker_name():
@@ -18,7 +19,8 @@ def worker_name():
 
 def evaluate(device, cfg, cases):
     """[(case, record)] of one batch: the device's statistics, or its error, the wall time
-    per case (a batch's time shared out) and the worker that ran it."""
+    per case (a batch's time shared out), the worker that ran it and the provenance of the
+    code that did (:func:`~.store.case_provenance`, taken on the worker)."""
     start = time.perf_counter()
     module = REGISTRY[device].module("operability")
     try:
@@ -31,7 +33,8 @@ def evaluate(device, cfg, cases):
     out = []
     for case, result in zip(cases, results):
         record = {"statistics": {k: v for k, v in result.items() if k not in ("error", "run_time_s")},
-                  "error": result.get("error"), "wall_time_s": result.get("run_time_s", share), "worker": name}
+                  "error": result.get("error"), "wall_time_s": result.get("run_time_s", share), "worker": name,
+                  "provenance": case_provenance(name)}
         out.append((case, record))
     return out
 

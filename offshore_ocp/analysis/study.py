@@ -15,7 +15,7 @@ from .cases import cell_cases
 from .criteria import Criterion, check
 from .executors import batches
 from .search import column_search
-from .store import case_key
+from .store import case_key, code_identity
 
 
 def criteria_of(block):
@@ -68,14 +68,29 @@ def _run_round(cfg, device, executor, store, run, cases, identity, progress):
         progress.update(len(cases) - len(missing))
 
     def on_done(case, record):
-        store.add(keys[case], {**record, "case": case.parameters()})
-        run.records[case] = store.cases[keys[case]]
+        record = {**record, "case": case.parameters()}
+        other = _other_code(record)
+        if other is None:
+            store.add(keys[case], record)
+        else:                   # a worker of another toolkit: its numbers are not this code's
+            record.update(statistics={}, error=other)
+        run.records[case] = record
         run.computed += 1
         if progress is not None:
             progress.update(1)
 
     compiled = device.module("operability").COMPILED
     executor.run(device.name, cfg, batches(missing, compiled, executor.workers), on_done)
+
+
+def _other_code(record):
+    """Why a record from a worker cannot be stored under this code's key, or None."""
+    theirs, ours = record.get("provenance") or {}, code_identity()
+    if theirs.get("code_sha256") == ours["code_sha256"]:
+        return None
+    return (f"computed by offshore_ocp {theirs.get('offshore_ocp', '?')} (code {str(theirs.get('code_sha256'))[:12]}) "
+            f"on {record.get('worker') or 'a worker'}, not this toolkit's {ours['offshore_ocp']} (code "
+            f"{ours['code_sha256'][:12]}): install the same offshore_ocp on the cluster")
 
 
 def run_study(cfg, device, executor, store, progress=None):
