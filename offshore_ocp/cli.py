@@ -9,7 +9,7 @@
                  [--qp-solver hpipm|qrqp|osqp|daqp] [--predictor multistep|kalman|autoregressive|perfect]
                  [--compiled DIR] [--record] [--out DIR] [--no-plot]   (A-frame, jib crane)
     ocp codegen FILE --out DIR [--qp-solver ...] [--build]   (the MPC step as C code)
-    ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--fresh]
+    ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--dashboard] [--fresh]
                  [--no-plot] [--no-progress]        (the file's operability block, on Dask)
     ocp vessel FILE [--hs M --tp S [--heading-deg D]] [--out DIR] [--no-plot]
                  (the RAO table, and in a sea the motions of the vessel and the device's points)
@@ -396,6 +396,8 @@ def parser():
                    help="worker processes of the local Dask cluster (default: one per core; 0: run in this "
                         "process, no Dask)")
     o.add_argument("--scheduler", default=None, help="run on an existing Dask cluster, e.g. tcp://host:8786")
+    o.add_argument("--dashboard", action="store_true",
+                   help="serve the local cluster's Dask dashboard on a free port of 127.0.0.1 (default: none)")
     o.add_argument("--fresh", action="store_true", help="forget the stored cases and run everything")
     o.add_argument("--no-plot", action="store_true", help="skip operability.png and polar.png")
     o.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -77,6 +77,9 @@ def run_vessel(args, load, device_offering, input_error, output_folder, write_ou
     sea = _sea(args, getattr(getattr(cfg, "vessel", None), "sea_state", None), input_error)
     try:
         view = device.view(cfg, sea)
+        if view.sea is not None:
+            from .analysis.vessel_response import check_sea_band, sea_parts
+            check_sea_band(view.rao, sea_parts(view.sea))
     except ValueError as err:
         raise input_error(f"{args.file}: {err}") from None
     summary = summary_of(view)

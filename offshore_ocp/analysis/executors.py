@@ -55,6 +55,26 @@ def batches(cases, compiled, workers, largest=16):
     return tasks
 
 
+def local_cluster(n, dashboard=False):
+    """A LocalCluster of ``n`` single-threaded worker processes on 127.0.0.1, its dashboard on
+    a free loopback port when asked, else none; the workers start with SIGINT ignored (a
+    disposition a spawned process keeps, and Python leaves as it finds it)."""
+    import logging
+    import signal
+    import warnings
+
+    from dask.distributed import LocalCluster
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        with warnings.catch_warnings():         # e.g. "port in use": not the user's business
+            warnings.simplefilter("ignore")
+            return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                dashboard_address="127.0.0.1:0" if dashboard else None,
+                                silence_logs=logging.ERROR)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 class SerialExecutor:
     """Every case in this process, one batch after another (no Dask)."""
 
@@ -74,13 +94,15 @@ class DaskExecutor:
     """Cases on Dask: a LocalCluster of ``workers`` processes (one thread each), or the
     cluster whose scheduler is at ``scheduler`` (``tcp://host:8786``). A worker lost
     mid-task has its task rerun elsewhere by the scheduler; ``retries`` more for a task
-    that raised."""
+    that raised.
 
-    def __init__(self, workers=None, scheduler=None, retries=2):
-        import logging
-        import warnings
+    The local cluster listens on the loopback only (scheduler, workers and, with
+    ``dashboard``, the dashboard on a free port of 127.0.0.1; without it no dashboard). Its
+    worker processes ignore SIGINT: a Ctrl-C at a terminal reaches the whole process group,
+    and the workers are shut down by this process, which tells the user in one line."""
 
-        from dask.distributed import Client, LocalCluster
+    def __init__(self, workers=None, scheduler=None, retries=2, dashboard=False):
+        from dask.distributed import Client
 
         self.retries = int(retries)
         self.cluster, self._problem = None, None
@@ -89,13 +111,14 @@ class DaskExecutor:
             self.description = f"the Dask scheduler at {scheduler}"
         else:
             n = int(workers or os.cpu_count() or 1)
-            with warnings.catch_warnings():         # e.g. "port 8787 in use": not the user's business
-                warnings.simplefilter("ignore")
-                self.cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                            dashboard_address=":0", silence_logs=logging.ERROR)
+            self.cluster = local_cluster(n, dashboard)
             self.client = Client(self.cluster)
             self.description = f"a local Dask cluster of {n} worker processes"
         self.workers = len(self.client.scheduler_info()["workers"])
+
+    @property
+    def dashboard_link(self):
+        return None if self.cluster is None else getattr(self.cluster, "dashboard_link", None)
 
     def run(self, device, cfg, tasks, on_done):
         from dask.distributed import as_completed

@@ -78,6 +78,50 @@ def part_response(view, part, omega):
     return dofs, points
 
 
+#: the largest share of a sea's energy (in the range the seas are drawn over, [0.5, 4] w_p) a
+#: table may leave out: a significant amplitude is 2 sqrt(m0), so a response misread on 1 % of
+#: the energy moves it by about 0.5 % when the response there is of the size of the rest; a
+#: larger share can move it by anything (a table that stops at 7.5 s in a Tp 9 s sea holds half
+#: of it and halves the heave)
+MAX_SHARE_OUTSIDE = 0.01
+#: the response at the table's highest frequency, as a share of the table's largest, below
+#: which the zero the table gives above it is the short-wave limit (the shipped table: 1.3 %)
+SHORT_WAVE_SHARE = 0.05
+
+
+def band_outside(table, part):
+    """(share of the part's energy below the table where the held first column is not the
+    long-wave limit, share above it where the table has not fallen off), of the energy in the
+    range the seas are drawn over."""
+    from ..motion.rao import long_wave_check
+    low, high = default_omega_range(part.tp)
+    total = sp.jonswap_moment(0, part.hs, part.tp, part.gamma, low, high)
+    w0, w1 = float(table.omegas[0]), float(table.omegas[-1])
+    below = above = 0.0
+    if w0 > low and long_wave_check(table)["heave_z"] != "down":
+        below = sp.jonswap_moment(0, part.hs, part.tp, part.gamma, low, min(w0, high)) / total
+    peak = np.abs(table.values).max(axis=(1, 2))
+    top = np.abs(table.values[:, :, -1]).max(axis=1)
+    if w1 < high and np.any(top > SHORT_WAVE_SHARE * np.maximum(peak, 1e-12)):
+        above = sp.jonswap_moment(0, part.hs, part.tp, part.gamma, max(w1, low), high) / total
+    return below, above
+
+
+def check_sea_band(table, parts):
+    """ValueError naming the share of a sea's energy the table leaves out, when more than
+    :data:`MAX_SHARE_OUTSIDE` (below: periods longer than the table's, which does not reach the
+    long-wave limit; above: shorter periods, where its response has not fallen off)."""
+    for part in parts:
+        below, above = band_outside(table, part)
+        for share, side, fix in ((below, "longer", "longest"), (above, "shorter", "shortest")):
+            if share > MAX_SHARE_OUTSIDE:
+                edge = 2.0 * math.pi / float(table.omegas[0] if side == "longer" else table.omegas[-1])
+                raise ValueError(f"{table.source}: the table's {fix} period is {edge:.3g} s, and "
+                                 f"{100 * share:.1f} % of the energy of the sea Hs {part.hs:g} m, Tp {part.tp:g} s "
+                                 f"lies at {side} periods "
+                                 f"(more than {100 * MAX_SHARE_OUTSIDE:g} % is refused): extend the table's periods")
+
+
 def omega_grid(view, points=2001):
     """The frequencies the spectra are integrated over: every part's range, within the table's."""
     ranges = [default_omega_range(p.tp) for p in sea_parts(view.sea)]

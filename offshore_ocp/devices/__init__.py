@@ -21,9 +21,14 @@ def offering(verb: str) -> list[str]:
 
 
 def build_problem(cfg, source=None, method=None):
-    """The Ocp a problem file describes (for ``method``; default the file's own)."""
+    """The Ocp a problem file describes (for ``method``; default the file's own). The memory
+    estimate of a multiple-shooting NLP applies to the methods that build one (ipopt, sqp):
+    Nelder-Mead simulates, and a device's own runs (the reel's pid) build no NLP."""
+    from ..ocp.multiple_shooting import SOLVER_OPTIONS
     from ..ocp.size import check_ocp_size
-    ocp = device_of(cfg).problem.build(cfg, method or cfg.solver.method)
-    check_ocp_size(ocp)
+    method = method or cfg.solver.method
+    ocp = device_of(cfg).problem.build(cfg, method)
+    if method in SOLVER_OPTIONS:
+        check_ocp_size(ocp)
     ocp.source = source
     return ocp

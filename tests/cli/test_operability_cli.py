@@ -224,7 +224,7 @@ def test_bad_files_and_folders_exit_2_in_one_line(tmp_path, write_problem, capsy
     (tmp_path / "file").write_text("x")
     code, _, err = run(["operability", path, "--out", tmp_path / "file"], capsys)
     assert code == 2 and "--out" in err and "not a folder" in err
-    for content, why in ((None, "no such file"), ("HS/TP,oops\n1-2 | 3%,x\n", "scatter")):
+    for content, why in ((None, "no such scatter table"), ("HS/TP,oops\n1-2 | 3%,x\n", "scatter")):
         if content is not None:
             (tmp_path / "bad.csv").write_text(content)
         path = study_file(write_problem, "s.yaml", scatter={"file": "bad.csv" if content else "none.csv"})

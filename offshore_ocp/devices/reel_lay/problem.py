@@ -102,6 +102,9 @@ def build(cfg, method):
     itself when that is null); the plant the closed loops run and the drive is replayed
     on is ``ocp.setup.lay``."""
     from .optimal import drive_ocp
+    from .schema import check_optimal_grid
+    if method == "ipopt":
+        check_optimal_grid(cfg)
     lay = lay_from_config(cfg)
     smoothing = cfg.solver.contact_smoothing_m
     model_lay = lay if smoothing is None else lay_from_config(cfg, smoothing)

@@ -238,9 +238,25 @@ class ReelLayProblem(ProblemBase):
         return self
 
     @model_validator(mode="after")
+    def _optimal_grid(self):
+        if self.solver.method == "ipopt":
+            check_optimal_grid(self)
+        return self
+
+    @model_validator(mode="after")
     def _no_vessel(self):
         if self.vessel is not None:
             raise ValueError("vessel: not used by reel_lay; the vessel's motion is vessel_swaying")
         if self.pipeline.tip_depth >= self.seabed.depth:
             raise ValueError("pipeline.tip_depth: the ramp tip must be above the seabed")
         return self
+
+
+def check_optimal_grid(cfg):
+    """The optimal drive starts from the closed loop sampled per shooting interval: the
+    intervals must divide the loop's controller periods (ValueError naming the keys)."""
+    periods = round(cfg.horizon_s * cfg.controller.rate_hz)
+    if periods % cfg.intervals:
+        raise ValueError(f"interval_s: the {cfg.intervals} shooting intervals of {cfg.interval_s:g} s must divide "
+                         f"the closed loop's {periods} controller periods (horizon_s x controller.rate_hz) for "
+                         "solver.method ipopt")
