@@ -71,8 +71,25 @@ def _build(cfg, path, method):
 def cmd_validate(args):
     cfg = _load(args.file)
     ocp = _build(cfg, args.file, cfg.solver.method)
+    check_named_files(cfg, args.file)
     print(f"{args.file}: ok ({cfg.device}, {ocp.horizon:g} s, {ocp.intervals} intervals, "
           f"{ocp.n_decisions} drive decisions, method {cfg.solver.method})")
+
+
+def check_named_files(cfg, path):
+    """Every file the problem names, read as the verb that uses it reads it: the operability
+    study's scatter table and the RAO table a sea names (a hull mesh is checked when it is
+    computed: that is the solve itself)."""
+    from .devices import device_of
+    device = device_of(cfg)
+    if getattr(cfg, "operability", None) is not None and device.offers("operability"):
+        from .cli_operability import scatter_diagram
+        scatter_diagram(cfg, path, InputError)
+    if device.offers("vessel") and "'rao_file': '" in repr(cfg.model_dump()):
+        try:
+            device.module("vessel").view(cfg)
+        except ValueError as err:
+            raise InputError(f"{path}: {err}") from None
 
 
 def solver_options(cfg, method, progress):

@@ -1,6 +1,7 @@
 """The folder a verb writes into, checked before any work starts: a bad ``--out`` is refused in
 one line naming the path, and the user's files are never touched."""
 import os
+import tempfile
 from pathlib import Path
 
 NAME_MAX = 255          # bytes of one path component on Linux, macOS and Windows file systems
@@ -12,8 +13,8 @@ def output_folder(out, default, names, problem_file=None):
 
     Raises ValueError("--out PATH: reason") for an empty path, a name too long, a path that
     exists and is not a folder (a file, a dangling link, a device), a path under a file, an
-    ancestor that cannot be written, an output name that is a folder there, or an output
-    that would replace the problem file.
+    ancestor that cannot be written (tried: a folder made there and removed), an output name
+    that is a folder there, or an output that would replace the problem file.
     """
     if out is not None and not str(out).strip():
         raise ValueError("--out: an empty path; name a folder")
@@ -47,6 +48,7 @@ def _check_existing(path, names):
         raise ValueError(f"--out {path}: exists and is not a folder")
     if not os.access(path, os.W_OK | os.X_OK):
         raise ValueError(f"--out {path}: the folder cannot be written (permission denied)")
+    _probe(path, path, "cannot write into it")
     for name in names:
         target = path / name
         if target.is_dir() or (os.path.lexists(target) and not target.is_file()):
@@ -63,3 +65,13 @@ def _check_creatable(path):
         raise ValueError(f"--out {path}: {ancestor} is a file, not a folder")
     if not os.access(ancestor, os.W_OK | os.X_OK):
         raise ValueError(f"--out {path}: cannot create it in {ancestor} (permission denied)")
+    _probe(path, ancestor, f"cannot create it in {ancestor}")
+
+
+def _probe(path, folder, what):
+    """Make and remove a folder in ``folder``: the permission bits do not tell a pseudo file
+    system (/proc, /sys), a read-only mount or a full disk, where root may 'write' anything."""
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".ocp-probe-", dir=folder))
+    except OSError as err:
+        raise ValueError(f"--out {path}: {what} ({err.strerror or err})") from None
