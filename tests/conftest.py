@@ -1,4 +1,6 @@
 import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -9,6 +11,17 @@ PROBLEMS = ROOT / "problems"
 
 # one thread per map: the tests run on small CI machines, and timings are not asserted here
 os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+
+def pytest_configure(config):
+    """Each test process (each xdist worker) compiles into and caches hulls in a folder of its
+    own ($OFFSHORE_OCP_CACHE, inherited by the subprocesses its tests start), never the user's
+    cache or another worker's: a test's result cannot depend on what another process left. The
+    tests of one process share it, as they share the process's in-memory caches; a test that
+    needs an empty cache sets its own."""
+    folder = tempfile.mkdtemp(prefix="offshore_ocp_test_cache_")
+    config.add_cleanup(lambda: shutil.rmtree(folder, ignore_errors=True))
+    os.environ["OFFSHORE_OCP_CACHE"] = folder
 
 
 def problem_data(name, **changes):

@@ -3,7 +3,6 @@ import csv
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -77,10 +76,15 @@ def test_local_cluster_gives_the_serial_cases_digit_for_digit(serial, tmp_path, 
     assert summary(tmp_path / "o")["limiting_hs_m"] == summary(reference)["limiting_hs_m"]
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def _scheduler_address(scheduler_file, scheduler):
+    """The address the scheduler (on a port of the system's choosing) wrote to its file."""
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and scheduler.poll() is None:
+        try:
+            return json.loads(scheduler_file.read_text())["address"]
+        except (OSError, ValueError, KeyError):
+            time.sleep(0.1)
+    raise AssertionError(f"the dask scheduler wrote no address to {scheduler_file}")
 
 
 def _kill_a_worker_once_cases_are_stored(store_path, worker, at_least):
@@ -96,14 +100,15 @@ def test_an_existing_cluster_on_localhost_even_when_a_worker_dies(serial, tmp_pa
     """A real `dask scheduler` and two `dask worker` processes; the second study loses a
     worker mid-run, its tasks go to the other, and the cases come out the same."""
     path, reference = serial
-    address = f"tcp://127.0.0.1:{_free_port()}"
     bindir = os.path.dirname(sys.executable)
     dask = [os.path.join(bindir, "dask")] if os.path.exists(os.path.join(bindir, "dask")) else \
         [sys.executable, "-m", "distributed.cli.dask_scheduler"]
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
-    procs = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", address.rsplit(":", 1)[1],
-                                      "--no-dashboard"], **quiet)]
+    scheduler_file = tmp_path / "scheduler.json"
+    procs = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                      "--scheduler-file", str(scheduler_file)], **quiet)]
     try:
+        address = _scheduler_address(scheduler_file, procs[0])
         procs += [subprocess.Popen(dask + ["worker", address, "--nthreads", "1", "--nworkers", "1",
                                            "--no-dashboard"], **quiet) for _ in range(2)]
         from dask.distributed import Client

@@ -29,7 +29,14 @@ HEAVE, ROLL, PITCH, SWAY, SURGE = 2, 3, 4, 1, 0
 
 
 @pytest.fixture(scope="module")
-def barge(tmp_path_factory):
+def bem():
+    """Capytaine (and the mesh reader), or the test is skipped: they are the [bem] extra."""
+    pytest.importorskip("meshio", reason="a hull's BEM run needs the [bem] extra: pip install '.[bem]'")
+    return pytest.importorskip("capytaine", reason="a hull's BEM run needs the [bem] extra: pip install '.[bem]'")
+
+
+@pytest.fixture(scope="module")
+def barge(bem, tmp_path_factory):
     """(table from hull_rao_table, the Capytaine dataset of that same run)."""
     seen = []
     compute = hull_bem.hull_hydrodynamics
@@ -140,7 +147,7 @@ def test_viscous_roll_damping_is_the_fraction_of_critical():
 
 # ---- the cache -------------------------------------------------------------------------
 @pytest.fixture
-def bem_calls(monkeypatch):
+def bem_calls(bem, monkeypatch):
     calls = []
     solve = hull_bem.solve_problems
     monkeypatch.setattr(hull_bem, "solve_problems", lambda *a, **k: calls.append(1) or solve(*a, **k))
@@ -185,7 +192,7 @@ def test_an_unwritable_cache_computes_without_caching(tmp_path, bem_calls):
     assert len(bem_calls) == 2
 
 
-def test_the_key_follows_the_inputs(tmp_path, monkeypatch):
+def test_the_key_follows_the_inputs(bem, tmp_path, monkeypatch):
     key = hull_cache.hull_key(TINY)
     assert hull_cache.hull_key(TINY.model_copy(update={"roll_damping_ratio": 0.1})) != key
     assert hull_cache.hull_key(HullConfig.model_validate(json.loads(TINY.model_dump_json()))) == key
@@ -239,7 +246,7 @@ def box_faces(length, beam, height, top):
     return np.asarray(mesh.vertices)[np.asarray(mesh.faces)]
 
 
-def test_a_mesh_file_is_clipped_at_the_waterline(tmp_path):
+def test_a_mesh_file_is_clipped_at_the_waterline(bem, tmp_path):
     """The whole hull, 1 m of freeboard: its wetted part has the box's hydrostatics and inertia."""
     path = tmp_path / "hull.gdf"
     write_gdf(path, box_faces(12.0, 6.0, 3.0, top=1.0))
@@ -264,7 +271,7 @@ def write_stl(path, faces):
     path.write_text("\n".join(lines + ["endsolid hull"]) + "\n")
 
 
-def test_an_stl_mesh_has_the_same_hydrostatics_as_the_box_it_describes(tmp_path):
+def test_an_stl_mesh_has_the_same_hydrostatics_as_the_box_it_describes(bem, tmp_path):
     """CAD hulls come as STL (read through meshio): triangles of the box with 1 m freeboard."""
     path = tmp_path / "hull.stl"
     write_stl(path, box_faces(12.0, 6.0, 3.0, top=1.0))
@@ -275,7 +282,7 @@ def test_an_stl_mesh_has_the_same_hydrostatics_as_the_box_it_describes(tmp_path)
     assert abs(hull_bem.rao_table_of(ds, hull).tabulated("project")[HEAVE, :, 0] - 1).max() < 0.05
 
 
-def test_an_asymmetric_hull_is_computed_all_round():
+def test_an_asymmetric_hull_is_computed_all_round(bem):
     hull = TINY.model_copy(update={"centre_of_gravity": (0.0, 0.5, 0.0), "roll_damping_ratio": 0.0})
     table = hull_bem.hull_rao(hull)
     np.testing.assert_array_equal(table.headings_deg, [0.0, 90.0, 180.0, 270.0])
@@ -286,7 +293,7 @@ def test_an_asymmetric_hull_is_computed_all_round():
     ("hull.stl", "solid nothing\n", "cannot be read as a mesh"),
     ("hull.gdf", None, "no wetted part"),
 ])
-def test_mesh_errors_name_the_file(tmp_path, name, content, reason):
+def test_mesh_errors_name_the_file(bem, tmp_path, name, content, reason):
     path = tmp_path / name
     if content is None:
         write_gdf(path, box_faces(12.0, 6.0, 3.0, top=4.0))      # all above the waterline
@@ -300,7 +307,7 @@ def test_mesh_errors_name_the_file(tmp_path, name, content, reason):
 
 
 @pytest.mark.slow
-def test_importing_needs_no_capytaine_and_computing_prints_nothing(tmp_path):
+def test_importing_needs_no_capytaine_and_computing_prints_nothing(bem, tmp_path):
     """In a fresh process (Capytaine's import and its first tabulation warn otherwise)."""
     code = f"""
 import logging, sys

@@ -49,7 +49,7 @@ ROOT = Path(__file__).resolve().parents[2]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 LANGUAGES = {"python", "bash", "sh", "console", "yaml", "text"}
 QUICK_START = ['pip install . && ocp solve problems/aframe_heave.yaml',
-               'pip install ".[test,bem,crosscheck]" && python -m pytest -q']
+               'pip install ".[test,bem,crosscheck]" && python -m pytest -q -n auto']
 # pages that another tool writes (offshore_ocp/io/reference.py): a link to one may dangle
 GENERATED = {ROOT / "docs" / "problem-file-keys.md"}
 WRITING_VERBS = ("solve", "verify", "sweep", "simulate", "operability", "codegen", "vessel")
@@ -269,6 +269,14 @@ def test_pip_lines_are_the_quick_start():
     readme = (ROOT / "README.md").read_text()
     quick = readme.split("## Quick start", 1)[1].split("\n## ", 1)[0]
     assert f"```bash\n{QUICK_START[0]}\n{QUICK_START[1]}\n```" in quick
+
+
+def test_ci_runs_the_readme_test_command():
+    """.ci/run installs the extras the README's second line names and runs its test command."""
+    install, test = QUICK_START[1].split(" && ")
+    ci = (ROOT / ".ci" / "run").read_text()
+    command = next(line for line in ci.splitlines() if line.startswith("pip install"))
+    assert command.startswith(f"{install} && ") and command.endswith(f" && {test}"), command
 
 
 LINK = re.compile(r"\]\(([^)\s#]*)(?:#([^)\s]*))?\)")

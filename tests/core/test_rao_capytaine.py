@@ -3,17 +3,19 @@ Capytaine run on a coarse box saved as Capytaine documents it, read back equal t
 table; the other complex layouts; bad files refused with the file named."""
 import math
 
-import capytaine as cpt
 import numpy as np
 import pytest
-import xarray as xr
-from capytaine.io.xarray import separate_complex_values
-from capytaine.post_pro.rao import rao
 
 from offshore_ocp.motion import hull_bem
 from offshore_ocp.motion.hull import hull_rao_table
 from offshore_ocp.motion.rao_capytaine import CAPYTAINE_DOFS, dataset_coefficients, read_capytaine
 from offshore_ocp.schema.hull import HullConfig
+
+BEM = "a Capytaine run needs the [bem] extra: pip install '.[bem]'"
+cpt = pytest.importorskip("capytaine", reason=BEM)
+xr = pytest.importorskip("xarray", reason=BEM)
+separate_complex_values = pytest.importorskip("capytaine.io.xarray", reason=BEM).separate_complex_values
+rao = pytest.importorskip("capytaine.post_pro.rao", reason=BEM).rao
 
 # the centre of gravity off the origin (x and z): the inertia and stiffness couplings are exercised
 BOX = HullConfig(box={"length": 20.0, "beam": 8.0, "draft": 3.0}, centre_of_gravity=(0.5, 0.0, -0.4),

@@ -548,10 +548,11 @@ def test_a_sample_through_ocp_validate_is_one_line_exit_2(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_a_sample_through_the_console_script(tmp_path):
-    import shutil
     import subprocess
-    ocp = shutil.which("ocp")
-    assert ocp, "the ocp console script is not installed"
+    import sys
+    # the script installed with the interpreter that runs the tests (PATH may not hold its folder)
+    ocp = Path(sys.executable).with_name("ocp")
+    assert ocp.exists(), f"the ocp console script is not installed beside {sys.executable}"
     for i, case in enumerate(_refused_sample(SEED + 3, CONSOLE_CASES)):
         path = tmp_path / f"case{i}.yaml"
         path.write_text(yaml.safe_dump(case.data, sort_keys=False))
