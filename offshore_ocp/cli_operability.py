@@ -24,8 +24,8 @@ def _output_folder(args, input_error):
 
 
 def _diagram(cfg, path, input_error):
-    from .analysis.scatter import read_scatter
     from .io.operability_files import scatter_path
+    from .operability.scatter import read_scatter
     file = scatter_path(cfg, path)
     if file is not None and not file.is_file():
         raise input_error(f"{path}: operability.scatter.file: no such file {file}")
@@ -46,7 +46,7 @@ def _vessel_table(cfg, path, device, input_error):
 
 
 def _executor(args, input_error):
-    from .analysis.executors import DaskExecutor, SerialExecutor
+    from .operability.executors import DaskExecutor, SerialExecutor
     if args.scheduler and args.workers is not None:
         raise input_error("--workers and --scheduler: give one (the cluster has its own workers)")
     if args.workers is not None and args.workers < 0:
@@ -68,12 +68,12 @@ def _progress(args):
 
 
 def run_operability(args, load, device_offering, input_error, interrupted):
-    from .analysis import operability as report
-    from .analysis.operability_plots import plot_map, plot_polar
-    from .analysis.store import CaseStore
-    from .analysis.study import run_study
     from .io.operability_files import write_cases_csv
     from .io.results import AtomicOutput, provenance, write_json
+    from .operability import table as report
+    from .operability.plots import plot_map, plot_polar
+    from .operability.store import CaseStore
+    from .operability.study import run_study
 
     cfg = load(args.file)
     device = device_offering(cfg, args.file, "operability", "operability study")

@@ -1,1 +1,3 @@
-"""Statistics of runs: what a marine engineer reads off a time series."""
+"""What the devices read off their runs: amplitude statistics of a time series, the cases of
+an operability study and what a device offers to run them, compiled loops kept per process,
+and the vessel's spectral response. A library below the devices: it imports none of them."""

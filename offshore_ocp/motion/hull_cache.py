@@ -3,8 +3,8 @@
 An entry is ``<folder>/<key>.npz``, the key the sha256 of what the table depends on: this
 module's :data:`KEY_FORMAT`, Capytaine's version, the HullConfig as JSON and the mesh file's
 bytes (a mesh edited in place is a new entry). The folder: ``$OFFSHORE_OCP_CACHE/hulls``, else
-``$XDG_CACHE_HOME/offshore_ocp/hulls``, else ``~/.cache/offshore_ocp/hulls`` (the compiled
-functions' cache root, :mod:`offshore_ocp.ocp.compile_cache`).
+``$XDG_CACHE_HOME/offshore_ocp/hulls``, else ``~/.cache/offshore_ocp/hulls`` (the caches' root,
+:mod:`offshore_ocp.cache_folder`).
 
 An entry is written under a temporary name beside it and renamed into place (``os.replace``,
 atomic): two processes computing one hull each write their own file, the last rename wins, and
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..ocp.compile_cache import configured_folder
+from ..cache_folder import cache_root
 from .hull_bem import NEEDS_CAPYTAINE
 from .rao import RaoTable
 
@@ -31,9 +31,7 @@ KEY_FORMAT = "1"
 
 def hulls_folder():
     """The cache folder of the hull tables (module docstring); not created."""
-    root = configured_folder()
-    # compile_cache keeps its own entries in $OFFSHORE_OCP_CACHE itself, else in <root>/offshore_ocp/compiled
-    return (root if os.environ.get("OFFSHORE_OCP_CACHE") else root.parent) / "hulls"
+    return cache_root() / "hulls"
 
 
 def hull_key(hull):

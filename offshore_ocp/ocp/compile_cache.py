@@ -46,6 +46,8 @@ from pathlib import Path
 
 import casadi as ca
 
+from ..cache_folder import cache_root, named_root
+
 DEFAULT_FLAGS = ("-O1",)
 BUILD = ("-shared", "-fPIC")          # with the flags before, the source and output after, -lm last
 CODEGEN_OPTIONS = {"with_header": False, "casadi_real": "double"}
@@ -142,10 +144,7 @@ def compiler_identity(compiler):
 # ---- the cache folder --------------------------------------------------------------
 def configured_folder():
     """The cache folder the environment asks for (module docstring); not created."""
-    if os.environ.get("OFFSHORE_OCP_CACHE"):
-        return Path(os.environ["OFFSHORE_OCP_CACHE"]).expanduser()
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
-    return Path(base).expanduser() / "offshore_ocp" / "compiled"
+    return named_root() or cache_root() / "compiled"
 
 
 def cache_folder():

@@ -12,7 +12,7 @@ import pytest
 from conftest import problem_data
 from conftest import run_cli as run
 
-from offshore_ocp.analysis.store import CaseStore
+from offshore_ocp.operability.store import CaseStore
 
 BLOCK = {"hs_m": [0.5, 1.0, 1.5, 2.0], "tp_s": [7.0, 11.0], "headings_deg": [180.0, 120.0], "seeds": [1, 2],
          "duration_s": 60.0, "controllers": ["idle", "pid"],

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from offshore_ocp.analysis.criteria import Criterion, check
 from offshore_ocp.analysis.statistics import response_statistics, zero_upcrossing_period
 from offshore_ocp.motion.spectrum import jonswap
+from offshore_ocp.operability.criteria import Criterion, check
 
 
 def test_zero_upcrossing_period_of_a_sine():

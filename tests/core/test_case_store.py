@@ -1,7 +1,7 @@
 """The store of finished cases: keys from content and parameters, resume after a kill."""
 import math
 
-from offshore_ocp.analysis.store import CaseStore, case_key
+from offshore_ocp.operability.store import CaseStore, case_key
 
 
 def test_keys_depend_on_content_and_parameters_not_on_their_order():

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from offshore_ocp.analysis.search import limiting_hs
+from offshore_ocp.operability.search import limiting_hs
 
 HS = [0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0]
 

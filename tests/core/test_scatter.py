@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from offshore_ocp.analysis.scatter import ScatterDiagram, read_metocean_stats, workability, workable
 from offshore_ocp.analysis.statistics import most_probable_maximum, significant_amplitude
+from offshore_ocp.operability.scatter import ScatterDiagram, read_metocean_stats, workability, workable
 
 
 def test_the_shipped_table_reads_as_published():

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from offshore_ocp.analysis.scatter import read_long_format, read_metocean_stats, read_scatter, workability
+from offshore_ocp.operability.scatter import read_long_format, read_metocean_stats, read_scatter, workability
 
 
 def write(tmp_path, text, name="long.csv"):

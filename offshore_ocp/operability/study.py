@@ -11,7 +11,7 @@ import math
 import time
 from dataclasses import dataclass, field
 
-from .cases import cell_cases
+from ..analysis.cases import cell_cases
 from .criteria import Criterion, check
 from .executors import batches
 from .search import column_search

@@ -3,7 +3,7 @@
 ``limiting_hs_m[controller][heading][tp]``: the largest Hs of the grid up to which every
 cell of the column passed (None: not even the lowest); ``operational_hs_m``: alpha x that
 (DNV-ST-N001); ``workability_pct[controller][heading]``: the share of the diagram's time in
-the cells under the operational limit (``analysis/scatter.py``), and ``["best_heading"]``:
+the cells under the operational limit (``operability/scatter.py``), and ``["best_heading"]``:
 a cell counting when it is workable at any of the study's headings (the vessel turning to
 the best relative heading for each sea state).
 """
