@@ -362,10 +362,10 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def parser():
-    from . import __version__
     from .control.prediction import PREDICTORS
     from .control.qp_solvers import QP_SOLVERS
     from .ocp import METHODS
+    from .version import __version__
     ap = OneLineParser(prog="ocp", description="Optimal control of offshore cranes.")
     ap.add_argument("--version", action="version", version=f"ocp (offshore_ocp) {__version__}")
     ap.add_argument("--traceback", action="store_true",

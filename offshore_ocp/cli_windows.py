@@ -60,11 +60,11 @@ def _check_baseline(cfg, path, names, input_error):
 
 
 def run_windows_verb(args, load, input_error, output_folder, check_finite, run_operability):
-    from .analysis.report_html import write_report
-    from .analysis.windows_plots import plot_campaign, plot_windows
     from .analysis.windows_run import csv_rows, format_summary, run_windows
     from .io.operability_files import write_cases_csv
     from .io.results import AtomicOutput, provenance, write_json
+    from .operability.windows_plots import plot_campaign, plot_windows
+    from .operability.windows_report import write_report
 
     cfg = _config(args.file, load, input_error)
     series = _hindcast(cfg, args.file, input_error)

@@ -4,7 +4,7 @@ import csv
 
 import numpy as np
 
-from .input_file import read_input_text
+from ..input_file import read_input_text
 
 MAX_BYTES = 200 * 2**20       # a 3600 s horizon at 1 ms steps and ten columns is about 60 MB
 

@@ -1,4 +1,4 @@
-"""The reader of every input file (io/input_file.py) and the readers built on it: scatter
+"""The reader of every input file (input_file.py) and the readers built on it: scatter
 tables, RAO CSV and WAMIT files, trajectories; FIFOs, devices, huge and foreign files refused
 in one line naming the file, without reading them."""
 import math
@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from offshore_ocp.analysis.scatter import read_scatter
-from offshore_ocp.io.input_file import TABLE_BYTES, InputFileError, read_input_bytes, read_input_text
+from offshore_ocp.input_file import TABLE_BYTES, InputFileError, read_input_bytes, read_input_text
 from offshore_ocp.io.trajectory_file import read_trajectories
 from offshore_ocp.motion.rao import COLUMNS, MAX_RAO, RaoTable, load_rao
 from offshore_ocp.motion.rao_wamit import read_wamit, write_wamit
+from offshore_ocp.operability.scatter import read_scatter
 
 ONE_GIB = 1 << 30
 
@@ -164,9 +164,9 @@ def test_a_fifo_as_trajectories_is_refused(tmp_path):
 
 
 def test_the_reader_has_no_other_open_of_an_input_file():
-    """The readers of input files go through io/input_file.py: none opens its file itself."""
+    """The readers of input files go through input_file.py: none opens its file itself."""
     root = Path(__file__).resolve().parents[2] / "offshore_ocp"
-    for name in ("analysis/scatter.py", "motion/rao_wamit.py", "io/trajectory_file.py", "io/problem_text.py"):
+    for name in ("operability/scatter.py", "motion/rao_wamit.py", "io/trajectory_file.py", "io/problem_text.py"):
         text = (root / name).read_text()
         assert "open(" not in text and ".read_text(" not in text, name
     assert math.isfinite(MAX_RAO)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .limit_rule import limit_in_tp
+from ..analysis.limit_rule import limit_in_tp
 
 
 @dataclass(frozen=True)
@@ -64,8 +64,8 @@ def _edges(bins, path, what):
 
 def _rows(path):
     """The non-empty CSV rows of a scatter table, read through the reader of every input file
-    (a regular file within :data:`~offshore_ocp.io.input_file.TABLE_BYTES`, UTF-8)."""
-    from ..io.input_file import read_input_text
+    (a regular file within :data:`~offshore_ocp.input_file.TABLE_BYTES`, UTF-8)."""
+    from ..input_file import read_input_text
     text = read_input_text(path, what="scatter table")
     try:
         return [r for r in csv.reader(io.StringIO(text, newline="")) if r]

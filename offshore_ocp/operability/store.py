@@ -34,7 +34,7 @@ class StoreError(ValueError):
 def code_identity():
     """{"offshore_ocp": version, "code_sha256": hash of the package's .py files}: computed
     once per process from the installed modules (their paths, sorted, and bytes)."""
-    from .. import __version__
+    from ..version import __version__
     root = Path(__file__).resolve().parents[1]
     digest = hashlib.sha256()
     for path in sorted(root.rglob("*.py")):
@@ -79,7 +79,7 @@ class CaseStore:
                           "it is: move it, or choose another --out")
 
     def _read(self):
-        from ..io.input_file import InputFileError, decode_text, read_input_bytes
+        from ..input_file import InputFileError, decode_text, read_input_bytes
         if not os.path.lexists(self.path):
             return {}
         try:

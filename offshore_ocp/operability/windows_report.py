@@ -8,7 +8,7 @@ import json
 import struct
 from pathlib import Path
 
-from .windows_run import MONTHS
+from ..analysis.windows_run import MONTHS
 
 STYLE = """body{font-family:sans-serif;max-width:1100px;margin:1em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:.5em 0 1em;font-size:.85em}td,th{border:1px solid #bbb;padding:2px 6px;

@@ -2,8 +2,8 @@
 (days to finish a campaign per start month, the same way)."""
 import numpy as np
 
-from .operability_plots import _pyplot
-from .windows_run import MONTHS
+from ..analysis.windows_run import MONTHS
+from .plots import _pyplot
 
 CREDIT = "hindcast: Data from MET Norway (NORA10), CC BY 4.0"
 
