@@ -23,7 +23,7 @@ def provenance(source=None):
     import casadi
     import scipy
 
-    from .. import __version__
+    from ..version import __version__
     info = {"offshore_ocp": __version__, "casadi": casadi.__version__, "numpy": np.__version__,
             "scipy": scipy.__version__, "python": platform.python_version(),
             "machine": platform.machine(), "cpu_count": os.cpu_count(),

@@ -3,7 +3,6 @@ import csv
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import threading
@@ -13,7 +12,7 @@ import pytest
 from conftest import problem_data
 from conftest import run_cli as run
 
-from offshore_ocp.analysis.store import CaseStore
+from offshore_ocp.operability.store import CaseStore
 
 BLOCK = {"hs_m": [0.5, 1.0, 1.5, 2.0], "tp_s": [7.0, 11.0], "headings_deg": [180.0, 120.0], "seeds": [1, 2],
          "duration_s": 60.0, "controllers": ["idle", "pid"],
@@ -77,10 +76,15 @@ def test_local_cluster_gives_the_serial_cases_digit_for_digit(serial, tmp_path, 
     assert summary(tmp_path / "o")["limiting_hs_m"] == summary(reference)["limiting_hs_m"]
 
 
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def _scheduler_address(scheduler_file, scheduler):
+    """The address the scheduler (on a port of the system's choosing) wrote to its file."""
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and scheduler.poll() is None:
+        try:
+            return json.loads(scheduler_file.read_text())["address"]
+        except (OSError, ValueError, KeyError):
+            time.sleep(0.1)
+    raise AssertionError(f"the dask scheduler wrote no address to {scheduler_file}")
 
 
 def _kill_a_worker_once_cases_are_stored(store_path, worker, at_least):
@@ -96,14 +100,15 @@ def test_an_existing_cluster_on_localhost_even_when_a_worker_dies(serial, tmp_pa
     """A real `dask scheduler` and two `dask worker` processes; the second study loses a
     worker mid-run, its tasks go to the other, and the cases come out the same."""
     path, reference = serial
-    address = f"tcp://127.0.0.1:{_free_port()}"
     bindir = os.path.dirname(sys.executable)
     dask = [os.path.join(bindir, "dask")] if os.path.exists(os.path.join(bindir, "dask")) else \
         [sys.executable, "-m", "distributed.cli.dask_scheduler"]
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
-    procs = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", address.rsplit(":", 1)[1],
-                                      "--no-dashboard"], **quiet)]
+    scheduler_file = tmp_path / "scheduler.json"
+    procs = [subprocess.Popen(dask + ["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
+                                      "--scheduler-file", str(scheduler_file)], **quiet)]
     try:
+        address = _scheduler_address(scheduler_file, procs[0])
         procs += [subprocess.Popen(dask + ["worker", address, "--nthreads", "1", "--nworkers", "1",
                                            "--no-dashboard"], **quiet) for _ in range(2)]
         from dask.distributed import Client
@@ -224,7 +229,7 @@ def test_bad_files_and_folders_exit_2_in_one_line(tmp_path, write_problem, capsy
     (tmp_path / "file").write_text("x")
     code, _, err = run(["operability", path, "--out", tmp_path / "file"], capsys)
     assert code == 2 and "--out" in err and "not a folder" in err
-    for content, why in ((None, "no such file"), ("HS/TP,oops\n1-2 | 3%,x\n", "scatter")):
+    for content, why in ((None, "no such scatter table"), ("HS/TP,oops\n1-2 | 3%,x\n", "scatter")):
         if content is not None:
             (tmp_path / "bad.csv").write_text(content)
         path = study_file(write_problem, "s.yaml", scatter={"file": "bad.csv" if content else "none.csv"})
