@@ -20,7 +20,7 @@ import gzip
 import hashlib
 import io
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from importlib import resources
 from pathlib import Path
 
@@ -81,7 +81,8 @@ def default_hindcast_file():
 
 def read_hindcast(path=None):
     """The series of ``path`` (NORA10 text, CSV or netCDF, told by its content), or the shipped one."""
-    path = default_hindcast_file() if path is None else Path(path)
+    shipped = path is None
+    path = default_hindcast_file() if shipped else Path(path)
     data = _bytes(path)
     digest = hashlib.sha256(data).hexdigest()
     if data[:4] in (b"CDF\x01", b"CDF\x02") or data[:8] == b"\x89HDF\r\n\x1a\n":
@@ -97,7 +98,9 @@ def read_hindcast(path=None):
         except UnicodeDecodeError as err:
             raise HindcastError(f"{path}: not UTF-8 text (byte {err.start})") from None
         columns = _nora10(path, text) if _is_nora10(text) else _csv(path, text)
-    return _regular(path, digest, *columns)
+    series = _regular(path, digest, *columns)
+    # the shipped file is named as in the package, not by where this machine installed it
+    return replace(series, source=f"offshore_ocp/data/metocean/{path.name}") if shipped else series
 
 
 def _bytes(path):

@@ -30,7 +30,8 @@ Rewrites, the only ones:
   the long jobs (reel-lay solves, ten-minute closed loops, Nelder-Mead with its full
   evaluation cap) run with the shorter horizon, duration, cap or tolerance given there.
   A key's block must be in the file, and every shortened copy must pass the schema, so a
-  typo in SHORT fails too.
+  typo in SHORT fails too. ``./problems/NAME.yaml`` is the shipped file as it is (``ocp
+  windows`` reads a shipped study, which only the unshortened file matches).
 - ``pip install`` lines are not run (they would reinstall the package under test). They
   must be exactly the two Quick-start lines of README.md, and appear nowhere else.
 
@@ -52,7 +53,7 @@ QUICK_START = ['pip install . && ocp solve problems/aframe_heave.yaml',
                'pip install ".[test,bem,crosscheck]" && python -m pytest -q -n auto']
 # pages that another tool writes (offshore_ocp/io/reference.py): a link to one may dangle
 GENERATED = {ROOT / "docs" / "problem-file-keys.md"}
-WRITING_VERBS = ("solve", "verify", "sweep", "simulate", "operability", "codegen", "vessel")
+WRITING_VERBS = ("solve", "verify", "sweep", "simulate", "operability", "codegen", "vessel", "windows")
 TIMEOUT_S = 600
 
 #: The shortened copies the examples run on: file -> {dotted key: value}.
