@@ -136,3 +136,82 @@ def test_out_on_a_file_is_refused_before_any_work(tmp_path, capsys):
     code, _, err = run_cli(["windows", _fixed_file(tmp_path), "--out", tmp_path / "f"], capsys)
     assert code == 2 and "exists and is not a folder" in err
     assert Path(tmp_path / "f").read_text() == "x"
+
+
+def rounded(data):
+    """``data`` with every float to 9 significant digits (a sum's last bits may differ by machine)."""
+    if isinstance(data, dict):
+        return {k: rounded(v) for k, v in data.items()}
+    if isinstance(data, list):
+        return [rounded(v) for v in data]
+    return float(f"{data:.9g}") if isinstance(data, float) else data
+
+
+def test_the_shipped_windows_and_the_readme_are_what_the_verb_gives(shipped):
+    """benchmarks/results/windows_aframe and the README's campaign table: this run's numbers."""
+    fresh = json.loads((shipped / "windows.json").read_text())
+    kept = json.loads((ROOT / "benchmarks" / "results" / "windows_aframe" / "windows.json").read_text())
+    assert rounded(kept["windows"]) == rounded(fresh["windows"])
+    assert rounded(kept["campaign"]) == rounded(fresh["campaign"])
+    readme = (ROOT / "README.md").read_text()
+    rows = {line.split("|")[1].strip(): [c.strip() for c in line.split("|")[2:-1]]
+            for line in readme.splitlines() if line.startswith(("| PID, P50", "| MPC, P50", "| MPC saves, P50"))}
+    saved = fresh["campaign"]["days_saved_against_baseline"]["mpc"]
+    for label, table in (("PID, P50 / P90", fresh["windows"]["pid"]["campaign_by_start_month"]),
+                         ("MPC, P50 / P90", fresh["windows"]["mpc"]["campaign_by_start_month"]),
+                         ("MPC saves, P50 / P90", saved)):
+        assert rows[label] == [f"{r['p50_days']:.1f} / {r['p90_days']:.1f}" for r in table], label
+
+
+SERIES_HEADER = "time,hs_m,tp_s\n"
+
+
+@pytest.mark.parametrize("content, message", [
+    ("2000-01-01T03:00,1,8\n2000-01-01T00:00,1,8\n", "row 3: time 2000-01-01T00:00:00 goes back in time"),
+    ("2000-01-01T00:00,1,8\n2000-01-01T00:00,1,8\n", "row 3: time 2000-01-01T00:00:00 repeats the row before"),
+    ("2000-01-01T00:00,1,8\n2000-01-01T03:00,1,8\n2000-01-01T05:00,1,8\n",
+     "row 4: a step of 2 h is not a whole number of the series' step (3 h)"),
+    ("2000-01-01T00:00,-0.5,8\n2000-01-01T03:00,1,8\n", "row 2: Hs -0.5 is outside (0, 30]"),
+    ("2000-01-01T00:00,1,8\n2000-01-01T03:00,30.5,8\n", "row 3: Hs 30.5 is outside (0, 30]"),
+    ("2000-01-01T00:00,1,8\n2000-01-01T03:00,1,40.5\n", "row 3: Tp 40.5 is outside [1, 40]"),
+    (b"\x00\xff\xfe garbage", "not UTF-8 text"),
+    (None, "a folder, not a hindcast file"),
+])
+def test_a_bad_series_is_one_line_naming_the_row_and_exit_2(tmp_path, capsys, content, message):
+    series = tmp_path / "s.csv"
+    if content is None:
+        series.mkdir()
+    elif isinstance(content, bytes):
+        series.write_bytes(content)
+    else:
+        series.write_text(SERIES_HEADER + content)
+    path = _fixed_file(tmp_path, hindcast={"file": "s.csv"})
+    code, out, err = run_cli(["windows", path, "--out", tmp_path / "o"], capsys)
+    assert code == 2 and out == "" and len(err.strip().splitlines()) == 1, err
+    assert f"windows.hindcast.file: {series}: {message}" in err, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_missing_columns_are_named(tmp_path, capsys):
+    (tmp_path / "s.csv").write_text("time,hs_m\n2000-01-01T00:00,1\n2000-01-01T03:00,1\n")
+    code, _, err = run_cli(["windows", _fixed_file(tmp_path, hindcast={"file": "s.csv"}), "--out", tmp_path / "o"],
+                           capsys)
+    assert code == 2 and "no tp_s or tp column" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_gap_breaks_every_window_across_it(tmp_path, capsys):
+    """Calm every step, but 06:00 and 09:00 missing: a 12 h operation (4 steps) cannot start at
+    00:00 or 03:00; it can from 12:00."""
+    times = ["2000-01-01T00:00", "2000-01-01T03:00"] + [f"2000-01-01T{h:02d}:00" for h in range(12, 24, 3)] \
+        + [f"2000-01-02T{h:02d}:00" for h in range(0, 24, 3)]
+    (tmp_path / "s.csv").write_text(SERIES_HEADER + "".join(f"{t},1,8\n" for t in times))
+    code, _, err = run_cli(["windows", _fixed_file(tmp_path, hindcast={"file": "s.csv"}), "--out", tmp_path / "o",
+                            "--no-plot"], capsys)
+    assert code == 0, err
+    s = json.loads((tmp_path / "o" / "windows.json").read_text())
+    assert s["hindcast"]["gap_steps"] == 2 and s["hindcast"]["steps"] == 16
+    jan = s["windows"]["fixed"]["monthly"][0]
+    # starts: 12:00 .. 21:00 on day one and 00:00 .. 12:00 on day two (9 of 16 steps); the waits
+    # from 00:00, 03:00 are 12 and 9 h, from the gap's steps 6 and 3 h
+    assert jan["start_probability"] == pytest.approx(9 / 16)
+    assert jan["mean_h"] == pytest.approx((12 + 9 + 6 + 3) / 13)
