@@ -258,14 +258,13 @@ def cmd_vessel(args):
 
 
 def cmd_windows(args):
-    from types import SimpleNamespace
-
     from .cli_operability import run_operability
     from .cli_windows import run_windows_verb
 
     def run_study(folder):
-        study_args = SimpleNamespace(file=args.file, out=str(folder), workers=args.workers, scheduler=None,
-                                     fresh=False, no_plot=False, no_progress=args.no_progress)
+        # ocp operability's own options and defaults, so that the study runs as that verb would
+        study_args = parser().parse_args(["operability", args.file, "--out", str(folder)])
+        study_args.workers, study_args.no_progress = args.workers, args.no_progress
         run_operability(study_args, _load, _device_offering, InputError, Interrupted)
     run_windows_verb(args, _load, InputError, output_folder, check_finite, run_study)
 

@@ -215,3 +215,21 @@ def test_a_gap_breaks_every_window_across_it(tmp_path, capsys):
     # from 00:00, 03:00 are 12 and 9 h, from the gap's steps 6 and 3 h
     assert jan["start_probability"] == pytest.approx(9 / 16)
     assert jan["mean_h"] == pytest.approx((12 + 9 + 6 + 3) / 13)
+
+
+@pytest.mark.slow
+def test_run_study_runs_the_study_first_then_reads_it(tmp_path, capsys, write_problem):
+    from conftest import problem_data
+    path = write_problem(problem_data("aframe_operability.yaml", **{
+        "operability.hs_m": [1.0, 3.0], "operability.tp_s": [9.0], "operability.headings_deg": [180.0],
+        "operability.seeds": [1], "operability.controllers": ["idle", "pid"], "operability.duration_s": 30.0}))
+    study = tmp_path / "study"
+    args = ["windows", path, "--study", study, "--out", tmp_path / "w", "--no-plot", "--workers", "0",
+            "--no-progress"]
+    code, _, err = run_cli(args, capsys)
+    assert code == 2 and "no such folder" in err                 # without --run-study: refused
+    code, _, err = run_cli([*args, "--run-study"], capsys)
+    assert code == 0, err
+    assert (study / "operability.json").is_file()
+    s = json.loads((tmp_path / "w" / "windows.json").read_text())
+    assert s["sources"] == ["idle", "pid"] and s["study"]["match"]["rule"] == "same problem file hash"
