@@ -20,9 +20,9 @@ import pytest
 from conftest import PROBLEMS, ROOT
 
 BROWSER = shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(BROWSER is None, reason="no chromium on PATH: the report's browser test needs "
-                                                        "Debian's chromium (apt-get install chromium; .ci/run "
-                                                        "installs it)")
+NO_BROWSER = ("no chromium on PATH: the report's browser test needs Debian's chromium (apt-get install chromium; "
+              ".ci/run installs it)")
+pytestmark = [pytest.mark.slow, pytest.mark.skipif(BROWSER is None, reason=NO_BROWSER)]
 STUDY = ROOT / "benchmarks" / "results" / "operability_aframe"
 TIMEOUT_S = 60.0
 
@@ -84,6 +84,14 @@ class DevTools:
         while not any(e.get("method") == method for e in self.events):
             self.events.append(self._read(deadline))
 
+    def wait_until(self, expression):
+        """Until the page's ``expression`` is true (a load event may be the first page's)."""
+        deadline = time.monotonic() + TIMEOUT_S
+        while not self.page("Runtime.evaluate", expression=expression, returnByValue=True)["result"].get("value"):
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"the page never had {expression}")
+            time.sleep(0.1)
+
     def close(self):
         try:
             self.call("Browser.close")
@@ -115,6 +123,7 @@ def load(page, profile):
         browser.page("Emulation.setDeviceMetricsOverride", width=1200, height=900, deviceScaleFactor=1, mobile=False)
         browser.page("Page.navigate", url=page.as_uri())
         browser.wait_for("Page.loadEventFired")
+        browser.wait_until(f"location.href === {json.dumps(page.as_uri())} && document.readyState === 'complete'")
         figures = browser.page("Runtime.evaluate", returnByValue=True, expression=(
             "[...document.images].map(i => ({alt: i.alt, complete: i.complete, natural: [i.naturalWidth, "
             "i.naturalHeight], stated: [+i.getAttribute('width'), +i.getAttribute('height')], "
