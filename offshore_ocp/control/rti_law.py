@@ -93,19 +93,35 @@ class RtiLaw:
         return command, memory_next, ca.vertcat(ok, u)
 
 
+def predictions(predictor, seen, n):
+    """(values, rates) of ``predictor`` at each sample of ``seen``, len(seen) x (n + 1) x
+    channels: at once where the predictor can (``predict_many``), else one by one."""
+    many = getattr(predictor, "predict_many", None)
+    if many is not None:
+        return many(seen, n)
+    pairs = [predictor.predict(int(k), n) for k in seen]
+    return np.stack([v for v, _ in pairs]), np.stack([r for _, r in pairs])
+
+
 def prediction_columns(predictor, inputs_from, n_periods, delay_periods, horizon):
     """The law's inputs of every period (rows x n): what ``MpcController`` asks of the
     predictor at period k (the motion from sample max(k - delay, 0) over delay + N
     intervals), laid out as :class:`RtiLaw` reads it."""
-    d, N = int(delay_periods), int(horizon)
-    columns = []
-    for k in range(int(n_periods)):
-        seen = max(k - d, 0)
-        values, rates = predictor.predict(seen, d + N)
-        motion = inputs_from(values, rates)              # intervals seen .. seen + d + N - 1
-        lag = k - seen                                   # carry steps that apply (the last ones)
-        carry = np.zeros((motion.shape[0], d))
+    d, N, n = int(delay_periods), int(horizon), int(n_periods)
+    seen = np.maximum(np.arange(n) - d, 0)
+    values, rates = predictions(predictor, seen, d + N)
+    columns = None
+    for k in range(n):
+        motion = inputs_from(values[k], rates[k])        # intervals seen .. seen + d + N - 1
+        rows = motion.shape[0]
+        if columns is None:
+            columns = np.zeros((d + rows * (d + N), n))
+        lag = k - seen[k]                                # carry steps that apply (the last ones)
+        columns[d - lag:d, k] = 1.0
+        carry = np.zeros((rows, d))
         carry[:, d - lag:] = motion[:, :lag]
-        mask = np.r_[np.zeros(d - lag), np.ones(lag)]
-        columns.append(np.r_[mask, carry.ravel(order="F"), motion[:, lag:lag + N].ravel(order="F")])
-    return np.column_stack(columns)
+        columns[d:d + rows * d, k] = carry.ravel(order="F")
+        columns[d + rows * d:, k] = motion[:, lag:lag + N].ravel(order="F")
+    return columns
+
+

@@ -6,7 +6,7 @@ from conftest import PROBLEMS, problem_data
 from scipy import linalg
 
 from offshore_ocp.control.prediction import KalmanPredictor, MultistepPredictor, predictor_from_config
-from offshore_ocp.control.prediction.multistep import order_rule
+from offshore_ocp.control.prediction.multistep import fit_channel, order_rule
 from offshore_ocp.control.prediction.oscillator_model import continuous_matrices as continuous
 from offshore_ocp.control.prediction.oscillator_model import measurement_rows, sampled_oscillators, van_loan
 from offshore_ocp.control.prediction.spectral_modes import Modes, identify_modes, noise_variance
@@ -182,3 +182,35 @@ def test_other_channels_of_the_same_sea_sharpen_the_prediction():
 def test_the_crane_takes_the_other_dofs_by_default():
     assert load_config(PROBLEMS / "jib_crane_mpc.yaml").closed_loop.mpc.multistep.cross_order == 20
     assert load_config(PROBLEMS / "aframe_mpc.yaml").closed_loop.mpc.multistep.cross_order == 0
+
+
+@pytest.mark.parametrize("cross_order", [0, 4])
+def test_the_multistep_predictions_at_once_are_the_calls_one_by_one(cross_order):
+    """``predict_many`` refits at the samples where calls one by one would (a repeated
+    first sample, as while the delay buffer fills, and a block across refits) and gives
+    their predictions to round-off."""
+    _, measured = coherent_channels(2600, (1.0, 0.6, 1.4), (0.0, 0.4, 1.0), 0.02, seed=5)
+    seen = np.r_[[400, 400, 400], np.arange(400, 2500)]
+    one = MultistepPredictor(measured, T, window=300, refit_every=70, cross_order=cross_order)
+    pairs = [one.predict(int(k), 12) for k in seen]
+    many = MultistepPredictor(measured, T, window=300, refit_every=70, cross_order=cross_order)
+    values, rates = many.predict_many(seen, 12)
+    assert many.fits == one.fits == 1 + (seen[-1] - 400) // 70
+    for got, want in ((values, [v for v, _ in pairs]), (rates, [r for _, r in pairs])):
+        want = np.asarray(want)
+        assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
+
+
+def test_the_fit_from_kept_block_sums_is_the_fit_from_the_window_alone():
+    """A predictor refitted 25 times, its normal equations summed from kept blocks, fits
+    at its last refit what a fit from that window's rows alone gives, to round-off."""
+    _, measured = coherent_channels(3000, (1.0, 0.6), (0.0, 0.4), 0.02, seed=8)
+    pred = MultistepPredictor(measured, T, window=900, refit_every=40, cross_order=3)
+    for k in range(1000, 2001):
+        values, _ = pred.predict(k, 15)
+    series = [r[:, 0] for r in pred.records]
+    alone = fit_channel(series, 2000, 15, 900, T, others=pred._others(0), cross_order=3)
+    kept = pred._models[0]
+    assert pred.fits == 26 and (kept.p, kept.q) == (alone.p, alone.q)
+    for a, b in ((kept.b, alone.b), (kept.now_value[1], alone.now_value[1]), (kept.mean_r, alone.mean_r)):
+        assert np.abs(a - b).max() <= 1e-8 * np.abs(b).max()

@@ -30,9 +30,9 @@ linear filters of one elevation record), so the other channels' samples carry th
 motion under independent noise.
 """
 import numpy as np
-from scipy import linalg
 
 from .refit import Refitted, measured_records
+from .window_sums import WindowSums, centred_least_squares
 
 MIN_ORDER, MAX_ORDER = 4, 60
 ROWS_PER_COEFFICIENT = 5
@@ -78,30 +78,11 @@ def sizes(n_rows, n_own, n_other, p, q):
     return p, q
 
 
-def least_squares(X, targets, leave_out):
-    """(means of X, of the targets, coefficients) of the centred least-squares fits of
-    ``targets`` on X (columns scaled to unit std, a 1e-10 relative ridge); the target
-    columns named in ``leave_out`` (column index -> regressor left out) are fitted apart
-    without that regressor, their coefficient there 0."""
-    mean_r, mean_t = X.mean(0), targets.mean(0)
-    scale = X.std(0)
-    scale[scale == 0.0] = 1.0
-    Xs = (X - mean_r) / scale
-    gram = Xs.T @ Xs
-    g = gram + 1e-10 * np.trace(gram) / gram.shape[0] * np.eye(gram.shape[0])
-    cross = Xs.T @ (targets - mean_t)
-    coef = linalg.solve(g, cross, assume_a="pos")
-    for column, left in leave_out.items():
-        keep = np.r_[0:left, left + 1:X.shape[1]]
-        coef[:, column] = 0.0
-        coef[keep, column] = linalg.solve(g[np.ix_(keep, keep)], cross[keep, column], assume_a="pos")
-    return mean_r, mean_t, coef / scale[:, None]
-
-
-def fit_channel(series, k, n, window, dt, order=None, others=(), cross_order=0):
+def fit_channel(series, k, n, window, dt, order=None, others=(), cross_order=0, sums=None):
     """The :class:`ChannelModel` of one channel (``series``: its measured records, and
     ``cross_order`` samples of each record in ``others``) on samples up to k; None when
-    the channel does not move or the record is too short."""
+    the channel does not move or the record is too short. ``sums``: the channel's
+    :class:`WindowSums`, kept between its fits."""
     lo0 = max(0, k + 1 - window)
     if max(float(np.std(s[lo0:k + 1])) for s in series) < STILL:
         return None
@@ -113,12 +94,20 @@ def fit_channel(series, k, n, window, dt, order=None, others=(), cross_order=0):
     if fitted is None:
         return None
     p, q = fitted
+    own = [s - s[0] for s in series]
+    cross = [s - s[0] for s in others] if q else []
+
+    def design(rows):
+        X = np.hstack([lagged(s, p, rows) for s in own] + [lagged(s, q, rows) for s in cross])
+        ahead = [np.stack([s[rows.start + h:rows.stop + h] for h in range(1, n + 1)], axis=1) for s in own[:2]]
+        return X, np.hstack(ahead + [s[rows.start:rows.stop, None] for s in own[:2]])
     rows = rows_of(p, q)
-    X = np.hstack([lagged(s, p, rows) for s in series] + [lagged(s, q, rows) for s in others if q])
-    ahead = [np.stack([s[rows.start + h:rows.stop + h] for h in range(1, n + 1)], axis=1) for s in series[:2]]
-    now = [s[rows.start:rows.stop, None] for s in series[:2]]
+    sums = sums or WindowSums(len(rows))
     # the now-sample of the values (column 2n) and of the rates (2n + 1) without their own newest sample
-    mean_r, mean_t, coef = least_squares(X, np.hstack(ahead + now), {2 * n: 0, 2 * n + 1: p})
+    mean_r, mean_t, coef = centred_least_squares(sums.sums((p, q, n), design, rows), {2 * n: 0, 2 * n + 1: p})
+    firsts = [s[0] for s in series] + ([s[0] for s in others] if q else [])
+    mean_r = mean_r + np.repeat(firsts, [p] * len(series) + [q] * (len(firsts) - len(series)))
+    mean_t = mean_t + np.repeat(firsts[:2] * 2, [n, n, 1, 1])
     now_value, now_rate = ((mean_t[2 * n + c], coef[:, 2 * n + c]) for c in (0, 1))
     return ChannelModel(p, q, mean_r, mean_t[:2 * n], coef[:, :2 * n], now_value, now_rate)
 
@@ -142,14 +131,44 @@ class MultistepPredictor(Refitted):
             raise ValueError(f"multistep predictor: needs refit_every >= 1 and order in "
                              f"[{MIN_ORDER}, {MAX_ORDER}] or None")
         self._models = None
+        self._sums = [WindowSums(self.refit_every) for _ in range(self.records[0].shape[1])]
 
     def _others(self, j):
         return [r[:, i] for r in self.records for i in range(r.shape[1]) if i != j]
 
     def _fit(self, k, n):
         self._models = [fit_channel([r[:, j] for r in self.records], k, n, self.window, self.dt, self.order,
-                                    self._others(j) if self.cross_order else (), self.cross_order)
+                                    self._others(j) if self.cross_order else (), self.cross_order, self._sums[j])
                         for j in range(self.records[0].shape[1])]
+
+    def predict_many(self, ks, n):
+        """``predict`` at each sample of the nondecreasing ``ks`` at once (refitted where the
+        calls one by one would be): values and rates, len(ks) x (n + 1) x channels."""
+        ks = np.asarray(ks, dtype=int) + self.offset
+        shape = (len(ks), n + 1, self.records[0].shape[1])
+        values, rates = np.empty(shape), np.empty(shape)
+        start = 0
+        while start < len(ks):
+            self.refit_if_due(int(ks[start]), n)
+            stop = start + int(np.searchsorted(ks[start:], self._fitted_at + self.refit_every))
+            self._predict_block(ks[start:stop], n, values[start:stop], rates[start:stop])
+            start = stop
+        return values, rates
+
+    def _predict_block(self, ks, n, values, rates):
+        channels = self.records[0].shape[1]
+        for j, model in enumerate(self._models):
+            if model is None:
+                values[:, :, j], rates[:, :, j] = self.records[0][ks, j, None], self.records[1][ks, j, None]
+                continue
+            own = [rec[ks[:, None] - np.arange(model.p), j] for rec in self.records]
+            cross = [rec[ks[:, None] - np.arange(model.q), i] for rec in self.records for i in range(channels)
+                     if i != j] if model.q else []
+            r = np.hstack(own + cross) - model.mean_r
+            ahead = model.mean_t + r @ model.b
+            values[:, 0, j] = model.now_value[0] + r @ model.now_value[1]
+            rates[:, 0, j] = model.now_rate[0] + r @ model.now_rate[1]
+            values[:, 1:, j], rates[:, 1:, j] = ahead[:, :n], ahead[:, n:]
 
     def predict(self, k, n):
         k = k + self.offset
