@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .closed_loop import period_step_function
+from .period_step import period_step_function
 
 
 def law_inputs(law):
@@ -118,7 +118,9 @@ def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(
     acc = ca.vertcat(t, x, u_prev, c, buf)
     out = ca.vertcat(y, u, log, x, ca.vec(xs)) if fine else ca.vertcat(y, u, log, x)
     step = ca.Function("loop_step", [acc, fixed, column], [ca.vertcat(t + period, xf, u, c_next, buf_next), out])
-    first = ca.Function("first", [x, u_prev, fixed, column], [ca.repmat(m_now, d, 1)]) if d else None
+    # the buffer's first contents: the measurement at t = 0 (the run's start, initial_acc)
+    m_first = m_now if local else ca.substitute(m_now, t, sym(0.0))
+    first = ca.Function("first", [x, u_prev, fixed, column], [ca.repmat(m_first, d, 1)]) if d else None
     return LoopEngine(step, first, model.nx, model.nu, len(model.output_names), log.numel(), int(substeps), fine,
                       int(law.n_state), nm * d, nf, ni + ns + nl, float(period))
 
@@ -135,14 +137,16 @@ def run_stepped(engine, acc0, fixed, columns):
 
 def run_compiled(engine, acc0, fixed, columns, threads=1, function=None):
     """A batch of runs through one ``mapaccum`` Function mapped over cases: ``acc0`` (rows x
-    cases), ``columns`` a list of per-case (n_column x n) matrices; returns the per-case
-    (acc_end, out) of each. ``function``: the engine's :meth:`~LoopEngine.run_function` for n
-    periods, when it is kept."""
+    cases), ``fixed`` the plant's fixed parameters (one column for every case, or one
+    column per case), ``columns`` a list of per-case (n_column x n) matrices; returns the
+    per-case (acc_end, out) of each. ``function``: the engine's
+    :meth:`~LoopEngine.run_function` for n periods, when it is kept."""
     n_cases, n = len(columns), columns[0].shape[1]
     F = engine.run_function(n) if function is None else function
     if n_cases > 1:
         F = F.map(n_cases, "thread", max(1, min(int(threads), n_cases)))
-    P = np.repeat(np.asarray(fixed, float).reshape(-1, 1), n_cases, axis=1)
+    P = np.asarray(fixed, float)
+    P = P if P.ndim == 2 else np.repeat(P.reshape(-1, 1), n_cases, axis=1)
     acc, out = F(np.asarray(acc0, float).reshape(-1, n_cases), P, np.hstack(columns))
     acc, out = np.asarray(acc), np.asarray(out)
     return [(acc[:, i], out[:, i * n:(i + 1) * n]) for i in range(n_cases)]

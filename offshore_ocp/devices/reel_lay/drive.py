@@ -71,9 +71,10 @@ class SpeedGains:
 
 
 class ReelDriveController:
-    """Symbolic reel-drive controller for :func:`~offshore_ocp.control.sampled_loop.loop_function`:
-    ``step(t, measurement, state) -> (commanded drive moment, next state, log)`` at period
-    ``dt``; its state is the PI integral, its log [omega_ref, feedforward, saturated]."""
+    """The reel-drive law of the loop engine (:mod:`~offshore_ocp.control.loop_engine`), in
+    CasADi operations: ``step(t, measurement, state) -> (commanded drive moment, next
+    state, log)`` at period ``dt``; its state is the PI integral, its log [omega_ref,
+    feedforward, saturated]."""
 
     n_state = 1
 

@@ -27,7 +27,6 @@ import numpy as np
 from ...analysis.cases import batch_controller
 from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import significant_amplitude
-from ...control import sampled_loop
 from .irregular_swaying import pitch_components
 from .metrics import reel_metrics
 from .operability_names import CONTROLLERS, STATISTICS
@@ -88,12 +87,12 @@ def run_seas(cfg, controller, swayings, duration_s):
     """The outcome of each swaying (:class:`~.irregular_swaying.SwayingComponents`) with
     ``controller`` over ``duration_s``: its statistics, or ``{"error": ...}``."""
     loop = _loop(cfg, duration_s)
-    F, _ = loop.function(controller, _knowledge(cfg, controller))
+    knowledge = _knowledge(cfg, controller)
     outcomes = []
     for start in range(0, len(swayings), BATCH):
         chunk = swayings[start:start + BATCH]
         params = np.column_stack([loop.lay.parameters(0.0, swaying=s) for s in chunk])
-        Y, _, _, X = sampled_loop.run_cases(F, loop.model.x0, params, loop.threads)
+        Y, _, _, X = loop.outputs(controller, params, knowledge)
         outcomes += [_outcome(loop, Y[i], X[i]) for i in range(len(chunk))]
     return outcomes
 

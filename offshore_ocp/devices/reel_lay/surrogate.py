@@ -40,10 +40,10 @@ import numpy as np
 from scipy.optimize import minimize
 from scipy.signal import lfilter
 
-from ...control.sampled_loop import loop_function, run_cases
+from ...control.loop_engine import loop_engine
 from ...models.model import Model
 from .drive import MEASURED, ControllerKnowledge, ReelDriveController
-from .loop import ReelLoop
+from .loop import ReelLoop, run_parameters
 from .reel import brake_moment, drive_moment_limits, inertial_torque, tip_kinematics, vessel_motion
 
 WEIGHTS = Path(__file__).resolve().parent / "reel_surrogate.npz"   # benchmark's fit
@@ -286,10 +286,12 @@ class ReelSurrogate:
         key = (mode, knowledge, n, dt, substeps)
         model = self.casadi_model(limiter=True)
         if key not in self._loops:
-            ctrl = ReelDriveController(self.lay, mode, knowledge, None, dt)
-            self._loops[key] = loop_function(model, ctrl, dt, substeps, MEASURED, n,
-                                             int(round(knowledge.delay_s / dt)))
-        F, params = self._loops[key], np.column_stack([self.lay.parameters(A, T) for A, T in cases])
-        Y = run_cases(F, model.x0, params, threads)[0]
+            law = ReelDriveController(self.lay, mode, knowledge, None, dt)
+            engine = loop_engine(model, law, dt, substeps, MEASURED, 0,
+                                 delay_periods=int(round(knowledge.delay_s / dt)))
+            self._loops[key] = engine, engine.run_function(n), law
+        engine, F, law = self._loops[key]
+        params = np.column_stack([self.lay.parameters(A, T) for A, T in cases])
+        Y = run_parameters(engine, law, model.x0, params, n, threads, F)[0]
         return np.arange(n) * dt, [{k: Y[i, j] for j, k in enumerate(model.output_names)}
                                    for i in range(len(cases))]
