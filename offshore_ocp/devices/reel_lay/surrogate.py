@@ -279,9 +279,9 @@ class ReelSurrogate:
                      ["M_brake", "A_deg", "period_s", "power_max", "force_max"], lay.parameters(),
                      outputs=outputs, x0=x0)
 
-    def run(self, mode, cases, knowledge=None, t_end=50.0, dt=0.02, substeps=1, threads=2):
-        """Closed loops like :meth:`ReelLoop.run` (same controller, same sampling) on the
-        surrogate; returns (t, list of output dicts by case)."""
+    def run(self, mode, cases, knowledge=None, t_end=50.0, dt=0.02, substeps=1, threads=2, stepped=False):
+        """Closed loops like :meth:`ReelLoop.run` (same controller, same sampling, compiled or
+        ``stepped``) on the surrogate; returns (t, list of output dicts by case)."""
         knowledge, n = knowledge or ControllerKnowledge(), int(round(t_end / dt))
         key = (mode, knowledge, n, dt, substeps)
         model = self.casadi_model(limiter=True)
@@ -292,6 +292,6 @@ class ReelSurrogate:
             self._loops[key] = engine, engine.run_function(n), law
         engine, F, law = self._loops[key]
         params = np.column_stack([self.lay.parameters(A, T) for A, T in cases])
-        Y = run_parameters(engine, law, model.x0, params, n, threads, F)[0]
+        Y = run_parameters(engine, law, model.x0, params, n, threads, F, stepped)[0]
         return np.arange(n) * dt, [{k: Y[i, j] for j, k in enumerate(model.output_names)}
                                    for i in range(len(cases))]

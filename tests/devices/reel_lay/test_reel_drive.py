@@ -1,11 +1,8 @@
 """Reel drive (section 10.4): limits, controllers, the compiled loop, metrics, the claims."""
-import casadi as ca
 import numpy as np
 import pytest
 
-from offshore_ocp.control.closed_loop import ClosedLoopSimulator
 from offshore_ocp.control.pid import PID, pi_step_expr
-from offshore_ocp.control.sampled_loop import loop_function, run_cases
 from offshore_ocp.devices.reel_lay.drive import ControllerKnowledge
 from offshore_ocp.devices.reel_lay.loop import ReelLoop
 from offshore_ocp.devices.reel_lay.metrics import delta_force, delta_omega_pct, time_at_limits
@@ -18,7 +15,6 @@ from offshore_ocp.devices.reel_lay.reel import (
     vessel_motion,
     wave_ramp,
 )
-from offshore_ocp.models.model import Model
 
 REFERENCE = [(4.0, 8.0)]
 
@@ -89,32 +85,20 @@ def test_pi_step_expr_matches_pid_class():
         assert float(integral) == pytest.approx(pid.integral, abs=1e-12)
 
 
-class _Proportional:
-    """u = k (1 - y) with a state that counts the samples, for the loop test."""
-    n_state = 1
-    log_names = ("count",)
-
-    def initial_state(self):
-        return [0.0]
-
-    def step(self, t, m, state):
-        return 3.0 * (1.0 - m["y"]), state + 1.0, state
-
-
-def test_compiled_loop_matches_python_loop_with_delay():
-    t, x, u = ca.SX.sym("t"), ca.SX.sym("y"), ca.SX.sym("u")
-    model = Model("first_order", t, x, u, ca.SX(0, 1), (-x + u) / 0.7, ["y"], ["u"])
-    ctrl = _Proportional()
-    F = loop_function(model, ctrl, 0.1, 4, ("y",), 60, delay_periods=3)
-    Y, U, L, X = run_cases(F, [0.2], np.zeros((0, 2)), threads=2)
-    sim = ClosedLoopSimulator(model, 0.1, 4, measured=("y",), delay=0.3)
-    ref = sim.run(lambda tk, m: [3.0 * (1.0 - m["y"])], 6.0, x0=[0.2])
-    assert np.allclose(U[0, 0], ref.u_control[:, 0], atol=1e-12)
-    assert np.allclose(X[0, 0], ref.x["y"][::4][:-1], atol=1e-12)
-    assert np.allclose(L[1, 0], np.arange(60))                            # both cases ran
-
-
 # ---------------------------------------------------------------- the reel in closed loop
+@pytest.mark.parametrize("mode", ["passive", "active", "velocity"])
+def test_compiled_loop_equals_stepped_loop(lay, mode):
+    """Each mode's period Function compiled over the run (mapaccum, mapped over two seas)
+    and stepped from Python, exact and wrong knowledge (a 0.1 s delay): the same bits."""
+    loop = ReelLoop(lay, t_end=6.0)
+    params = np.column_stack([lay.parameters(4.0, 8.0), lay.parameters(2.0, 10.0)])
+    for knowledge in (None, ControllerKnowledge(1.1, 0.9, 0.1)):
+        compiled = loop.outputs(mode, params, knowledge)
+        stepped = loop.outputs(mode, params, knowledge, stepped=True)
+        assert all(np.array_equal(a, b) for a, b in zip(compiled, stepped)), (mode, knowledge)
+    assert not np.array_equal(compiled[0][0], compiled[0][1])             # two different seas
+
+
 def test_passive_loop_matches_cvodes(lay, loop, reference):
     """The 50 Hz loop's RK4 (2 substeps) against an adaptive integrator, passive brake."""
     ref = lay.simulate(20.0, dt=0.02, amplitude_deg=4.0, period=8.0)

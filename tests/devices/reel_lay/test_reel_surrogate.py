@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from offshore_ocp.devices.reel_lay.drive import ControllerKnowledge
 from offshore_ocp.devices.reel_lay.reel import ReelLay, ReelProperties
 from offshore_ocp.devices.reel_lay.surrogate import (
     FeatureSpec,
@@ -115,3 +116,18 @@ def test_moment_unit_scales_the_control(lay):
     assert b.u.names == ("M_drive_MNm",) and a.u.names == ("M_drive",)
     x, p = np.r_[0.0, lay.omega0, 0.1, 0.05, 0.02], lay.parameters(2.0, 9.0)
     assert np.allclose(np.asarray(a.rhs(3.0, x, 2.5e5, p)), np.asarray(b.rhs(3.0, x, 0.25, p)), rtol=1e-12, atol=0)
+
+
+def test_surrogate_loop_compiled_equals_stepped(lay):
+    """The surrogate's closed loop, compiled over the run and stepped from Python, with a
+    measurement delay: the same period Function, the same bits."""
+    spec = FeatureSpec((1.0,), (2.0,))
+    mlp = random_mlp(len(spec.names), HIDDEN, spec=spec).anchored(np.zeros(len(spec.names)), lay.T0)
+    sur = ReelSurrogate(lay, mlp)
+    knowledge = ControllerKnowledge(1.1, 0.9, 0.04)
+    cases = [(3.0, 8.0), (1.0, 10.0)]
+    _, compiled = sur.run("active", cases, knowledge, t_end=4.0)
+    _, stepped = sur.run("active", cases, knowledge, t_end=4.0, stepped=True)
+    for a, b in zip(compiled, stepped):
+        assert all(np.array_equal(a[name], b[name]) for name in a)
+    assert np.ptp(compiled[0]["drive_moment"]) > 0.0                    # the drive acted
