@@ -65,8 +65,15 @@ class LoopEngine:
         """Function (acc0, fixed, columns) -> (acc_end, outs): the run compiled by mapaccum."""
         acc = ca.MX.sym("acc0", self.step.size1_in(0))
         fixed = ca.MX.sym("fixed", self.n_fixed)
-        cols = ca.MX.sym("columns", self.n_column, int(n_periods))
-        A, out = self.step.mapaccum("loop", int(n_periods))(acc, ca.repmat(fixed, 1, int(n_periods)), cols)
+        n = int(n_periods)
+        cols = ca.MX.sym("columns", self.n_column, n)
+        if self.n_column:
+            A, out = self.step.mapaccum("loop", n)(acc, ca.repmat(fixed, 1, n), cols)
+        else:       # CasADi's mapaccum over an empty input builds far slower: the step without it
+            sym = ca.SX if self.step.is_a("SXFunction") else ca.MX
+            a, f = (sym.sym(s, self.step.sparsity_in(i)) for i, s in enumerate(("acc", "fixed")))
+            step = ca.Function("loop_step", [a, f], self.step(a, f, ca.DM(0, 1)))
+            A, out = step.mapaccum("loop", n)(acc, ca.repmat(fixed, 1, n))
         return ca.Function("closed_loop", [acc, fixed, cols], [A[:, -1], out], ["acc0", "fixed", "columns"],
                            ["acc_end", "out"])
 
