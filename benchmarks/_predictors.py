@@ -3,7 +3,7 @@ every predictor in the file's sea and in the device's other seas, the figure of 
 row, and the predictor's own time per step."""
 import sys
 
-from _environment import header_lines
+from .harness import header_lines
 
 from offshore_ocp.control.prediction import PREDICTORS
 

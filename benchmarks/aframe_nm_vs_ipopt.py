@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 
 import yaml
-from _environment import arguments, environment, header_lines, load_average
+from .harness import arguments, environment, header_lines, load_average
 from tqdm import tqdm
 
 from offshore_ocp.devices import build_problem, device_of

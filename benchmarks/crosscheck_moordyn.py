@@ -3,7 +3,7 @@
     python benchmarks/crosscheck_moordyn.py [--quick] [--out-dir DIR]
 
 Pipeline: the reference lay of problems/reel_lay.yaml with the passive case's top path
-prescribed (tests/crosscheck/moordyn_lines.py), 50 s, both codes at 20 / 40 / 80 / 160
+prescribed (benchmarks/moordyn_lines.py), 50 s, both codes at 20 / 40 / 80 / 160
 segments (the project also at the file's 10): static top tension, touchdown, dynamic top
 tension range and the RMS difference of the top tension series; MoorDyn's time step
 halved; MoorDyn with the pipe's bending stiffness and with seabed friction, which the
@@ -26,10 +26,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(ROOT / "tests" / "crosscheck"))
-import moordyn_lines as ml  # noqa: E402
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from . import moordyn_lines as ml  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 
 PIPE_COMPARED = 40
 ROPE_COMPARED = 10

@@ -43,8 +43,7 @@ from offshore_ocp.devices.jib_crane.loop import JibCraneLoop
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import arguments, cpu_name  # noqa: E402
+from .harness import arguments, cpu_name  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = "problems/jib_crane_aux.yaml"

@@ -20,9 +20,8 @@ import sys
 import tempfile
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import RESULTS, environment, header_lines, load_average  # noqa: E402
-from _operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant  # noqa: E402
+from .harness import RESULTS, environment, header_lines, load_average  # noqa: E402
+from ._operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant  # noqa: E402
 
 NAME = "operability_aframe"
 PROBLEM = ROOT / "problems/aframe_operability.yaml"

@@ -47,8 +47,7 @@ from offshore_ocp.devices.reel_lay.surrogate import (  # noqa: E402
 )
 from offshore_ocp.io.results import write_json  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 AMPLITUDES, PERIODS = (1.0, 2.0, 3.0, 4.0), (6.0, 8.0, 10.0, 12.0)

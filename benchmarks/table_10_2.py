@@ -32,7 +32,7 @@ from pathlib import Path
 
 import casadi
 import numpy as np
-from _environment import arguments, environment, header_lines, load_average
+from .harness import arguments, environment, header_lines, load_average
 from tqdm import tqdm
 
 from offshore_ocp import Ocp

@@ -1,8 +1,7 @@
 """The project's reel-lay pipeline and A-frame rope as MoorDyn v2 lines, run side by side.
 
-The single home of the crosscheck's cases: ``tests/crosscheck/`` imports it by name
-(pytest puts the test folder on ``sys.path``) and ``benchmarks/crosscheck_moordyn.py`` by
-putting this folder on ``sys.path``. MoorDyn's input files go into a folder the caller
+The single home of the crosscheck's cases, for ``tests/crosscheck/`` and
+``benchmarks/crosscheck_moordyn.py`` alike. MoorDyn's input files go into a folder the caller
 gives (a pytest ``tmp_path`` or a temporary folder), never into the repository.
 
 **Pipeline.** The reference lay of ``problems/reel_lay.yaml``. With the pipe's top held at
