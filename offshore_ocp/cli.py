@@ -9,10 +9,12 @@
                  [--qp-solver hpipm|qrqp|osqp|daqp] [--predictor multistep|kalman|autoregressive|perfect]
                  [--compiled DIR] [--record] [--out DIR] [--no-plot]   (A-frame, jib crane)
     ocp codegen FILE --out DIR [--qp-solver ...] [--build]   (the MPC step as C code)
-    ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--fresh]
+    ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--dashboard] [--fresh]
                  [--no-plot] [--no-progress]        (the file's operability block, on Dask)
     ocp vessel FILE [--hs M --tp S [--heading-deg D]] [--out DIR] [--no-plot]
                  (the RAO table, and in a sea the motions of the vessel and the device's points)
+    ocp windows FILE [--study DIR] [--run-study [--workers N]] [--out DIR] [--no-plot]
+                 (weather windows, waiting times and campaigns on a hindcast)
 
 Exit codes: 0 done, 1 the solver failed (nothing written), 2 bad input (one line on stderr
 naming the key and the reason), 130 interrupted, 143 terminated (SIGTERM).
@@ -28,7 +30,8 @@ OUTPUTS = {"solve": ("summary.json", "trajectories.csv", "result.png"),
            "verify": ("verify.json", "verify.png"), "sweep": ("sweep.json", "sweep.png"),
            "simulate": ("summary.json", "trajectories.csv", "solve_times.csv", "simulate.png",
                         "controller_record.txt"),
-           "vessel": ("vessel.json", "vessel.png")}
+           "vessel": ("vessel.json", "vessel.png"),
+           "windows": ("windows.json", "windows.csv", "windows.png", "campaign.png", "report.html")}
 
 
 class InputError(Exception):
@@ -71,8 +74,25 @@ def _build(cfg, path, method):
 def cmd_validate(args):
     cfg = _load(args.file)
     ocp = _build(cfg, args.file, cfg.solver.method)
+    check_named_files(cfg, args.file)
     print(f"{args.file}: ok ({cfg.device}, {ocp.horizon:g} s, {ocp.intervals} intervals, "
           f"{ocp.n_decisions} drive decisions, method {cfg.solver.method})")
+
+
+def check_named_files(cfg, path):
+    """Every file the problem names, read as the verb that uses it reads it: the operability
+    study's scatter table and the RAO table a sea names (a hull mesh is checked when it is
+    computed: that is the solve itself)."""
+    from .devices import device_of
+    device = device_of(cfg)
+    if getattr(cfg, "operability", None) is not None and device.offers("operability"):
+        from .cli_operability import scatter_diagram
+        scatter_diagram(cfg, path, InputError)
+    if device.offers("vessel") and "'rao_file': '" in repr(cfg.model_dump()):
+        try:
+            device.module("vessel").view(cfg)
+        except ValueError as err:
+            raise InputError(f"{path}: {err}") from None
 
 
 def solver_options(cfg, method, progress):
@@ -237,6 +257,19 @@ def cmd_vessel(args):
     run_vessel(args, _load, _device_offering, InputError, output_folder, write_outputs)
 
 
+def cmd_windows(args):
+    from types import SimpleNamespace
+
+    from .cli_operability import run_operability
+    from .cli_windows import run_windows_verb
+
+    def run_study(folder):
+        study_args = SimpleNamespace(file=args.file, out=str(folder), workers=args.workers, scheduler=None,
+                                     fresh=False, no_plot=False, no_progress=args.no_progress)
+        run_operability(study_args, _load, _device_offering, InputError, Interrupted)
+    run_windows_verb(args, _load, InputError, output_folder, check_finite, run_study)
+
+
 def cmd_solve(args):
     from .devices import device_of
     from .io.results import AtomicOutput, provenance, write_csv, write_json
@@ -329,10 +362,10 @@ class OneLineParser(argparse.ArgumentParser):
 
 
 def parser():
-    from . import __version__
     from .control.prediction import PREDICTORS
     from .control.qp_solvers import QP_SOLVERS
     from .ocp import METHODS
+    from .version import __version__
     ap = OneLineParser(prog="ocp", description="Optimal control of offshore cranes.")
     ap.add_argument("--version", action="version", version=f"ocp (offshore_ocp) {__version__}")
     ap.add_argument("--traceback", action="store_true",
@@ -396,6 +429,8 @@ def parser():
                    help="worker processes of the local Dask cluster (default: one per core; 0: run in this "
                         "process, no Dask)")
     o.add_argument("--scheduler", default=None, help="run on an existing Dask cluster, e.g. tcp://host:8786")
+    o.add_argument("--dashboard", action="store_true",
+                   help="serve the local cluster's Dask dashboard on a free port of 127.0.0.1 (default: none)")
     o.add_argument("--fresh", action="store_true", help="forget the stored cases and run everything")
     o.add_argument("--no-plot", action="store_true", help="skip operability.png and polar.png")
     o.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -409,6 +444,18 @@ def parser():
     e.add_argument("--out", default=None, help="output folder (default results/<file stem>_vessel)")
     e.add_argument("--no-plot", action="store_true", help="skip vessel.png")
     e.set_defaults(func=cmd_vessel)
+    n = sub.add_parser("windows", help="weather windows, waiting times per month and campaigns on a hindcast, from "
+                                       "a finished operability study or a fixed Hs limit")
+    n.add_argument("file")
+    n.add_argument("--study", default=None, metavar="DIR",
+                   help="the finished operability study (default results/<file stem>_operability)")
+    n.add_argument("--run-study", action="store_true",
+                   help="run the study into that folder first when it holds no finished one")
+    n.add_argument("--workers", type=int, default=None, help="with --run-study: as ocp operability --workers")
+    n.add_argument("--out", default=None, help="output folder (default results/<file stem>_windows)")
+    n.add_argument("--no-plot", action="store_true", help="skip windows.png, campaign.png and report.html")
+    n.add_argument("--no-progress", action="store_true", help="no progress bar (with --run-study)")
+    n.set_defaults(func=cmd_windows)
     return ap
 
 

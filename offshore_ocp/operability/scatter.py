@@ -11,11 +11,14 @@ exceed the operational limit alpha x limiting Hs at the bin's Tp centre. The upp
 the conservative reading of a bin: every sea state in it is at most that high.
 """
 import csv
+import io
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
+
+from ..analysis.limit_rule import limit_in_tp
 
 
 @dataclass(frozen=True)
@@ -59,11 +62,24 @@ def _edges(bins, path, what):
     return np.r_[lows, highs[-1]]
 
 
+def _rows(path):
+    """The non-empty CSV rows of a scatter table, read through the reader of every input file
+    (a regular file within :data:`~offshore_ocp.input_file.TABLE_BYTES`, UTF-8)."""
+    from ..input_file import read_input_text
+    text = read_input_text(path, what="scatter table")
+    try:
+        return [r for r in csv.reader(io.StringIO(text, newline="")) if r]
+    except csv.Error as err:
+        raise ValueError(f"{path}: not a CSV table ({err})") from None
+
+
 def read_metocean_stats(path=None):
     """The diagram of a scatter table in the metocean-stats format (default: the shipped one)."""
     path = Path(path) if path is not None else default_scatter_file()
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = [r for r in csv.reader(f) if r]
+    return _metocean_stats(_rows(path), path)
+
+
+def _metocean_stats(rows, path):
     if len(rows) < 2 or not rows[0] or rows[0][0].strip().upper() != "HS/TP":
         raise ValueError(f"{path}: not a metocean-stats scatter table (first cell must be HS/TP)")
     tp_bins = [_bin(c, path) for c in rows[0][1:]]
@@ -91,8 +107,10 @@ def read_long_format(path):
     the next lower Hs of the table, or 0), its Tp as the column's Tp; the Tp bins' edges
     lie halfway between the table's Tp values."""
     path = Path(path)
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = [r for r in csv.reader(f) if r]
+    return _long_format(_rows(path), path)
+
+
+def _long_format(rows, path):
     header = [c.strip() for c in rows[0]] if rows else []
     missing = [c for c in LONG_COLUMNS if c not in header]
     if missing:
@@ -122,23 +140,20 @@ def read_scatter(path=None):
     if path is None:
         return read_metocean_stats()
     path = Path(path)
-    try:
-        with open(path, newline="", encoding="utf-8") as f:
-            first = next(csv.reader(f), [""])
-    except (OSError, UnicodeDecodeError) as err:
-        raise ValueError(f"{path}: cannot read the scatter table ({type(err).__name__})") from None
+    rows = _rows(path)
+    first = rows[0] if rows else [""]
     if first and first[0].strip().upper() == "HS/TP":
-        return read_metocean_stats(path)
-    return read_long_format(path)
+        return _metocean_stats(rows, path)
+    return _long_format(rows, path)
 
 
 def workable(diagram, tp_s, limiting_hs_m, alpha=1.0):
     """The n_hs x n_tp mask of cells below the operational limit alpha x limiting Hs.
 
-    ``tp_s``, ``limiting_hs_m``: the operability table's Tp values and limiting Hs there,
-    interpolated linearly in Tp and held constant beyond its ends.
+    ``tp_s``, ``limiting_hs_m``: the operability table's Tp values and limiting Hs there, read
+    between them by the rule of ``limit_rule.py`` (the one the weather windows use).
     """
-    limit = alpha * np.interp(diagram.tp_centres_s, np.asarray(tp_s, float), np.asarray(limiting_hs_m, float))
+    limit = alpha * limit_in_tp(tp_s, limiting_hs_m, diagram.tp_centres_s)
     return diagram.hs_edges_m[1:, None] <= limit[None, :] + 1e-12
 
 

@@ -142,7 +142,7 @@ def test_bad_datasets_are_refused_with_the_file_named(run, tmp_path, case):
 
 
 def test_a_missing_file(tmp_path):
-    with pytest.raises(ValueError, match=r"missing.nc: no such file$"):
+    with pytest.raises(ValueError, match=r"missing.nc: no such Capytaine dataset$"):
         read_capytaine(tmp_path / "missing.nc")
 
 

@@ -58,6 +58,18 @@ ADDED_BLOCKS = (
     ("reel_lay.yaml", "vessel_swaying.sea.hull", {"box": BOX}),
     ("reel_lay.yaml", "operability", {"hs_m": [1.0, 2.0], "tp_s": [8.0, 10.0], "controllers": ["passive"],
                                       "criteria": {"delta_U_F_kN": {"max": 300.0}}}),
+    ("aframe_operability.yaml", "windows", {"duration_h": 24.0, "heading": "relative", "heading_deg": 150.0,
+                                            "alpha_table": {"t_pop_h": [12.0, 48.0], "hs_m": [1.0, 3.0],
+                                                            "values": [[0.8, 0.85], [0.7, 0.75]]}}),
+    ("aframe_operability.yaml", "windows.limit", {"hs_m": 2.0, "tp_s": [5.0, 15.0]}),
+    ("jib_crane_operability.yaml", "windows", {"duration_h": 6.0, "heading": "geographic", "heading_deg": 30.0,
+                                               "alpha_table": {"t_pop_h": [12.0], "hs_m": [2.0],
+                                                               "values": [[0.8]]}}),
+    ("jib_crane_operability.yaml", "windows", {"duration_h": 6.0, "limit": {"hs_m": 2.0, "tp_s": [6.0, 12.0]}}),
+    ("reel_lay.yaml", "windows", {"duration_h": 48.0, "contingency_h": 12.0, "alpha": 0.8,
+                                  "limit": {"hs_m": 2.5, "tp_s": [4.0, 16.0]}, "campaign": {"operations": 3}}),
+    ("reel_lay.yaml", "windows", {"duration_h": 12.0, "limit": {"hs_m": 2.5},
+                                  "alpha_table": {"t_pop_h": [24.0], "hs_m": [2.0], "values": [[0.9]]}}),
 )
 
 
