@@ -3,9 +3,9 @@ every predictor in the file's sea and in the device's other seas, the figure of 
 row, and the predictor's own time per step."""
 import sys
 
-from .harness import header_lines
-
 from offshore_ocp.control.prediction import PREDICTORS
+
+from .harness import header_lines
 
 PREDICTION_MS = 0.5          # target: the predictor's median time per step
 

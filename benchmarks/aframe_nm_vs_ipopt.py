@@ -1,6 +1,6 @@
 """Benchmark: IPOPT (multiple shooting) vs Nelder-Mead (single shooting) on the A-frame.
 
-    python benchmarks/aframe_nm_vs_ipopt.py [--quick] [--out-dir DIR]
+    python -m benchmarks.aframe_nm_vs_ipopt [--quick] [--out-dir DIR]
 
 On both problem files (``problems/aframe_heave.yaml`` with drive limits and
 ``problems/aframe_heave_unlimited.yaml`` without), in one process on one machine:
@@ -28,11 +28,12 @@ import time
 from pathlib import Path
 
 import yaml
-from .harness import arguments, environment, header_lines, load_average
 from tqdm import tqdm
 
 from offshore_ocp.devices import build_problem, device_of
 from offshore_ocp.io.config import parse_config
+
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEMS = {

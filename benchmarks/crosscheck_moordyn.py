@@ -1,6 +1,6 @@
 """Benchmark: the reel-lay pipeline and the A-frame rope against MoorDyn v2.
 
-    python benchmarks/crosscheck_moordyn.py [--quick] [--out-dir DIR]
+    python -m benchmarks.crosscheck_moordyn [--quick] [--out-dir DIR]
 
 Pipeline: the reference lay of problems/reel_lay.yaml with the passive case's top path
 prescribed (benchmarks/moordyn_lines.py), 50 s, both codes at 20 / 40 / 80 / 160

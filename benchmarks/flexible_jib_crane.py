@@ -1,7 +1,7 @@
 """Benchmark: the basic (flexible-jib) jib crane model -- run time against m, and the
 verification of the simplified model's drives on it (the document's Figs. 10.20-10.23).
 
-    python benchmarks/flexible_jib_crane.py [--quick] [--out-dir DIR]
+    python -m benchmarks.flexible_jib_crane [--quick] [--out-dir DIR]
 
 1. Drives: problems/jib_crane_aux.yaml solved by IPOPT (multiple shooting on the
    simplified model) over the run's horizon (60 s, the document's observation time),
@@ -18,22 +18,15 @@ verification of the simplified model's drives on it (the document's Figs. 10.20-
 Writes benchmarks/results/flexible_jib_crane.{md,json,png} (``--quick``: 20 s runs,
 1 repeat, m = 2 and 4, files ``flexible_jib_crane_quick.*``).
 """
-import argparse
 import dataclasses
-import os
-import platform
 import statistics
 import sys
 import time
-from datetime import datetime, timezone
 from pathlib import Path
 
-import casadi
 import numpy as np
-import scipy
 import yaml
 
-import offshore_ocp
 from offshore_ocp.devices import build_problem
 from offshore_ocp.devices.jib_crane.full_model import FlexibleJibCrane
 from offshore_ocp.devices.jib_crane.full_model_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
@@ -44,6 +37,8 @@ from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 from offshore_ocp.motion import VesselMotion
 from offshore_ocp.rfem.section import Material
+
+from .harness import arguments, environment, header_lines, load_average, write_markdown
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_aux.yaml"
@@ -196,10 +191,8 @@ def plot(path, t_s, idle_s, ctrl_s, idle_b, ctrl_b, title):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="20 s runs, 1 repeat, m = 2 and 4")
-    ap.add_argument("--out-dir", default=str(ROOT / "benchmarks/results"))
-    args = ap.parse_args(argv)
+    args, command = arguments("flexible_jib_crane.py", __doc__, "20 s runs, 1 repeat, m = 2 and 4", argv)
+    load0 = load_average()
     horizon, repeats, ms = (20.0, 1, (2, 4)) if args.quick else (60.0, 3, (2, 4, 8))
     t_start = time.perf_counter()
 
@@ -270,12 +263,7 @@ def main(argv=None):
          f"Jib crane, base motion (10.57), {horizon:g} s: simplified-model IPOPT drives replayed on the basic model "
          "(m = 4)")
 
-    cmd = f"python benchmarks/flexible_jib_crane.py{' --quick' if args.quick else ''}"
-    prov = {"date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
-            "machine": f"{platform.platform()}, {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs",
-            "versions": {"offshore_ocp": offshore_ocp.__version__, "casadi": casadi.__version__,
-                         "numpy": np.__version__, "scipy": scipy.__version__, "python": platform.python_version()},
-            "command": cmd, "load_average": os.getloadavg()}
+    prov = environment(command, load0, load_average())
     fp = FlexibleJibParameters()
     data = {"provenance": prov, "horizon_s": horizon, "repeats": repeats,
             "full_model": fp.to_dict(), "ipopt_solve_s": solve_s,
@@ -288,12 +276,7 @@ def main(argv=None):
 
     L = []
     L += [f"# Basic (flexible-jib) jib crane model{' (quick)' if args.quick else ''}", "",
-          f"- date (UTC): {prov['date_utc']}",
-          f"- machine: {prov['machine']} (load average at the end "
-          f"{', '.join(f'{x:.1f}' for x in prov['load_average'])})",
-          f"- versions: offshore_ocp {offshore_ocp.__version__}, casadi {casadi.__version__}, numpy {np.__version__}, "
-          f"scipy {scipy.__version__}, Python {platform.python_version()}",
-          f"- command: `{cmd}`",
+          *header_lines(prov, data["benchmark_wall_s"]),
           f"- scenario: problems/jib_crane_aux.yaml (base motion (10.57)), horizon {horizon:g} s; basic model "
           "`offshore_ocp/devices/jib_crane/full_model.py` with its default `full_model` data (box 0.6 x 0.6 x 0.016 "
           "m, "
@@ -369,9 +352,8 @@ def main(argv=None):
         L.append(f"| {r['time_step_s'] * 1e3:g} | {r['energy_put_in_J']:.1f} | {r['max_drift_relative']:.2g} | "
                  f"{r['rope_stiffness_work_relative']:.2g} |")
     L += ["", f"Benchmark wall time {data['benchmark_wall_s']:.0f} s."]
-    text = "\n".join(L) + "\n"
-    (out_dir / f"{stem}.md").write_text(text)
-    print(text)
+    write_markdown(out_dir / stem, L)
+    print("\n".join(L))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ import shlex
 import statistics
 import subprocess
 import sys
+import tempfile
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -44,23 +45,31 @@ def arguments(script, doc, quick_help, argv=None, extra=None):
     return args, " ".join(["python", "-m", f"benchmarks.{module}", *map(shlex.quote, used)])
 
 
-def fresh_run(module, args, env=None, timeout=None):
+def fresh_run(module, args, env=None, timeout=None, result_option=None):
     """``python -m benchmarks.<module> args`` in a fresh interpreter, from the repository root
-    (each run pays its own imports and builds, nothing is warm from the last): (the JSON its
-    stdout's last line holds, everything it printed). FreshRunError if it fails or prints no
-    JSON; subprocess.TimeoutExpired after ``timeout`` seconds."""
+    (each run pays its own imports and builds, nothing is warm from the last): (its figures,
+    everything it printed). The figures are the JSON its stdout's last line holds, or, with
+    ``result_option`` (for runs whose solvers print from C as well), the JSON it writes to the
+    file named after that option. ``env`` is added to this process's environment.
+    FreshRunError if it fails or gives no figures; subprocess.TimeoutExpired after ``timeout``
+    seconds."""
     argv = [sys.executable, "-m", f"benchmarks.{module}", *map(str, args)]
-    proc = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, timeout=timeout,
-                          env=None if env is None else {**os.environ, **env})
-    printed = proc.stdout + proc.stderr
+    with tempfile.TemporaryDirectory() as tmp:
+        result = Path(tmp) / "result.json"
+        if result_option is not None:
+            argv += [result_option, str(result)]
+        proc = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, timeout=timeout,
+                              env=None if env is None else {**os.environ, **env})
+        printed = proc.stdout + proc.stderr
+        text = result.read_text() if result.exists() else ""
     lines = proc.stdout.strip().splitlines()
-    if proc.returncode != 0 or not lines:
+    if proc.returncode != 0 or not (text if result_option else lines):
         last = (proc.stderr.strip() or proc.stdout.strip() or "no output").splitlines()[-1]
         raise FreshRunError(f"exit {proc.returncode}: {last}")
     try:
-        return json.loads(lines[-1]), printed
+        return json.loads(text if result_option else lines[-1]), printed
     except ValueError:
-        raise FreshRunError(f"no figures in its last line: {lines[-1][:200]}") from None
+        raise FreshRunError(f"no figures in its output: {(text or lines[-1])[:200]}") from None
 
 
 def median(values):

@@ -1,7 +1,7 @@
 """Benchmark: box hulls' RAOs computed with Capytaine, their heave and roll resonances against
 the textbook, and the cost of the BEM.
 
-    python benchmarks/hull_capytaine.py [--quick] [--out-dir DIR]
+    python -m benchmarks.hull_capytaine [--quick] [--out-dir DIR]
 
 The box of the tests (30 x 10 x 3 m, centre of gravity 0.5 m below the waterline, 61
 frequencies 0.1-1.6 rad/s, headings every 45 deg) on the tests' coarse mesh (2 m panels) and

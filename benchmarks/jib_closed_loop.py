@@ -1,6 +1,6 @@
 """Benchmark: the jib crane's closed-loop load stabilisation of section 10.3.5 (Figs. 10.30-10.33).
 
-    python benchmarks/jib_closed_loop.py [--quick] [--out-dir DIR]
+    python -m benchmarks.jib_closed_loop [--quick] [--out-dir DIR]
 
 The drive functions (feedforward) are computed for the nominal sea of
 ``problems/jib_crane_aux.yaml`` (10.57); the plant's sea has every harmonic amplitude 10 %
@@ -25,7 +25,6 @@ Writes ``<out-dir>/jib_closed_loop.md``, ``.json`` and ``.png`` (``--quick``: ``
 import math
 import os
 import platform
-import subprocess
 import sys
 import time
 from datetime import datetime, timezone
@@ -43,7 +42,7 @@ from offshore_ocp.devices.jib_crane.loop import JibCraneLoop
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 
-from .harness import arguments, cpu_name  # noqa: E402
+from .harness import arguments, cpu_name, git_commit  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = "problems/jib_crane_aux.yaml"
@@ -64,13 +63,7 @@ def problem(horizon):
 
 
 def provenance(command, runtime=None):
-    try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=ROOT, capture_output=True,
-                                text=True, check=True).stdout.strip()
-        dirty = bool(subprocess.run(["git", "status", "--porcelain"], cwd=ROOT, capture_output=True,
-                                    text=True).stdout.strip())
-    except (OSError, subprocess.CalledProcessError):
-        commit, dirty = "unknown", None
+    commit, dirty = git_commit()
     cpu = cpu_name()
     return {"date_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
             "machine": f"{platform.platform()}, {cpu}, {os.cpu_count()} CPUs",

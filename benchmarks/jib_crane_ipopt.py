@@ -1,6 +1,6 @@
 """Benchmark: multiple shooting + IPOPT on the jib crane with drive limits (beyond the document).
 
-    python benchmarks/jib_crane_ipopt.py [--quick] [--out-dir DIR]
+    python -m benchmarks.jib_crane_ipopt [--quick] [--out-dir DIR]
 
 1. The reference limits of problems/jib_crane_aux.yaml (rope 2.5 m/s and 2.5 m/s^2, element
    angles +-30 deg, rates 20 deg/s, accelerations 20 deg/s^2, tension >= 10% m g), 20 s and
@@ -13,28 +13,24 @@
    their goal is compared with IPOPT's.
 Writes benchmarks/results/jib_crane_ipopt.md and .json.
 """
-import argparse
 import json
-import platform
 import statistics
 import sys
 import time
-from datetime import datetime, timezone
 from pathlib import Path
 
-import casadi
 import numpy as np
-import scipy
 import yaml
 from tqdm import tqdm
 
-import offshore_ocp
 from offshore_ocp.devices import build_problem
 from offshore_ocp.devices.jib_crane.drives import Feedforward
 from offshore_ocp.devices.jib_crane.ik import ik_drives
 from offshore_ocp.devices.jib_crane.loop import JibCraneLoop
 from offshore_ocp.devices.jib_crane.problem import solve, summary
 from offshore_ocp.io.config import parse_config
+
+from .harness import arguments, environment, header_lines, load_average, write_markdown
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_GOAL, TARGET_TIME_S = 1e-6, 30.0
@@ -100,10 +96,8 @@ def fourier_feedforward(ocp, ik, harmonics=4):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="20 s only, 1 repeat")
-    ap.add_argument("--out-dir", default=str(ROOT / "benchmarks/results"))
-    args = ap.parse_args(argv)
+    args, command = arguments("jib_crane_ipopt.py", __doc__, "20 s only, 1 repeat", argv)
+    load0, start = load_average(), time.perf_counter()
     horizons = (20.0,) if args.quick else (20.0, 60.0)
     repeats = {20.0: 1 if args.quick else 3, 60.0: 1}
     rows, binding = {}, {}
@@ -128,14 +122,11 @@ def main(argv=None):
 
     r20 = rows[20.0]
     met = r20["goal"] < TARGET_GOAL and (r20["build_s"] + r20["solve_s"]) < TARGET_TIME_S
+    env = environment(command, load0, load_average())
     lines = [
         "# Jib crane: multiple shooting + IPOPT with drive limits",
         "",
-        f"- date (UTC): {datetime.now(timezone.utc).isoformat(timespec='seconds')}",
-        f"- machine: {platform.platform()}, {__import__('os').cpu_count()} CPUs",
-        f"- versions: offshore_ocp {offshore_ocp.__version__}, casadi {casadi.__version__}, "
-        f"numpy {np.__version__}, scipy {scipy.__version__}, Python {platform.python_version()}",
-        f"- command: `python benchmarks/jib_crane_ipopt.py{' --quick' if args.quick else ''}`",
+        *header_lines(env, time.perf_counter() - start),
         "- problem: problems/jib_crane_aux.yaml (base motion (10.57)), 0.05 s intervals, 2 RK4 steps each, "
         "warm start from the quasi-static IK, IPOPT tol 1e-8, 2 threads; times in-process",
         "",
@@ -171,15 +162,13 @@ def main(argv=None):
               "Without binding limits the quasi-static IK is already an exact solution of the "
               "simplified model (a load held still has no drag and no acceleration, so its static "
               "equilibrium is its dynamics), and the optimiser's gain there is only the start-up."]
-    text = "\n".join(lines) + "\n"
-    out = Path(args.out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    stem = "jib_crane_ipopt_quick" if args.quick else "jib_crane_ipopt"
-    (out / f"{stem}.md").write_text(text)
-    (out / f"{stem}.json").write_text(json.dumps({"reference": {str(k): v for k, v in rows.items()},
-                                                  "binding": binding, "target_met": met},
-                                                 indent=2, default=str) + "\n")
-    print(text)
+    stem = Path(args.out_dir) / ("jib_crane_ipopt_quick" if args.quick else "jib_crane_ipopt")
+    write_markdown(stem, lines)
+    stem.with_suffix(".json").write_text(json.dumps({"environment": env,
+                                                     "reference": {str(k): v for k, v in rows.items()},
+                                                     "binding": binding, "target_met": met},
+                                                    indent=2, default=str) + "\n")
+    print("\n".join(lines))
 
 
 if __name__ == "__main__":

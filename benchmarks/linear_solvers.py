@@ -1,7 +1,7 @@
 """Benchmark: IPOPT's linear solvers (MUMPS, SPRAL) and fatrop on the long offline OCPs.
 
-    python benchmarks/linear_solvers.py [--quick] [--out-dir DIR] [--repeats R] [--fatrop-6000]
-    python benchmarks/linear_solvers.py --render benchmarks/results/linear_solvers.json   # its .md again
+    python -m benchmarks.linear_solvers [--quick] [--out-dir DIR] [--repeats R] [--fatrop-6000]
+    python -m benchmarks.linear_solvers --render benchmarks/results/linear_solvers.json   # its .md again
 
 The A-frame in a sea state (problems/aframe_heave.yaml with vessel.sea_state Hs 2.5 m,
 Tp 9 s, seed 1) over 60, 120, 300 and 600 s: 600, 1200, 3000 and 6000 intervals of 0.1 s.
@@ -45,7 +45,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 SEA = {"sea_state": {"hs": 2.5, "tp": 9.0, "seed": 1}}
@@ -368,24 +368,18 @@ def worker_main(argv):
 
 def fresh(kind, horizon_s, repeats, variants=(), extras=False, env=None):
     """One worker in a fresh interpreter; its figures, or {"error": ...}."""
-    with tempfile.TemporaryDirectory() as tmp:
-        result = Path(tmp) / "result.json"
-        argv = [sys.executable, __file__, "--worker", kind, "--horizon", str(horizon_s), "--repeats", str(repeats),
-                "--variants", "|".join(variants), "--result", str(result)] + (["--extras"] if extras else [])
-        start = time.perf_counter()
-        try:
-            proc = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, timeout=WORKER_TIMEOUT_S,
-                                  env={**os.environ, **(env or {})})
-        except subprocess.TimeoutExpired:
-            return {"error": f"timed out after {WORKER_TIMEOUT_S} s", "horizon_s": horizon_s}
-        wall = time.perf_counter() - start
-        if proc.returncode != 0 or not result.exists():
-            tail = (proc.stderr.strip() or proc.stdout.strip() or "no output").splitlines()[-3:]
-            return {"error": f"exit {proc.returncode}: " + " | ".join(tail), "horizon_s": horizon_s, "wall_s": wall}
-        out = json.loads(result.read_text())
-        out["wall_s"] = wall
-        out["stdout_omp_lines"] = sorted({ln for ln in (proc.stdout + proc.stderr).splitlines() if "OMP" in ln})
-        return out
+    args = ["--worker", kind, "--horizon", horizon_s, "--repeats", repeats,
+            "--variants", "|".join(variants)] + (["--extras"] if extras else [])
+    start = time.perf_counter()
+    try:
+        out, printed = fresh_run("linear_solvers", args, env=env, timeout=WORKER_TIMEOUT_S, result_option="--result")
+    except subprocess.TimeoutExpired:
+        return {"error": f"timed out after {WORKER_TIMEOUT_S} s", "horizon_s": horizon_s}
+    except FreshRunError as err:
+        return {"error": str(err), "horizon_s": horizon_s, "wall_s": time.perf_counter() - start}
+    out["wall_s"] = time.perf_counter() - start
+    out["stdout_omp_lines"] = sorted({ln for ln in printed.splitlines() if "OMP" in ln})
+    return out
 
 
 # ---- summaries --------------------------------------------------------------------------

@@ -1,7 +1,7 @@
 """Benchmark: closed-loop heave compensation of the A-frame on the supply vessel's stern
 (issue 7): MPC (every solver x predictor), feedforward + PID, and the open-loop drive.
 
-    python benchmarks/mpc_aframe.py [--quick] [--realtime | --predictors] [--out-dir DIR]
+    python -m benchmarks.mpc_aframe [--quick] [--realtime | --predictors] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, head seas (problems/aframe_mpc.yaml), 10 minutes at 10 Hz; plant
 rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late; rope speed <= 2.5 m/s,
@@ -25,9 +25,9 @@ from offshore_ocp.devices.aframe import simulate as aframe_simulate
 from offshore_ocp.io.config import load_config
 
 from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table, with_sea  # noqa: E402, E501
 from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"

@@ -1,7 +1,7 @@
 """Benchmark: why the fatrop MPC of the A-frame heave compensation needs about ten
 interior-point iterations per 10 Hz step, and whether fatrop's own options cut them.
 
-    python benchmarks/mpc_fatrop.py [--quick] [--out-dir DIR]
+    python -m benchmarks.mpc_fatrop [--quick] [--out-dir DIR]
 
 The closed loop of benchmarks/mpc_aframe.py (problems/aframe_mpc.yaml, autoregressive
 predictor) over 60 s (``--quick``: 30 s and four variants), once per set of fatrop options

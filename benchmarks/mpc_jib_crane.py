@@ -3,7 +3,7 @@ the supply vessel in an irregular sea (issue 7, the crane after the A-frame): MP
 solver x predictor), feedforward (quasi-static IK on the measured motion) + PID, the
 open-loop drive and the drives idle.
 
-    python benchmarks/mpc_jib_crane.py [--quick] [--realtime | --predictors] [--out-dir DIR]
+    python -m benchmarks.mpc_jib_crane [--quick] [--realtime | --predictors] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, bow-quartering (problems/jib_crane_mpc.yaml), 10 minutes at 10 Hz;
 plant rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late, MRU noise on
@@ -27,16 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
+from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config  # noqa: E402
 from offshore_ocp.devices.jib_crane import codegen as jib_crane_codegen
 from offshore_ocp.devices.jib_crane import simulate as jib_crane_simulate
 from offshore_ocp.io.config import load_config
 
 from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table  # noqa: E402
 from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
-
-from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"

@@ -1,6 +1,6 @@
 """Benchmark: how fast the offline OCPs solve, in a sea state and on long horizons.
 
-    python benchmarks/ocp_speed.py [--quick] [--out-dir DIR]
+    python -m benchmarks.ocp_speed [--quick] [--out-dir DIR]
 
 Every case is one ``ocp solve FILE --no-plot`` in a fresh process, its build and solve
 times taken from the result's statistics, its wall time and peak memory (the child's
@@ -25,8 +25,6 @@ jib crane; ocp_speed_quick.*).
 """
 import contextlib
 import json
-import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -35,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 SEA = {"sea_state": {"hs": 2.5, "tp": 9.0, "seed": 1}}
@@ -117,19 +115,15 @@ def one(path, symbolic=False, casadi_derivatives=False):
 
 def fresh(data, options, caches):
     """One case in a fresh interpreter; its figures and peak resident memory (MB)."""
-    env = dict(os.environ)
-    if "cache" in options:
-        env["OFFSHORE_OCP_CACHE"] = caches[options["cache"]]
+    env = {"OFFSHORE_OCP_CACHE": caches[options["cache"]]} if "cache" in options else None
     flags = [f"--{k.replace('_', '-')}" for k in ("symbolic", "casadi_derivatives") if options.get(k)]
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "problem.yaml"
         path.write_text(yaml.safe_dump(data))
-        argv = [sys.executable, __file__, "--one", str(path), *flags]
-        proc = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, env=env)
-    if proc.returncode != 0:
-        err = proc.stderr.strip()
-        return {"error": err.splitlines()[-1] if err else f"exit {proc.returncode}"}
-    figures = json.loads(proc.stdout.strip().splitlines()[-1])
+        try:
+            figures = fresh_run("ocp_speed", ["--one", path, *flags], env=env)[0]
+        except FreshRunError as err:
+            return {"error": str(err)}
     figures["peak_memory_mb"] = figures.pop("peak_memory_kb") / 1024.0    # Linux: ru_maxrss in kB
     return figures
 

@@ -1,6 +1,6 @@
 """Benchmark: the A-frame's operability over 8 Hs x 9 Tp x 4 headings x 3 seeds x {idle, pid, mpc}.
 
-    python benchmarks/operability_aframe.py [table|grid|speedup|report ...] [--out-dir DIR]
+    python -m benchmarks.operability_aframe [table|grid|speedup|report ...] [--out-dir DIR]
 
 Phases (default all, in this order; each writes benchmarks/results/operability_aframe_<phase>.json
 and the summary benchmarks/results/operability_aframe.md is rewritten from those there):
@@ -16,12 +16,11 @@ and the summary benchmarks/results/operability_aframe.md is rewritten from those
 import argparse
 import shutil
 import statistics
-import sys
 import tempfile
 from pathlib import Path
 
-from .harness import RESULTS, environment, header_lines, load_average  # noqa: E402
 from ._operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant  # noqa: E402
+from .harness import RESULTS, environment, header_lines, load_average  # noqa: E402
 
 NAME = "operability_aframe"
 PROBLEM = ROOT / "problems/aframe_operability.yaml"

@@ -1,7 +1,7 @@
 """Benchmark: the jib crane's operability, 8 Hs x 9 Tp x 4 headings x 3 seeds with the drives
 idle and the IK feedforward + PID, and the MPC on a sub-grid.
 
-    python benchmarks/operability_jib_crane.py [table|mpc|report ...] [--out-dir DIR]
+    python -m benchmarks.operability_jib_crane [table|mpc|report ...] [--out-dir DIR]
 
 - table: problems/jib_crane_operability.yaml with the idle and PID controllers (bisect) on a
   local Dask cluster of 2 workers; its files in results/operability_jib_crane/;
@@ -10,12 +10,11 @@ idle and the IK feedforward + PID, and the MPC on a sub-grid.
   magnitude dearer than a compiled one, so the full grid with MPC is left to a cluster).
 """
 import argparse
-import sys
 import tempfile
 from pathlib import Path
 
-from .harness import RESULTS, environment, header_lines, load_average  # noqa: E402
 from ._operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant  # noqa: E402
+from .harness import RESULTS, environment, header_lines, load_average  # noqa: E402
 
 NAME = "operability_jib_crane"
 PROBLEM = ROOT / "problems/jib_crane_operability.yaml"

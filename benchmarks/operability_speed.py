@@ -26,11 +26,11 @@ import statistics  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-
 from offshore_ocp.analysis.cases import Case  # noqa: E402
 from offshore_ocp.devices.aframe import operability  # noqa: E402
 from offshore_ocp.io.config import load_config  # noqa: E402
+
+from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems" / "aframe_operability.yaml"

@@ -1,8 +1,8 @@
 """Benchmark: the A-frame reference OCP (problems/aframe_heave.yaml) in offshore_ocp and in
 rockit (the `[bench]` extra: rockit-meco), side by side.
 
-    python benchmarks/peers.py [--quick] [--rounds N] [--out-dir DIR]
-    python benchmarks/peers.py --one TOOL      (one fresh run; prints its figures as JSON)
+    python -m benchmarks.peers [--quick] [--rounds N] [--out-dir DIR]
+    python -m benchmarks.peers --one TOOL      (one fresh run; prints its figures as JSON)
 
 The same NLP in both tools. It uses the project's own right-hand side (``aframe_model``,
 the vessel's harmonic motion (10.43)) on the same grid: 600 multiple-shooting intervals of
@@ -27,12 +27,11 @@ Writes <out-dir>/peers.{md,json} (``--quick``: 2 rounds, peers_quick.*).
 """
 import json
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_heave.yaml"
@@ -132,10 +131,10 @@ def one(tool):
 
 def fresh(tool):
     """One run in a fresh interpreter: its figures."""
-    out = subprocess.run([sys.executable, __file__, "--one", tool], capture_output=True, text=True, cwd=ROOT)
-    if out.returncode != 0:
-        raise RuntimeError(f"{tool}: {out.stderr.strip().splitlines()[-1] if out.stderr.strip() else 'failed'}")
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    try:
+        return fresh_run("peers", ["--one", tool])[0]
+    except FreshRunError as err:
+        raise RuntimeError(f"{tool}: {err}") from None
 
 
 def median_row(tool, runs):

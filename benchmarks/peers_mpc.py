@@ -1,7 +1,7 @@
 """Benchmark: one A-frame MPC step (problems/aframe_mpc.yaml, closed_loop.mpc) in offshore_ocp's
 RecedingHorizon (solver ipopt) and in do-mpc (pip ``do-mpc``), the same NLP, step by step.
 
-    python benchmarks/peers_mpc.py [--quick] [--steps N] [--out-dir DIR]
+    python -m benchmarks.peers_mpc [--quick] [--steps N] [--out-dir DIR]
 
 The same NLP in both: do-mpc's discrete-time model whose right-hand side is the project's
 own interval function F (``interval_function``: 2 RK4 steps per 0.1 s interval, SX, called

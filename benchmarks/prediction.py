@@ -1,7 +1,7 @@
 """Benchmark: the motion predictors apart from the loop, on the A-frame pulley of the shipped
 supply vessel.
 
-    python benchmarks/prediction.py [--quick] [--out-dir DIR]
+    python -m benchmarks.prediction [--quick] [--out-dir DIR]
 
 For each sea state (Hs 1-4 m, Tp 6-14 s, head and beam seas; a wind sea with a swell; a
 sea going from Hs 2 to 3.5 m over the 10 minutes) the MRU record of problems/aframe_mpc.yaml

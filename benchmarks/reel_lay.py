@@ -2,7 +2,7 @@
 document's ">3x" claim with controller errors, the readings of the power budget, and
 convergence in the number of pipe segments.
 
-    python benchmarks/reel_lay.py [--quick]
+    python -m benchmarks.reel_lay [--quick]
 
 1. Sweep A in {1,2,3,4} deg x T in {6,8,10,12} s, passive and active (32 runs of 50 s at
    50 Hz): time of the whole ``sweep`` (median of 5, build included). Target: < 10 s.

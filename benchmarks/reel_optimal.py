@@ -1,7 +1,7 @@
 """Benchmark: the optimal reel-drive moment (multiple shooting + IPOPT) against the
 feedforward PI, on the 10-segment reel-lay model over 50 s (section 10.4 extension).
 
-    python benchmarks/reel_optimal.py [--quick] [--continuation F ...] [--out-dir DIR]
+    python -m benchmarks.reel_optimal [--quick] [--continuation F ...] [--out-dir DIR]
 
 Cases: the reference sea (A = 4 deg, T = 8 s, limits not binding for the PI) and the
 short sea (A = 4 deg, T = 6 s, power limit binding). Each: the active closed loop (50 Hz,

@@ -1,6 +1,6 @@
 """Benchmark: the neural-network surrogate of the pipe force on the reel (book section 10.4.1).
 
-    python benchmarks/reel_surrogate.py [--quick] [--out-dir DIR]
+    python -m benchmarks.reel_surrogate [--quick] [--out-dir DIR]
 
 1. Training data: closed-loop runs (50 s, 50 Hz) of the lumped-mass model
    (``ReelLay(n_segments=10, reel=ReelProperties(ramp_s=10.0))``) for A = 1, 2, 3, 4 deg x

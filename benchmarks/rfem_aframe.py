@@ -1,6 +1,6 @@
 """Benchmark: wall time of a 60 s full RFEM A-frame run, and how it grows with n.
 
-    python benchmarks/rfem_aframe.py [--quick] [--out-dir DIR]
+    python -m benchmarks.rfem_aframe [--quick] [--out-dir DIR]
 
 For n = 5, 10, 20 spring-damping elements per beam (three beams), replays the idle drum
 on the reference A-frame of problems/aframe_heave.yaml (its ``full_model:`` block) for
@@ -11,25 +11,21 @@ exponent of time in n. Also measures the drift controls (none / Baumgarte / proj
 their constraint violation and time at n = 10. Target: under 20 s for n = 10.
 Writes benchmarks/results/rfem_aframe.md and .json.
 """
-import argparse
 import json
-import platform
 import statistics
 import sys
 import time
-from datetime import datetime, timezone
 from pathlib import Path
 
-import casadi
 import numpy as np
-import scipy
 import yaml
 from tqdm import tqdm
 
-import offshore_ocp
 from offshore_ocp.devices.aframe.full_model import full_aframe_from_config
 from offshore_ocp.devices.aframe.problem import vessel_motion
 from offshore_ocp.io.config import parse_config
+
+from .harness import arguments, environment, header_lines, load_average, write_markdown
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET_S = 20.0
@@ -67,10 +63,8 @@ def run(n, horizon, repeats, drift="projection"):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="10 s runs, 1 repeat, n = 5 and 10")
-    ap.add_argument("--out-dir", default=str(ROOT / "benchmarks/results"))
-    args = ap.parse_args(argv)
+    args, command = arguments("rfem_aframe.py", __doc__, "10 s runs, 1 repeat, n = 5 and 10", argv)
+    load0, start = load_average(), time.perf_counter()
     horizon, repeats, ns = (10.0, 1, (5, 10)) if args.quick else (60.0, 3, (5, 10, 20))
     cases = [(n, "projection") for n in ns] + [(10, d) for d in ("none", "baumgarte")]
     rows = []
@@ -82,17 +76,13 @@ def main(argv=None):
     exponent = float(np.polyfit(logn, logt, 1)[0])
     n10 = next(r for r in main_rows if r["n"] == 10)
     met = n10["wall_s"] < TARGET_S
+    env = environment(command, load0, load_average())
 
     lines = [
         "# Full RFEM A-frame: 60 s run time against elements per beam" if not args.quick
         else "# Full RFEM A-frame (quick: 10 s runs)",
         "",
-        f"- date (UTC): {datetime.now(timezone.utc).isoformat(timespec='seconds')}",
-        f"- machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
-        f"{__import__('os').cpu_count()} CPUs",
-        f"- versions: offshore_ocp {offshore_ocp.__version__}, casadi {casadi.__version__}, "
-        f"numpy {np.__version__}, scipy {scipy.__version__}, Python {platform.python_version()}",
-        f"- command: `python benchmarks/rfem_aframe.py{' --quick' if args.quick else ''}`",
+        *header_lines(env, time.perf_counter() - start),
         f"- scenario: problems/aframe_heave.yaml, idle drum, {horizon:g} s, Newmark step 5 ms, "
         f"median of {repeats} repeats (in-process wall time, build timed apart)",
         "",
@@ -112,14 +102,11 @@ def main(argv=None):
         f"**Target: under {TARGET_S:g} s for n = 10 -- {'MET' if met else 'MISSED'}** "
         f"(median {n10['wall_s']:.2f} s{'' if not args.quick else ' for a 10 s run'}).",
     ]
-    text = "\n".join(lines) + "\n"
-    out = Path(args.out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    stem = "rfem_aframe_quick" if args.quick else "rfem_aframe"
-    (out / f"{stem}.md").write_text(text)
-    (out / f"{stem}.json").write_text(json.dumps({"rows": rows, "growth_exponent": exponent,
-                                                  "target_met": met}, indent=2) + "\n")
-    print(text)
+    stem = Path(args.out_dir) / ("rfem_aframe_quick" if args.quick else "rfem_aframe")
+    write_markdown(stem, lines)
+    stem.with_suffix(".json").write_text(json.dumps({"environment": env, "rows": rows, "growth_exponent": exponent,
+                                                     "target_met": met}, indent=2) + "\n")
+    print("\n".join(lines))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Benchmark: Table 10.2 -- quasi-static IK, Fourier initial approximations, Nelder-Mead.
 
-    python benchmarks/table_10_2.py [--quick] [--out-dir DIR]
+    python -m benchmarks.table_10_2 [--quick] [--out-dir DIR]
 
 The jib crane with the auxiliary system (offshore_ocp.devices.jib_crane.model, reference data
 of section 10.3.3) on the deck motion (10.57), for stabilisation times 20 s and 60 s
@@ -32,7 +32,6 @@ from pathlib import Path
 
 import casadi
 import numpy as np
-from .harness import arguments, environment, header_lines, load_average
 from tqdm import tqdm
 
 from offshore_ocp import Ocp
@@ -41,6 +40,8 @@ from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_m
 from offshore_ocp.drives.fourier import evaluate_series
 from offshore_ocp.io.config import load_config
 from offshore_ocp.motion.vessel import vessel_motion as motion_of_file
+
+from .harness import arguments, environment, header_lines, load_average
 
 HORIZONS = (20.0, 60.0)
 HARMONICS = (2, 4, 6)
