@@ -54,20 +54,10 @@ def sea_parts(sea):
     return parts
 
 
-def _directions(part, points=91):
-    """Relative directions (rad) and their weights (sum 1) of a part's spreading."""
-    if part.spreading_s is None:
-        return np.zeros(1), np.ones(1)
-    th = np.linspace(-math.pi, math.pi, points)
-    d = np.asarray(sp.cos2s_spreading(th, float(part.spreading_s)))
-    w = d * np.gradient(th)
-    return th, w / w.sum()
-
-
 def part_response(view, part, omega):
     """|H|^2 of the DOFs (6, n) and of every point's axes ({name: (3, n)}) in one sea part,
     averaged over its directions."""
-    th, weights = _directions(part)
+    th, weights = sp.spreading_directions(part.spreading_s)
     dofs = np.zeros((6, omega.size))
     points = {name: np.zeros((3, omega.size)) for name in view.points}
     for angle, weight in zip(th, weights):

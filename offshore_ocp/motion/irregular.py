@@ -226,7 +226,7 @@ def irregular_vessel_motion(hs, tp, heading_deg, seed, n_components=200, gamma=N
 
 
 def response_std(dof, hs, tp, heading_deg, gamma=None, spreading_s=None, rao=None,
-                 frame="project", omega_range=None, points=4001, directions=181):
+                 frame="project", omega_range=None, points=4001):
     """sqrt(int int |RAO(w, beta + theta)|^2 S(w) D(theta) dtheta dw), the continuous
     spectral standard deviation of one DOF; ``dof="elevation"`` gives sqrt(m0)."""
     gamma = _sp._resolve_gamma(hs, tp, gamma)
@@ -237,14 +237,9 @@ def response_std(dof, hs, tp, heading_deg, gamma=None, spreading_s=None, rao=Non
         return float(math.sqrt(_trapezoid(s, w)))
     table = load_rao(rao)
     i = DOF_NAMES.index(dof)
-    if spreading_s is None:
-        h2 = np.abs(table(w, heading_deg, frame)[i]) ** 2
-    else:
-        th = np.linspace(-math.pi, math.pi, directions)
-        d = _sp.cos2s_spreading(th, float(spreading_s))
-        d = d / _trapezoid(d, th)
-        hh = np.abs(table(w[:, None], heading_deg + np.degrees(th)[None, :], frame)[i]) ** 2
-        h2 = _trapezoid(hh * d[None, :], th, axis=1)
+    th, weights = _sp.spreading_directions(spreading_s)
+    h2 = sum(weight * np.abs(table(w, heading_deg + math.degrees(angle), frame)[i]) ** 2
+             for angle, weight in zip(th, weights))
     return float(math.sqrt(_trapezoid(h2 * s, w)))
 
 

@@ -138,6 +138,24 @@ def cos2s_spreading(theta, s):
     return out if out.ndim else float(out)
 
 
+#: directions the cos-2s spreading is integrated over, -pi to pi (2 degrees apart)
+SPREADING_DIRECTIONS = 181
+
+
+def spreading_directions(s, points=SPREADING_DIRECTIONS):
+    """The quadrature of a spreading: (relative directions theta (rad), weights summing to 1),
+    so that int f(theta) D(theta) dtheta ~ sum_k weights_k f(theta_k). ``s`` None: a
+    long-crested sea, the one direction 0. The trapezoid rule over ``points`` directions from
+    -pi to pi, D renormalised on them."""
+    if s is None:
+        return np.zeros(1), np.ones(1)
+    th = np.linspace(-math.pi, math.pi, points)
+    step = np.full(points, th[1] - th[0])
+    step[[0, -1]] *= 0.5
+    w = np.asarray(cos2s_spreading(th, float(s))) * step
+    return th, w / w.sum()
+
+
 def cos2s_quantile(q, s, points=4001):
     """Inverse of the cumulative cos-2s distribution: theta (rad, in [-pi, pi]) for q in [0, 1]."""
     th = np.linspace(-math.pi, math.pi, points)

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from offshore_ocp.analysis.vessel_response import VesselView, sea_statistics, table_summary
-from offshore_ocp.motion.irregular import irregular_sea, point_kinematics, response_std
+from offshore_ocp.motion.irregular import default_omega_range, irregular_sea, point_kinematics, response_std
 from offshore_ocp.motion.rao import load_rao, point_rao
+from offshore_ocp.motion.spectrum import spreading_directions
 from offshore_ocp.schema.common import SeaStateConfig
 
 PULLEY = (38.0, 0.0, 13.0)           # 38 m aft of the origin, 13 m up (problems/aframe_mpc.yaml)
@@ -24,6 +25,25 @@ def test_dof_amplitudes_are_twice_the_continuous_response_std(heading, spreading
     for dof in ("surge", "heave", "roll", "pitch"):
         std = response_std(dof, 2.5, 9.0, heading, spreading_s=spreading)
         assert stats["dofs"][dof]["significant_amplitude"] == pytest.approx(2 * std, rel=5e-3), dof
+
+
+@pytest.mark.parametrize("heading, spreading", [(180.0, None), (120.0, 6.0), (90.0, 2.0)])
+def test_ocp_vessel_and_the_continuous_std_compute_one_sea_one_way(heading, spreading):
+    """On the same frequencies the two integrate the spreading by one quadrature: equal to the
+    last bit."""
+    omega = np.linspace(*default_omega_range(9.0), 4001)
+    stats = sea_statistics(view(heading, spreading), omega)
+    for dof in ("surge", "sway", "heave", "roll", "pitch", "yaw"):
+        std = response_std(dof, 2.5, 9.0, heading, spreading_s=spreading)
+        assert stats["dofs"][dof]["significant_amplitude"] == 2 * std, dof
+
+
+def test_the_spreading_quadrature_integrates_the_cos2s_moments():
+    """sum w = 1, and the mean of cos(theta) is the analytic s / (s + 1)."""
+    th, w = spreading_directions(6.0)
+    assert w.sum() == pytest.approx(1.0, abs=1e-14)
+    assert float(w @ np.cos(th)) == pytest.approx(6.0 / 7.0, rel=1e-9)
+    assert spreading_directions(None)[0].tolist() == [0.0]
 
 
 def test_a_swell_adds_its_variance():
