@@ -25,22 +25,31 @@ def constraint_jacobian(z, p, g, rebuild, inner):
     return direct + ca.mtimes(through, ca.jacobian(y, z))
 
 
-def gauss_newton_hessian(z, p, R, rest, dt, n_g, curvature=None):
-    """hess_lag for nlpsol: sigma (2 dt sum_j J_j^T J_j + Hessian of the non-integral
-    objective terms) [+ curvature(lam_g), the path constraints' own curvature]; R holds
-    the residuals at every RK4 step start (the integral int |r|^2 dt read as the
-    rectangle rule; the MPC's sum of squares is dt = 1)."""
-    Jr = ca.jacobian(ca.vec(R), z)
-    H = 2.0 * dt * ca.mtimes(Jr.T, Jr)
-    if ca.depends_on(rest, z):
-        H = H + ca.hessian(rest, z)[0]
-    sigma = ca.MX.sym("lam_f")
-    lam_g = ca.MX.sym("lam_g", n_g)
-    H = sigma * H
-    if curvature is not None:
-        H = H + curvature(lam_g)
-    return ca.Function("nlp_hess_l", [z, p, sigma, lam_g], [ca.triu(H)],
+def hessian_function(z, p, sigma, lam_g, H, upper=True):
+    """nlpsol's hess_lag: (z, p, lam_f, lam_g) -> H, its upper triangle (IPOPT's) or the
+    whole symmetric matrix (sqpmethod's)."""
+    return ca.Function("nlp_hess_l", [z, p, sigma, lam_g], [ca.triu(H) if upper else H],
                        ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+
+
+def gauss_newton_lagrangian(H_residuals, rest, z, sigma, lam_g, curvature=None):
+    """The generalized Gauss-Newton Hessian of the Lagrangian from its residuals' part
+    ``H_residuals`` (2 dt sum_j J_j^T J_j): sigma (H_residuals + the Hessian of ``rest``, the
+    objective's non-integral terms) [+ curvature(lam_g), the path constraints' own]."""
+    if ca.depends_on(rest, z):
+        H_residuals = H_residuals + ca.hessian(rest, z)[0]
+    H = sigma * H_residuals
+    return H if curvature is None else H + curvature(lam_g)
+
+
+def gauss_newton_hessian(z, p, R, rest, dt, n_g, curvature=None, upper=True):
+    """hess_lag for nlpsol, the generalized Gauss-Newton Hessian through CasADi's Jacobian
+    of R, the residuals at every RK4 step start (the integral int |r|^2 dt read as the
+    rectangle rule; the MPC's sum of squares is dt = 1); see :func:`gauss_newton_lagrangian`."""
+    Jr = ca.jacobian(ca.vec(R), z)
+    sigma, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", n_g)
+    H = gauss_newton_lagrangian(2.0 * dt * ca.mtimes(Jr.T, Jr), rest, z, sigma, lam_g, curvature)
+    return hessian_function(z, p, sigma, lam_g, H, upper)
 
 
 def path_constraint_curvature(path_f, z, p, offsets, where):

@@ -26,6 +26,7 @@ import casadi as ca
 import numpy as np
 
 from .compile_cache import compiled
+from .derivatives import gauss_newton_lagrangian, hessian_function
 
 HELD = ("xf", "q", "g", "e")
 
@@ -146,8 +147,7 @@ class IntervalDerivatives:
         L = self.lagrangian()
         explicit = ca.substitute(ca.hessian(L, ms.z)[0], self.held, ca.MX.zeros(self.held.shape))
         H = explicit + ca.mtimes([self.A.T, block_diagonal(blocks, f.sparsity_out(0), N), self.A])
-        return ca.Function("nlp_hess_l", [ms.z, ms.p, self.sigma, self.lam], [ca.triu(H) if upper else H],
-                           ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+        return hessian_function(ms.z, ms.p, self.sigma, self.lam, H, upper)
 
     def gauss_newton(self, rest, dt, curvature=None, upper=True):
         """nlp_hess_l of the generalized Gauss-Newton Hessian: sigma (A^T blkdiag(2 dt J_k^T
@@ -156,14 +156,9 @@ class IntervalDerivatives:
         ms, N = self.ms, self.ms.ocp.intervals
         f = self.compile(interval_gauss_newton(ms.F, dt))
         blocks = mapped(f, N, ms.threads)(*self.inputs())
-        H = ca.mtimes([self.A.T, block_diagonal(blocks, f.sparsity_out(0), N), self.A])
-        if ca.depends_on(rest, ms.z):
-            H = H + ca.hessian(rest, ms.z)[0]
-        H = self.sigma * H
-        if curvature is not None:
-            H = H + curvature(self.lam)
-        return ca.Function("nlp_hess_l", [ms.z, ms.p, self.sigma, self.lam], [ca.triu(H) if upper else H],
-                           ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+        H_residuals = ca.mtimes([self.A.T, block_diagonal(blocks, f.sparsity_out(0), N), self.A])
+        H = gauss_newton_lagrangian(H_residuals, rest, ms.z, self.sigma, self.lam, curvature)
+        return hessian_function(ms.z, ms.p, self.sigma, self.lam, H, upper)
 
     def constraints(self, Y):
         xf, _, g, e = self.pieces(Y)

@@ -285,7 +285,8 @@ class MultipleShooting:
         rest = self.objective(ca.DM.zeros(1, ocp.intervals))      # the terms outside the integrals
         if self.derivatives is not None:
             return self.derivatives.gauss_newton(rest, dt, curvature, upper=self.solver == "ipopt")
-        return gauss_newton_hessian(self.z, self.p, self.out.r, rest, dt, self.g.numel(), curvature)
+        return gauss_newton_hessian(self.z, self.p, self.out.r, rest, dt, self.g.numel(), curvature,
+                                    upper=self.solver == "ipopt")
 
     # ---- the start point, the solve and its result --------------------------------------
     def initial_guess(self, initial_guess=None, state_guess=None):

@@ -77,15 +77,16 @@ def test_a_drive_not_linear_in_its_parameters_keeps_casadis_derivatives():
     assert "hess_lag" not in ms.options and "grad_f" not in ms.options
 
 
-@pytest.mark.parametrize("path_curvature", (False, True))
-def test_gauss_newton_interval_by_interval_equals_the_chain_rule(monkeypatch, path_curvature):
+@pytest.mark.parametrize("solver, path_curvature", (("ipopt", False), ("ipopt", True), ("sqp", True)))
+def test_gauss_newton_interval_by_interval_equals_the_chain_rule(monkeypatch, solver, path_curvature):
     """The reel's least-squares optimal drive: the Gauss-Newton Hessian from the intervals'
     own residual Jacobians equals the one through CasADi's Jacobian of the mapped residuals,
-    with and without the power limit's curvature."""
+    with and without the power limit's curvature, in the shape each solver takes (IPOPT the
+    upper triangle, the SQP the whole matrix)."""
     ocp = built("reel_lay.yaml", horizon_s=1.0)
-    ours = MultipleShooting(ocp, "ipopt", threads=1, hessian="gauss-newton", path_curvature=path_curvature)
+    ours = MultipleShooting(ocp, solver, threads=1, hessian="gauss-newton", path_curvature=path_curvature)
     monkeypatch.setattr(MultipleShooting, "interval_derivatives", False)
-    theirs = MultipleShooting(ocp, "ipopt", threads=1, hessian="gauss-newton", path_curvature=path_curvature)
+    theirs = MultipleShooting(ocp, solver, threads=1, hessian="gauss-newton", path_curvature=path_curvature)
     assert ours.derivatives is not None and theirs.derivatives is None
     z0 = ours.initial_guess()
     z = z0 + 1e-3 * (np.abs(z0) + 1e-2) * rng.standard_normal(z0.size)
@@ -93,3 +94,4 @@ def test_gauss_newton_interval_by_interval_equals_the_chain_rule(monkeypatch, pa
     lam = rng.standard_normal(ours.g.numel())
     H_ours = dense(ours.options["hess_lag"](z, p, 0.7, lam))
     assert relative_error(H_ours, dense(theirs.options["hess_lag"](z, p, 0.7, lam))) < 1e-10
+    assert np.allclose(H_ours, H_ours.T) == (solver == "sqp")
