@@ -2,19 +2,17 @@
 
 The 6-DOF counterpart of ``pulley_input.py``, for models that need the deck's rotation
 and not only one point's path (the jib crane: its auxiliary element turns with the deck).
-Over an interval <0, h> each DOF q_i (surge, sway, heave in m; roll, pitch, yaw in rad) is
-
-    q_i(tau) = h00 q_i0 + h h10 q'_i0 + h01 q_i1 + h h11 q'_i1,   s = tau / h,
-
-with the Hermite basis of ``pulley_input.py``. The object answers ``dof(t)``, ``point`` and
-``point_velocity`` as :class:`~offshore_ocp.motion.harmonic.VesselMotion` does, so a model
-takes it in place of the sea; its 24 symbols become the model's last parameters, and
-``rest`` is the vessel at rest (all DOFs zero), where models put their rest geometry.
+Over an interval <0, h> each DOF (surge, sway, heave in m; roll, pitch, yaw in rad) is the
+cubic Hermite curve of :mod:`.hermite` through its values and rates at the ends. The
+object answers ``dof(t)``, ``point`` and ``point_velocity`` as
+:class:`~offshore_ocp.motion.harmonic.VesselMotion` does, so a model takes it in place of
+the sea; its 24 symbols become the model's last parameters, and ``rest`` is the vessel
+at rest (all DOFs zero), where models put their rest geometry.
 """
 import casadi as ca
 import numpy as np
 
-from .pulley_input import hermite_basis
+from . import hermite
 from .transforms import deck_rotation
 
 DOFS = ("surge", "sway", "heave", "roll", "pitch", "yaw")
@@ -33,10 +31,7 @@ class DofInput:
 
     def dof(self, t):
         q = self.symbols
-        q0, r0, q1, r1 = q[0:6], q[6:12], q[12:18], q[18:24]
-        h = self.interval
-        a, b, c, d = hermite_basis(t / h)
-        values = a * q0 + h * b * r0 + c * q1 + h * d * r1
+        values = hermite.hermite_curve(t, self.interval, q[0:6], q[6:12], q[12:18], q[18:24])
         return [values[i] for i in range(6)]
 
     def point(self, t, ship_point):
@@ -54,6 +49,4 @@ def interval_inputs(q, q_rate):
     r = np.asarray(q_rate, dtype=float)
     if q.shape[0] == 6 and q.shape[1] != 6:
         q, r = q.T, r.T
-    if q.shape != r.shape or q.ndim != 2 or q.shape[1] != 6 or q.shape[0] < 2:
-        raise ValueError("DOFs and rates must both be (N + 1) x 6 with N >= 1")
-    return np.vstack([q[:-1].T, r[:-1].T, q[1:].T, r[1:].T])
+    return hermite.interval_inputs(q, r, len(DOFS))

@@ -2,13 +2,9 @@
 
 A receding-horizon controller does not know the sea; it gets the pulley's motion as
 numbers (measured by a motion reference unit, or predicted from it). The form it passes
-them in is the pulley's position and velocity at both ends of an interval <0, h>,
-
-    r(tau) = h00 r_0 + h h10 v_0 + h01 r_1 + h h11 v_1,       tau = s h, s in [0, 1],
-    h00 = 2s^3 - 3s^2 + 1, h10 = s^3 - 2s^2 + s, h01 = -2s^3 + 3s^2, h11 = s^3 - s^2,
-
-C1 across intervals, with an error of h^4 max|r''''| / 384 inside one (0.1 s of a 9 s
-sea: under 1e-6 of the motion amplitude). The plant takes the same form from the exact
+them in is the pulley's position and velocity at both ends of an interval <0, h>, the
+cubic Hermite curve of :mod:`.hermite` (0.1 s of a 9 s sea: under 1e-6 of the motion
+amplitude). The plant takes the same form from the exact
 kinematics at its controller samples, so plant and controller differ only where they
 are meant to (parameters, prediction, delay).
 
@@ -19,16 +15,10 @@ body's rotation does not change.
 import casadi as ca
 import numpy as np
 
+from . import hermite
+
 AXES = ("x", "y", "z")
 NAMES = tuple(f"pulley{end}_{kind}{a}" for end in (0, 1) for kind in ("", "v") for a in AXES)
-
-
-def hermite_basis(s):
-    return (2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2)
-
-
-def hermite_basis_rate(s):
-    return (6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s)
 
 
 class PulleyInput:
@@ -52,29 +42,19 @@ class PulleyInput:
         return q[0:3], q[3:6], q[6:9], q[9:12]
 
     def pulley(self, t):
-        r0, v0, r1, v1 = self._pieces()
-        h = self.interval
-        a, b, c, d = hermite_basis(t / h)
-        return a * r0 + h * b * v0 + c * r1 + h * d * v1
+        return hermite.hermite_curve(t, self.interval, *self._pieces())
 
     def point(self, t, ship_point):
         return ca.DM(np.asarray(ship_point, float).reshape(3)) + self.pulley(t) - ca.DM(self.rest)
 
     def point_velocity(self, t, ship_point):
-        r0, v0, r1, v1 = self._pieces()
-        h = self.interval
-        a, b, c, d = hermite_basis_rate(t / h)
-        return (a * r0 + c * r1) / h + b * v0 + d * v1
+        return hermite.hermite_rate(t, self.interval, *self._pieces())
 
 
 def interval_inputs(position, velocity):
     """The inputs of N intervals from the pulley's position and velocity at the N + 1
     nodes (arrays (N+1) x 3): shape 12 x N."""
-    r = np.asarray(position, dtype=float)
-    v = np.asarray(velocity, dtype=float)
-    if r.shape != v.shape or r.ndim != 2 or r.shape[1] != 3 or r.shape[0] < 2:
-        raise ValueError("position and velocity must both be (N + 1) x 3 with N >= 1")
-    return np.vstack([r[:-1].T, v[:-1].T, r[1:].T, v[1:].T])
+    return hermite.interval_inputs(position, velocity, len(AXES))
 
 
 def motion_inputs(motion):

@@ -12,6 +12,7 @@ import casadi as ca
 import numpy as np
 
 from .dof_input import NAMES, DofInput, interval_inputs
+from .hermite import with_interval_starts
 from .irregular import dof_kinematics
 
 
@@ -44,4 +45,4 @@ def sampled_dof_values(motion, grid):
     kinematics of the vessel ``motion``."""
     grid = np.asarray(grid, dtype=float)
     q, q_rate, _ = dof_kinematics(motion, grid)
-    return np.vstack([grid[:-1].reshape(1, -1), interval_inputs(q.T, q_rate.T)])
+    return with_interval_starts(grid, interval_inputs(q.T, q_rate.T))

@@ -10,6 +10,7 @@ OCP's own, and the curve is evaluated at tau = t - t_start.
 import casadi as ca
 import numpy as np
 
+from .hermite import with_interval_starts
 from .irregular import point_kinematics
 from .pulley_input import NAMES, PulleyInput, interval_inputs
 
@@ -44,4 +45,4 @@ def sampled_values(motion, ship_point, grid):
     exact kinematics of the vessel ``motion``."""
     grid = np.asarray(grid, dtype=float)
     r, v, _ = point_kinematics(motion, grid, ship_point)
-    return np.vstack([grid[:-1].reshape(1, -1), interval_inputs(r, v)])
+    return with_interval_starts(grid, interval_inputs(r, v))

@@ -70,6 +70,13 @@ class Ocp:
             return P
         return np.repeat(self.param_values.reshape(-1, 1), self.intervals, axis=1)
 
+    def sample_parameters(self, sampled):
+        """Give the model's last parameters as numbers per interval (``sampled``, rows x N: a
+        motion sampled on the grid); the ones above keep ``param_values`` in every interval."""
+        sampled = np.atleast_2d(np.asarray(sampled, dtype=float))
+        fixed = self.param_values[:len(self.p) - sampled.shape[0]]
+        self.interval_values = np.vstack([np.repeat(fixed.reshape(-1, 1), self.intervals, axis=1), sampled])
+
     def parameters_at(self, t):
         """The parameter columns at the times ``t`` (the interval holding each; the horizon's
         end in the last)."""

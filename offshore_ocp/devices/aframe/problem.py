@@ -76,8 +76,7 @@ def build(cfg, method, sampled=None):
         model = aframe_model(params, motion)
     ocp = Ocp(model, cfg.horizon_s, cfg.intervals, cfg.steps_per_interval)
     if sampled:
-        fixed = np.repeat(model.param_values[:3].reshape(-1, 1), cfg.intervals, axis=1)
-        ocp.interval_values = np.vstack([fixed, sampled_values(motion, params.pulley, ocp.grid)])
+        ocp.sample_parameters(sampled_values(motion, params.pulley, ocp.grid))
     depth_error = ocp.y["load_z"] - cfg.target_depth
     if cfg.objective.kind == "omega1":
         ocp.minimize_integral(depth_error**2, name="omega1")                       # (10.37.1)

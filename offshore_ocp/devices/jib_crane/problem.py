@@ -14,7 +14,7 @@ from ...analysis.statistics import half_peak_to_peak
 from ...motion.sampled_dofs import SampledDofMotion, sampled_dof_values
 from ...motion.vessel import vessel_motion
 from ...ocp import Ocp
-from .model import PARAM_NAMES, JibCraneParameters, jib_crane_model
+from .model import JibCraneParameters, jib_crane_model
 
 DRIVE_STATES = ("drum_angle", "drum_speed", "theta", "theta_rate", "gamma", "gamma_rate")
 RATE_STATES = ("drum_speed", "theta_rate", "gamma_rate")
@@ -75,8 +75,7 @@ def sampled_ocp(cfg, params, motion):
     sea = sampled_dof_values(motion, grid)
     model = jib_crane_model(params, SampledDofMotion(cfg.horizon_s / cfg.intervals, at_start=sea[:, 0]))
     ocp = Ocp(model, cfg.horizon_s, cfg.intervals, cfg.steps_per_interval)
-    physical = np.repeat(model.param_values[:len(PARAM_NAMES)].reshape(-1, 1), cfg.intervals, axis=1)
-    ocp.interval_values = np.vstack([physical, sea])
+    ocp.sample_parameters(sea)
     return ocp
 
 
