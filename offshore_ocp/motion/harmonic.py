@@ -13,6 +13,11 @@ from .transforms import deck_rotation
 DOF_NAMES = ("surge", "sway", "heave", "roll", "pitch", "yaw")
 
 
+def wrap_phase(phase):
+    """Phases (rad) wrapped into [-pi, pi], the same sines."""
+    return np.angle(np.exp(1j * np.asarray(phase, dtype=float)))
+
+
 @dataclass(frozen=True)
 class HarmonicSeries:
     """``offset + sum a_i sin(omega_i t + phase_i)`` for one degree of freedom."""

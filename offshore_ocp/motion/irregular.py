@@ -45,7 +45,7 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.integrate import trapezoid as _trapezoid
 
 from . import spectrum as _sp
-from .harmonic import DOF_NAMES, HarmonicSeries, VesselMotion
+from .harmonic import DOF_NAMES, HarmonicSeries, VesselMotion, wrap_phase
 from .rao import RaoTable, load_rao
 
 GRAVITY = 9.81
@@ -140,16 +140,12 @@ def wave_components(hs, tp, seed, n_components=200, gamma=None, heading_deg=180.
     return WaveComponents(omega, amplitude, phase, headings, domega, density)
 
 
-def _wrap(phase):
-    return np.angle(np.exp(1j * phase))
-
-
 def _series(amplitude, omega, phase_cos, min_amplitude=0.0):
     """HarmonicSeries of sum a cos(omega t + phase_cos), components with a <= min dropped."""
     keep = amplitude > min_amplitude
     return HarmonicSeries(0.0, tuple(float(a) for a in amplitude[keep]),
                           tuple(float(w) for w in omega[keep]),
-                          tuple(float(p) for p in _wrap(phase_cos[keep] + 0.5 * math.pi)))
+                          tuple(float(p) for p in wrap_phase(phase_cos[keep] + 0.5 * math.pi)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,7 +184,7 @@ class IrregularSea:
         dx = -np.cos(beta) if self.frame == "project" else np.cos(beta)
         k = c.omega**2 / GRAVITY
         phase = c.phase - k * (x * dx + y * np.sin(beta))
-        return _sum_harmonics(c.amplitude, c.omega, _wrap(phase + 0.5 * math.pi), t)
+        return _sum_harmonics(c.amplitude, c.omega, wrap_phase(phase + 0.5 * math.pi), t)
 
 
 def irregular_sea(hs, tp, heading_deg, seed, n_components=200, gamma=None, spreading_s=None,
@@ -254,7 +250,7 @@ def differentiate(series, order=1):
     w = np.asarray(series.omegas, dtype=float)
     p = np.asarray(series.phases, dtype=float)
     return HarmonicSeries(0.0, tuple(float(x) for x in a * w**order), series.omegas,
-                          tuple(float(x) for x in _wrap(p + order * 0.5 * math.pi)))
+                          tuple(float(x) for x in wrap_phase(p + order * 0.5 * math.pi)))
 
 
 def _sum_harmonics(amplitude, omega, phase, t):

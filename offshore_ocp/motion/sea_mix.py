@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from .harmonic import DOF_NAMES, HarmonicSeries, VesselMotion
+from .harmonic import DOF_NAMES, HarmonicSeries, VesselMotion, wrap_phase
 
 SWELL_STREAM = 1
 CHANGE_STREAM = 2
@@ -66,10 +66,6 @@ def superpose(*motions):
     return VesselMotion(**{d: add_series(*(getattr(m, d) for m in motions)) for d in DOF_NAMES})
 
 
-def _wrap(phase):
-    return np.angle(np.exp(1j * np.asarray(phase, dtype=float)))
-
-
 def _positive(offset, amplitude, omega, phase):
     """The series of sum a sin(w t + p) + offset with every w > 0: w < 0 flipped, w = 0 a constant."""
     flip = omega < 0
@@ -78,7 +74,7 @@ def _positive(offset, amplitude, omega, phase):
     offset = float(offset + np.sum(amplitude[still] * np.sin(phase[still])))
     keep = ~still
     return HarmonicSeries(offset, tuple(float(a) for a in amplitude[keep]), tuple(float(w) for w in omega[keep]),
-                          tuple(float(p) for p in _wrap(phase[keep])))
+                          tuple(float(p) for p in wrap_phase(phase[keep])))
 
 
 def modulate(series, rate, weight):

@@ -27,6 +27,18 @@ import scipy.linalg as sla
 DRIFT_CONTROLS = ("projection", "baumgarte", "none")
 
 
+def newmark_predictor(q, v, a, h):
+    """The average-acceleration rule's known part of a step of length h from (q, v, a):
+    q* = q + h v + h^2/4 a, v* = v + h/2 a."""
+    return q + h * v + h * h / 4 * a, v + h / 2 * a
+
+
+def newmark_update(q_pred, v_pred, a_next, h):
+    """The step's end from its predictor and the new acceleration:
+    q_{n+1} = q* + h^2/4 a_{n+1}, v_{n+1} = v* + h/2 a_{n+1} (numbers or CasADi symbols)."""
+    return q_pred + h * h / 4 * a_next, v_pred + h / 2 * a_next
+
+
 class ConstrainedNewmark:
     """Factorised constrained Newmark stepper for constant M, C, K, D."""
 
@@ -77,15 +89,13 @@ class ConstrainedNewmark:
     def step(self, t_next, q, v, a, force, tol=1e-9, max_iter=20):
         """One step: returns q, v, a, R at t_next and the fixed-point iterations used."""
         h = self.h
-        q_pred = q + h * v + h**2 / 4 * a
-        v_pred = v + h / 2 * a
+        q_pred, v_pred = newmark_predictor(q, v, a, h)
         base = -self.C @ v_pred - self.K @ q_pred
         w = self.constraint_rhs(q_pred, v_pred)
         a_new = a
         scale = max(1.0, np.abs(a).max())
         for it in range(1, max_iter + 1):
-            q_new = q_pred + h**2 / 4 * a_new
-            v_new = v_pred + h / 2 * a_new
+            q_new, v_new = newmark_update(q_pred, v_pred, a_new, h)
             rhs = force(t_next, q_new, v_new) + base
             if self._force_jacobian is not None:
                 rhs = rhs + self._force_jacobian @ a_new
@@ -94,6 +104,5 @@ class ConstrainedNewmark:
             a_new = sol[: self.n]
             if change <= tol * scale:
                 break
-        q_new = q_pred + h**2 / 4 * a_new
-        v_new = v_pred + h / 2 * a_new
+        q_new, v_new = newmark_update(q_pred, v_pred, a_new, h)
         return q_new, v_new, a_new, sol[self.n:], it

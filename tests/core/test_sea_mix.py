@@ -13,7 +13,7 @@ from pydantic import ValidationError
 from offshore_ocp.analysis.cases import Case, with_sea_state
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.motion import HarmonicSeries, VesselMotion
-from offshore_ocp.motion.harmonic import DOF_NAMES
+from offshore_ocp.motion.harmonic import DOF_NAMES, wrap_phase
 from offshore_ocp.motion.irregular import dof_kinematics, irregular_sea
 from offshore_ocp.motion.sea_mix import crossfade, crossfade_rate
 from offshore_ocp.motion.vessel import vessel_motion
@@ -181,3 +181,11 @@ def test_operability_keeps_the_swell_on_every_case():
     assert heave.phases[-len(swell.phases):] == swell.phases
     assert math.isclose(variance(heave), variance(irregular_sea(2.0, 10.0, 120.0, 3).motion.heave)
                         + variance(swell), rel_tol=1e-12)
+
+
+def test_a_wrapped_phase_is_the_same_sine_within_pi():
+    phase = np.linspace(-20.0, 20.0, 401)
+    wrapped = wrap_phase(phase)
+    assert np.all(np.abs(wrapped) <= np.pi)
+    np.testing.assert_allclose(np.sin(wrapped), np.sin(phase), atol=1e-14)
+    np.testing.assert_allclose(np.cos(wrapped), np.cos(phase), atol=1e-14)

@@ -86,6 +86,7 @@ import scipy.linalg as sla
 
 from ...motion import VesselMotion, deck_rotation
 from ...rfem.modal_beam import CantileverModes
+from ...rfem.newmark import newmark_predictor, newmark_update
 from .full_model_parameters import DRIVE_NAMES, FlexibleJibParameters
 from .model import JibCraneParameters, element_end
 
@@ -358,8 +359,7 @@ class FlexibleJibCrane:
         n, a = self.n, s.a
         hs = ca.SX.sym("h")
         qp, vp = ca.SX.sym("qp", n), ca.SX.sym("vp", n)
-        q1 = qp + hs**2 / 4 * a
-        v1 = vp + hs / 2 * a
+        q1, v1 = newmark_update(qp, vp, a, hs)
         En_step = ca.substitute(s.En, ca.vertcat(s.q, s.v), ca.vertcat(q1, v1))
         packed = ca.vertcat(a, qp, vp, hs, s.base, s.drv, s.par)
         self._residual = _Buffered(ca.Function("residual", [packed], [ca.cse(En_step)]))
@@ -598,8 +598,7 @@ class FlexibleJibCrane:
         lu, since, total_it, refreshes, max_it_used = None, 10**9, 0, 0, 0
         t_wall = _time.perf_counter()
         for k in range(1, n_steps + 1):
-            qp[:] = q + h * v + h * h / 4 * a
-            vp[:] = v + h / 2 * a
+            qp[:], vp[:] = newmark_predictor(q, v, a, h)
             bk[:], dk[:] = base[k], drv[k]
             a1[:] = a
             converged = False
@@ -625,8 +624,7 @@ class FlexibleJibCrane:
             if it > 6:
                 since = refresh_every           # slowing down: refresh before the next step
             a = a1.copy()
-            q = qp + h * h / 4 * a
-            v = vp + h / 2 * a
+            q, v = newmark_update(qp, vp, a, h)
             if k % every == 0 or k == n_steps:
                 rec[k] = (q.copy(), v.copy(), a.copy())
         wall = _time.perf_counter() - t_wall
