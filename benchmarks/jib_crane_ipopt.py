@@ -83,7 +83,7 @@ def servo_run(ocp, feedforward, horizon):
 
 
 def fourier_feedforward(ocp, ik, harmonics=4):
-    from offshore_ocp.devices.jib_crane.ik import fourier_fits
+    from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits
     fits = fourier_fits(ocp.setup.parameters, ocp.setup.motion, harmonics)
     from offshore_ocp.drives import PseudoHarmonic
     ph = PseudoHarmonic(harmonics)

@@ -35,7 +35,8 @@ import numpy as np
 from tqdm import tqdm
 
 from offshore_ocp import Ocp
-from offshore_ocp.devices.jib_crane.ik import DRIVE_ANGLES, IkDrives, fourier_fits, set_harmonic_drives
+from offshore_ocp.devices.jib_crane.ik import DRIVE_ANGLES, IkDrives
+from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits, set_harmonic_drives
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.drives.fourier import evaluate_series
 from offshore_ocp.io.config import load_config

@@ -101,7 +101,8 @@ def build(cfg, method, sampled=None):
 
 def solve(cfg, ocp, method, options):
     """Solve by the method; returns a Result (stats say which drives were used)."""
-    from .ik import ik_start, nelder_mead_from_fourier, simulate_ik
+    from .ik import ik_start, simulate_ik
+    from .ik_fourier import nelder_mead_from_fourier
     if method == "ik":
         return simulate_ik(ocp)
     if method == "nelder-mead":

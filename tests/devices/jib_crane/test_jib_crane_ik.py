@@ -10,15 +10,13 @@ from offshore_ocp.devices.jib_crane.ik import (
     DRIVE_ANGLES,
     IkDrives,
     InverseKinematicsError,
-    fourier_fits,
-    harmonic_box,
     ik_drives,
     ik_start,
     ik_warm_start,
     quasi_static_drives,
-    set_harmonic_drives,
     simulate_ik,
 )
+from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits, harmonic_box, set_harmonic_drives
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.devices.jib_crane.problem import JibCraneSetup
 from offshore_ocp.io.config import load_config
@@ -211,7 +209,7 @@ def test_device_entry_points_leave_the_ocp_alone(crane):
 
 
 def test_base_frequency():
-    from offshore_ocp.devices.jib_crane.ik import base_frequency
+    from offshore_ocp.devices.jib_crane.ik_fourier import base_frequency
     assert base_frequency(vessel_motion()) == pytest.approx(0.52)
     odd = VesselMotion(heave=HarmonicSeries(0.0, (1.0, 0.5), (0.52, 0.78), (0.0, 0.0)))
     with pytest.raises(ValueError, match="multiples"):
