@@ -2,7 +2,7 @@
 the MPC as sqp-rti with each QP solver, in Python and compiled (``ocp codegen``'s step
 through CasADi's ``external``, and the generated ``replay`` program timing itself in C on
 the Python run's record), the sqp with each QP solver, and the step budget, side by side
-with today's sqp in the same run.
+with the plain sqp MPC in the same run.
 
 ``run(solver, qp_solver, predictor, compiled=None, keep_record=False, max_step_ms=None,
 duration_s=None)`` is the device's closed loop -> (result, summary); ``metric(summary)`` its
@@ -29,7 +29,7 @@ CASES = ([("sqp-rti", "hpipm", p, how) for p in ("autoregressive", "perfect") fo
 
 def realtime_option(parser):
     parser.add_argument("--realtime", action="store_true",
-                        help="today's sqp and the real-time table only (into *_realtime.*): the other "
+                        help="the plain sqp MPC and the real-time table only (into *_realtime.*): the other "
                              "controllers' rows are left as the full run wrote them")
 
 
@@ -133,7 +133,7 @@ def table(rows, metric_name, metric_format, reference, targets):
 
 
 def section(rt_rows, full_reference, metric_name, metric_format, targets):
-    """The real-time section's lines: each row against today's sqp over the same length
+    """The real-time section's lines: each row against the plain sqp MPC over the same length
     (``full_reference[(predictor, length)]`` for the full runs, the 120 s sqp row for the
     short ones) and against ``targets``: {"compiled": (median, p99) ms, "python": (median,
     p99) ms or None, "within": the largest metric difference to the sqp}."""

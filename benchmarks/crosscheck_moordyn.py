@@ -31,7 +31,7 @@ from .harness import arguments, environment, header_lines, load_average  # noqa:
 
 PIPE_COMPARED = 40
 ROPE_COMPARED = 10
-# the targets: (limit, unit of the shown difference)
+# the crosscheck's targets: (limit, unit of the shown difference)
 PIPE_TARGETS = {"static_top_tension_rel": 0.01, "tension_range_rel": 0.05, "tension_rms_diff_over_range": 0.05}
 ROPE_TARGETS = {"load_amplitude_rel": 0.02, "load_rms_diff_m": 0.05}
 LONG_STATIC = "static solve to TmaxIC 1000 s, threshIC 1e-8"

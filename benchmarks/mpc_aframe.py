@@ -1,5 +1,5 @@
-"""Benchmark: closed-loop heave compensation of the A-frame on the supply vessel's stern
-(issue 7): MPC (every solver x predictor), feedforward + PID, and the open-loop drive.
+"""Benchmark: closed-loop heave compensation of the A-frame on the supply vessel's stern:
+MPC (every solver x predictor), feedforward + PID, and the open-loop drive.
 
     python -m benchmarks.mpc_aframe [--quick] [--realtime | --predictors] [--out-dir DIR]
 
@@ -8,7 +8,7 @@ rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late; rope speed 
 acceleration <= 2 m/s^2. Targets: efficiency >= 95 % with the predictor; per-step solve
 median < 10 ms and 99th percentile < 30 ms; limits never violated.
 Then the real-time table (benchmarks/_realtime.py): the MPC as sqp-rti with each QP solver,
-in Python and compiled, beside today's sqp in the same run.
+in Python and compiled, beside the plain sqp MPC in the same run.
 ``--predictors``: only the sqp MPC with every predictor, in the file's sea, a wind sea with
 a swell and a sea going from Hs 2 to 3.5 m over the run (benchmarks/_predictors.py);
 targets with the best predictor: efficiency >= 98.5 % in the file's sea, >= 98 % in the

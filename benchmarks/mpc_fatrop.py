@@ -5,9 +5,9 @@ interior-point iterations per 10 Hz step, and whether fatrop's own options cut t
 
 The closed loop of benchmarks/mpc_aframe.py (problems/aframe_mpc.yaml, autoregressive
 predictor) over 60 s (``--quick``: 30 s and four variants), once per set of fatrop options
-(today's and the real-time use once more over 10 minutes, not with ``--quick``):
+(the default and the real-time use once more over 10 minutes, not with ``--quick``):
 the controller is built as ``ocp simulate`` builds it and its solver replaced by one made
-with the variant's options. The problems the run with today's options solved are then
+with the variant's options. The problems the run with the default options solved are then
 solved again offline: repeated on the same data from their own solution (what restarting
 the barrier costs), from the shifted warm start without the bounds (what the nonlinearity
 costs), and by IPOPT given the full primal-dual warm start (what passing z and mu on would
@@ -34,7 +34,7 @@ PROBLEM = ROOT / "problems/aframe_mpc.yaml"
 PUSH = {"bound_push": 1e-8, "bound_frac": 1e-8}
 # fatrop 1.x has no warm_start_init_point; bound_push/bound_frac are what is left of it
 # (how far the slacks of a warm start are moved off their bounds).
-# (name, fatrop options over today's, report a max_iter exit as converged so its iterate is applied)
+# (name, fatrop options over the default ones, report a max_iter exit as converged so its iterate is applied)
 VARIANTS = [
     ("today", {}, False),
     ("mu_init 1e-1 (fatrop's default)", {"mu_init": 1e-1}, False),
@@ -131,7 +131,7 @@ def time_split(timing):
 
 
 def run_variant(cfg, sc, mru, over, accept_iterate, record=False):
-    """One closed loop with today's fatrop options updated by ``over``."""
+    """One closed loop with the default fatrop options updated by ``over``."""
     ctrl = S.mpc_controller(cfg, sc, mru, "fatrop")
     h = ctrl.horizon
     options = with_fatrop(h.options, over)
@@ -152,7 +152,7 @@ def run_variant(cfg, sc, mru, over, accept_iterate, record=False):
 
 
 def reference_row(cfg, mru):
-    """``ocp simulate``'s own path with today's options, to check that swapping the solver
+    """``ocp simulate``'s own path with the default options, to check that swapping the solver
     reproduces it."""
     _, s = S.simulate(cfg, "mpc", "fatrop", mru=mru)
     return {"efficiency": s["efficiency"], "iterations": s["iterations"], "solve_time_ms": s["solve_time_ms"]}
@@ -243,7 +243,7 @@ def activity_changes(calls, iterations, tol=1e-5):
 
 
 def offline(h, calls, iterations, best_over):
-    """The analyses on the problems of today's run (module docstring)."""
+    """The analyses on the problems of the default run (module docstring)."""
     nlp, today = h.nlp, h.options
     fatrop = lambda over: ca.nlpsol("r", "fatrop", nlp, with_fatrop(today, over))
     ipopt = ca.nlpsol("r", "ipopt", nlp, {"expand": True, "print_time": False,
@@ -320,7 +320,7 @@ def variants_table(rows):
 
 
 def offline_lines(off):
-    lines = ["| replay (every 5th problem of today's run) | solves | iterations median | mean | max |",
+    lines = ["| replay (every 5th problem of the default run) | solves | iterations median | mean | max |",
              "|---|---|---|---|---|"]
     lines += [f"| {k} | {v['solves']} | {v['median']:g} | {v['mean']:.1f} | {v['max']:g} |"
               for k, v in off["replays"].items()]
@@ -349,9 +349,9 @@ def intro_lines(cfg, today, reference):
     return [
         f"Closed loop of problems/aframe_mpc.yaml (autoregressive predictor, horizon {c.mpc.horizon_s:g} s, "
         f"{c.mpc.steps_per_interval} RK4 steps per interval), MPC solver fatrop on the exact Hessian; each variant "
-        f"replaces the controller's solver by one with today's options {today['fatrop_options']} updated as named. "
+        f"replaces the controller's solver by one with the default options {today['fatrop_options']} updated as named. "
         f"Iterations and solve times are per 10 Hz step, the cold first solve apart; efficiency over t >= "
-        f"{c.settle_s:g} s. `ocp simulate`'s own path with today's options gave efficiency "
+        f"{c.settle_s:g} s. `ocp simulate`'s own path with the default options gave efficiency "
         f"{100 * reference['efficiency']:.2f} %, iterations median {reference['iterations']['median']:g}, "
         f"solve median {reference['solve_time_ms']['median']:.1f} ms (the swapped-solver run: "
         f"{100 * today['efficiency']:.2f} %, {today['iterations']['median']:g})."]
@@ -385,7 +385,7 @@ def rti_lines(rows, long_rows):
 def finding_lines(rows, best, long_rows):
     today = rows[0]
     t = today["time_split"]
-    lines = [f"Per solve with today's options (medians): fatrop {t['fatrop_total_ms']:.1f} ms, of which the Hessian "
+    lines = [f"Per solve with the default options (medians): fatrop {t['fatrop_total_ms']:.1f} ms, of which the Hessian "
              f"evaluations {t['hessian_eval_ms']:.1f} ms, the Jacobians {t['jacobian_eval_ms']:.1f} ms and fatrop's "
              f"search directions {t['search_direction_ms']:.1f} ms; {t['per_iteration_ms']:.2f} ms per iteration.", ""]
     lines += [f"- {r['name']}: {r['iterations']['max']:g} iterations per step" for r in rows
@@ -413,9 +413,9 @@ def markdown(env, total, cfg, version, probe, reference, rows, off, best, long_r
             + ["", "## Closed loop per variant", ""] + variants_table(rows)
             + ["", "'iterate applied': a solve stopped by max_iter is taken as converged, so its iterate drives the "
                "drum (real-time use); 'controller's fallback': the controller treats it as failed and follows its "
-               "last converged plan. 'repeat on same data': the problems of today's run solved again from their own "
+               "last converged plan. 'repeat on same data': the problems of the default run solved again from their own "
                "solution.", "", *finding_lines(rows, best, long_rows), "",
-               "## Where the iterations go (problems of today's run, solved offline)", ""]
+               "## Where the iterations go (problems of the default run, solved offline)", ""]
             + offline_lines(off) + ["", *log_lines(off["iteration_log"])])
 
 

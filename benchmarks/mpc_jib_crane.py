@@ -1,5 +1,5 @@
 """Benchmark: closed-loop load stabilisation of the jib crane with its auxiliary system on
-the supply vessel in an irregular sea (issue 7, the crane after the A-frame): MPC (every
+the supply vessel in an irregular sea: MPC (every
 solver x predictor), feedforward (quasi-static IK on the measured motion) + PID, the
 open-loop drive and the drives idle.
 
@@ -12,7 +12,7 @@ most 5 % of the idle one (the 95 % of the A-frame's efficiency), per-step solve 
 < 10 ms and 99th percentile < 30 ms, limits never violated. Two extra rows run the MPC and
 the PID with a noise-free MRU (how much of the residual error is measurement noise).
 Then the real-time table (benchmarks/_realtime.py): the MPC as sqp-rti with each QP solver,
-in Python and compiled, beside today's sqp in the same run.
+in Python and compiled, beside the plain sqp MPC in the same run.
 ``--predictors``: only the sqp MPC with every predictor (benchmarks/_predictors.py), then
 the learned predictors on the raw MRU record (``mru_filter_s: null``), and a diagnosis: the
 best predictor's samples up to the first interval's end with perfect preview after (what the

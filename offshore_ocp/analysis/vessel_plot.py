@@ -1,14 +1,35 @@
 """vessel.png: the RAO table (amplitude and phase against period, per DOF, a line per heading)
 and, with a sea, the motion spectra of the DOFs and the device's points."""
 import math
+from pathlib import Path
 
 import numpy as np
 
 from ..motion.harmonic import DOF_NAMES
+from ..motion.rao import default_rao_file
 from .vessel_response import AXES, omega_grid, response_spectra
 
 UNITS = ("m/m", "m/m", "m/m", "deg/m", "deg/m", "deg/m")
 PERIOD_SHOWN_S = 30.0       # past it every RAO is at its long-wave limit
+#: a DOF whose spectrum peaks below this share of the largest DOF's (SI units: m^2 s, rad^2 s)
+#: is the rounding noise of a response the sea does not excite (sway, roll and yaw in head
+#: seas: about 1e-14 of the heave), drawn as zero rather than at its own scale
+NOISE_FLOOR = 1e-9
+
+
+def table_name(table):
+    """The RAO table as the figure names it: the shipped one by that name, others by their source."""
+    try:
+        shipped = Path(table.source).resolve() == default_rao_file().resolve()
+    except (OSError, ValueError):
+        shipped = False
+    return "the shipped table (MSS supply vessel)" if shipped else table.source
+
+
+def noise_dofs(dofs):
+    """Which DOFs' spectra (6, n) are below :data:`NOISE_FLOOR` of the largest."""
+    peak = np.abs(dofs).max(axis=1)
+    return peak < NOISE_FLOOR * peak.max()
 
 
 def _pyplot():
@@ -25,7 +46,7 @@ def plot_vessel(view, path):
     _plot_table(plt, axes, view.rao)
     if view.sea is not None:
         _plot_spectra(axes[2], view)
-    fig.suptitle(f"RAOs: {view.rao.source}", fontsize=10)
+    fig.suptitle(f"RAOs: {table_name(view.rao)}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
@@ -59,9 +80,14 @@ def _plot_table(plt, axes, table):
 def _plot_spectra(row, view):
     omega = omega_grid(view)
     wave, dofs, points = response_spectra(view, omega)
+    noise = noise_dofs(dofs)
     for i, name in enumerate(DOF_NAMES):
         scale = math.degrees(1.0) ** 2 if i > 2 else 1.0
-        row[i].plot(omega, scale * dofs[i], color="k", lw=1.2, label=name)
+        if noise[i]:
+            row[i].plot(omega, np.zeros_like(omega), color="k", lw=1.2,
+                        label=f"{name}: 0 (below {NOISE_FLOOR:g} of the largest DOF, rounding noise)")
+        else:
+            row[i].plot(omega, scale * dofs[i], color="k", lw=1.2, label=name)
         if i == 2:
             for pname, p in points.items():
                 row[i].plot(omega, p[AXES.index("z")], lw=1.0, label=f"{pname} z")

@@ -107,3 +107,15 @@ def test_table_summary_names_the_roll_peak_at_beam_seas():
     peaks = table_summary(load_rao())["peaks"]
     assert peaks["roll"]["heading_deg"] in (80.0, 90.0, 100.0, 260.0, 270.0, 280.0)
     assert peaks["heave"]["max_amplitude"] > 1.0
+
+
+def test_the_figure_draws_the_unexcited_dofs_as_zero_and_names_the_shipped_table():
+    """Head seas excite no sway, roll or yaw (rounding noise, about 1e-14 of the heave);
+    bow-quartering seas excite all six."""
+    from offshore_ocp.analysis.vessel_plot import noise_dofs, table_name
+    from offshore_ocp.analysis.vessel_response import omega_grid, response_spectra
+    for heading, expected in ((180.0, [False, True, False, True, False, True]), (150.0, [False] * 6)):
+        v = view(heading)
+        dofs = response_spectra(v, omega_grid(v))[1]
+        assert noise_dofs(dofs).tolist() == expected, heading
+    assert table_name(load_rao()) == "the shipped table (MSS supply vessel)"

@@ -7,7 +7,7 @@ benchmarks/crosscheck_moordyn.py (20 / 40 / 80 / 160 segments, both codes): each
 what the figure moves by between 40 and 80 segments (the touchdown: 20 and 40) in either
 code, so a mismatch of the models smaller than the discretisation error still fails, and
 20 times or more above what the two codes differ by at equal segment counts. Each is
-tighter than the issue's target.
+tighter than the crosscheck's target (benchmarks/crosscheck_moordyn.py).
 """
 import numpy as np
 import pytest

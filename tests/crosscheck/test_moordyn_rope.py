@@ -4,7 +4,7 @@ pulley to a point mass, matched to the project's massless spring-damper rope (mo
 MoorDyn's line needs some mass; the difference it makes is its inertia, which halving the
 mass halves (the project's massless rope is MoorDyn's limit). The segment count and the
 time step change nothing measurable (benchmarks/crosscheck_moordyn.py), so the tolerances
-are set by the line's mass: a few times what it causes, and tighter than the issue's targets
+are set by the line's mass: a few times what it causes, and tighter than the crosscheck's targets
 (load amplitude 2 %, RMS difference 5 cm).
 """
 import numpy as np

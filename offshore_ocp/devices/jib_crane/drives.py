@@ -1,6 +1,6 @@
 """The jib crane's drives in closed loop: drive functions as feedforward, the drive limits
 of a problem file, and the servo that makes a kinematic drive follow its commanded angle
-(see ``jib_crane_loop.py`` for the whole scheme of section 10.3.5)."""
+(see ``loop.py`` for the whole scheme of section 10.3.5)."""
 import math
 from dataclasses import dataclass
 

@@ -32,7 +32,7 @@ def test_omega1_cuts_load_amplitude_below_1mm_within_limits(limited):
     ocp, res, idle = limited
     assert res.success, res.stats["status"]
     s = summary(ocp, res, idle)
-    assert s["residual_amplitude_m"] < 1e-3                       # issue target, 30-60 s
+    assert s["residual_amplitude_m"] < 1e-3                       # the target, 30-60 s
     assert s["residual_amplitude_m"] < 1e-3 * s["idle_amplitude_m"]
     # drive limits: rope speed 2 m/s, rope acceleration 1 m/s^2, no slack, drum at rest at t = 0
     assert s["peak_rope_speed_m_s"] <= 2.0 + 1e-6

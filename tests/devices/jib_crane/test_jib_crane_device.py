@@ -24,7 +24,7 @@ def test_ipopt_holds_the_load_within_the_reference_limits():
     res = solve(cfg, ocp, "ipopt", {"threads": 2})
     assert res.success, res.stats["status"]
     s = summary(ocp, res, ocp.simulate())
-    assert res.objective < 1e-6                                   # issue target (goal 10.59)
+    assert res.objective < 1e-6                                   # the target (goal 10.59)
     assert s["goal"] < 1e-8 * s["idle_goal"]
     assert res.stats["max_violation"] < 1e-6
     assert s["peak_rope_speed_m_s"] <= 2.5 + 1e-6
