@@ -385,9 +385,9 @@ def rti_lines(rows, long_rows):
 def finding_lines(rows, best, long_rows):
     today = rows[0]
     t = today["time_split"]
-    lines = [f"Per solve with the default options (medians): fatrop {t['fatrop_total_ms']:.1f} ms, of which the Hessian "
-             f"evaluations {t['hessian_eval_ms']:.1f} ms, the Jacobians {t['jacobian_eval_ms']:.1f} ms and fatrop's "
-             f"search directions {t['search_direction_ms']:.1f} ms; {t['per_iteration_ms']:.2f} ms per iteration.", ""]
+    lines = [f"Per solve with the default options (medians): fatrop {t['fatrop_total_ms']:.1f} ms, of which the "
+             f"Hessian evaluations {t['hessian_eval_ms']:.1f} ms, the Jacobians {t['jacobian_eval_ms']:.1f} ms and "
+             f"fatrop's search directions {t['search_direction_ms']:.1f} ms; {t['per_iteration_ms']:.2f} ms per iteration.", ""]
     lines += [f"- {r['name']}: {r['iterations']['max']:g} iterations per step" for r in rows
               if "max_iter" in r["over"]]
     lines += ["(fatrop 1.x checks max_iter after counting the next iteration: max_iter k stops after k + 1 "
@@ -413,8 +413,8 @@ def markdown(env, total, cfg, version, probe, reference, rows, off, best, long_r
             + ["", "## Closed loop per variant", ""] + variants_table(rows)
             + ["", "'iterate applied': a solve stopped by max_iter is taken as converged, so its iterate drives the "
                "drum (real-time use); 'controller's fallback': the controller treats it as failed and follows its "
-               "last converged plan. 'repeat on same data': the problems of the default run solved again from their own "
-               "solution.", "", *finding_lines(rows, best, long_rows), "",
+               "last converged plan. 'repeat on same data': the problems of the default run solved again from their "
+               "own solution.", "", *finding_lines(rows, best, long_rows), "",
                "## Where the iterations go (problems of the default run, solved offline)", ""]
             + offline_lines(off) + ["", *log_lines(off["iteration_log"])])
 
