@@ -387,7 +387,8 @@ def finding_lines(rows, best, long_rows):
     t = today["time_split"]
     lines = [f"Per solve with the default options (medians): fatrop {t['fatrop_total_ms']:.1f} ms, of which the "
              f"Hessian evaluations {t['hessian_eval_ms']:.1f} ms, the Jacobians {t['jacobian_eval_ms']:.1f} ms and "
-             f"fatrop's search directions {t['search_direction_ms']:.1f} ms; {t['per_iteration_ms']:.2f} ms per iteration.", ""]
+             f"fatrop's search directions {t['search_direction_ms']:.1f} ms; {t['per_iteration_ms']:.2f} ms per "
+             "iteration.", ""]
     lines += [f"- {r['name']}: {r['iterations']['max']:g} iterations per step" for r in rows
               if "max_iter" in r["over"]]
     lines += ["(fatrop 1.x checks max_iter after counting the next iteration: max_iter k stops after k + 1 "
