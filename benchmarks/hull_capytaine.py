@@ -32,7 +32,7 @@ from offshore_ocp.motion.hull_periods import matrix_about, natural_frequency, re
 from offshore_ocp.motion.rao import long_wave_check
 from offshore_ocp.schema.hull import HullConfig
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 G, RHO = hull_bem.GRAVITY, 1025.0
 TEST_GRID = {"omega_range_rad_s": (0.1, 1.6), "n_omegas": 61, "heading_step_deg": 45.0}

@@ -42,7 +42,7 @@ from offshore_ocp.devices.jib_crane.loop import JibCraneLoop
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 
-from .harness import arguments, cpu_name, git_commit  # noqa: E402
+from .harness import arguments, cpu_name, git_commit
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = "problems/jib_crane_aux.yaml"

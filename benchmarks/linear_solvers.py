@@ -45,7 +45,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average  # noqa: E402
+from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 SEA = {"sea_state": {"hs": 2.5, "tp": 9.0, "seed": 1}}
@@ -233,7 +233,7 @@ def ipopt_worker(horizon_s, repeats, names, tmp):
                                                              "ipopt.file_print_level": 3,
                                                              "ipopt.print_timing_statistics": "yes"}), log)
             entry["build_s"] = time.perf_counter() - t
-        except Exception as e:     # noqa: BLE001 -- recorded, the others go on
+        except Exception as e:     # recorded, the others go on
             entry["error"] = f"build: {type(e).__name__}: {e}"
     for r in range(repeats):
         for name in rounds_order(solvers, r):
@@ -246,7 +246,7 @@ def ipopt_worker(horizon_s, repeats, names, tmp):
                            iterations=result.stats["iterations"], objective=float(result.objective),
                            status=result.stats["status"], success=result.stats["success"], **ipopt_timers(log))
                 run["outside_s"] = run["solve_s"] - run["nlp_s"]
-            except Exception as e:     # noqa: BLE001
+            except Exception as e:
                 run["error"] = f"{type(e).__name__}: {e}"
             run["load1"] = load1()
             out["variants"][name]["runs"].append(run)
@@ -305,7 +305,7 @@ def fatrop_worker(horizon_s, repeats, extras):
                                iterations=result.stats["iterations"], objective=float(result.objective),
                                status=result.stats["status"], success=result.stats["success"])
                     run["outside_s"] = run["solve_s"] - run["nlp_s"]
-            except Exception as e:     # noqa: BLE001
+            except Exception as e:
                 run["error"] = f"{type(e).__name__}: {e}"
             run["load1"] = load1()
             out["runs"].append(run)
@@ -319,7 +319,7 @@ def fatrop_worker(horizon_s, repeats, extras):
             s = make()
             entry["build_s"] = time.perf_counter() - t
             entry.update(solve(s, data))
-        except Exception as e:     # noqa: BLE001
+        except Exception as e:
             entry["error"] = f"{type(e).__name__}: {e}"
         entry["load1"] = load1()
 
@@ -340,7 +340,7 @@ def fatrop_worker(horizon_s, repeats, extras):
             entry.update(solve_s=result.stats["solve_time_s"], iterations=result.stats["iterations"],
                          objective=float(result.objective), status=result.stats["status"],
                          success=result.stats["success"])
-        except Exception as e:     # noqa: BLE001
+        except Exception as e:
             entry["error"] = f"{type(e).__name__}: {e}"
         entry["load1"] = load1()
     out["peak_memory_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0

@@ -24,10 +24,10 @@ from offshore_ocp.devices.aframe import codegen as aframe_codegen
 from offshore_ocp.devices.aframe import simulate as aframe_simulate
 from offshore_ocp.io.config import load_config
 
-from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
-from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table, with_sea  # noqa: E402, E501
-from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results
+from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table, with_sea
+from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"

@@ -27,7 +27,7 @@ from offshore_ocp.devices.aframe import simulate as S
 from offshore_ocp.io.config import load_config
 from offshore_ocp.io.results import write_json
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"

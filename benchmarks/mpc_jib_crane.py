@@ -27,15 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
-from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config  # noqa: E402
+from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config
 from offshore_ocp.devices.jib_crane import codegen as jib_crane_codegen
 from offshore_ocp.devices.jib_crane import simulate as jib_crane_simulate
 from offshore_ocp.io.config import load_config
 
-from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
-from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table  # noqa: E402
-from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results
+from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table
+from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average  # noqa: E402
+from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 SEA = {"sea_state": {"hs": 2.5, "tp": 9.0, "seed": 1}}

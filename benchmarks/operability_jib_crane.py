@@ -13,8 +13,8 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from ._operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant  # noqa: E402
-from .harness import RESULTS, environment, header_lines, load_average  # noqa: E402
+from ._operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant
+from .harness import RESULTS, environment, header_lines, load_average
 
 NAME = "operability_jib_crane"
 PROBLEM = ROOT / "problems/jib_crane_operability.yaml"

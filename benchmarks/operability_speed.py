@@ -21,16 +21,17 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import json  # noqa: E402
-import statistics  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import json
+import statistics
+import time
+from functools import partial
+from pathlib import Path
 
-from offshore_ocp.analysis.cases import Case  # noqa: E402
-from offshore_ocp.devices.aframe import operability  # noqa: E402
-from offshore_ocp.io.config import load_config  # noqa: E402
+from offshore_ocp.analysis.cases import Case
+from offshore_ocp.devices.aframe import operability
+from offshore_ocp.io.config import load_config
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems" / "aframe_operability.yaml"
@@ -54,8 +55,8 @@ def timed(run):
 
 
 def modes(controller):
-    compiled = lambda cfg, case: operability.run_cases(cfg, [case])[0]          # noqa: E731
-    stepped = lambda cfg, case: operability.python_loop_case(cfg, case)[0]      # noqa: E731
+    compiled = lambda cfg, case: operability.run_cases(cfg, [case])[0]
+    stepped = lambda cfg, case: operability.python_loop_case(cfg, case)[0]
     return {"compiled": compiled, "stepped": stepped} if controller == "mpc" else {"compiled": compiled}
 
 
@@ -66,14 +67,14 @@ def measure(durations, repeats, stepped_repeats):
         for controller in ("idle", "pid", "mpc"):
             case = Case(controller, 180.0, 9.0, 2.0, 1)
             runs = modes(controller)
-            build_s, _ = timed(lambda: runs["compiled"](cfg, case))
+            build_s, _ = timed(partial(runs["compiled"], cfg, case))
             times = {mode: [] for mode in runs}
             results = {}
             for i in range(repeats):
                 for mode, run in runs.items():
                     if mode == "stepped" and i >= stepped_repeats:
                         continue
-                    t, results[mode] = timed(lambda: run(cfg, case))
+                    t, results[mode] = timed(partial(run, cfg, case))
                     times[mode].append(t)
             row = {"duration_s": duration, "controller": controller, "first_run_s": build_s,
                    "times_s": times, "median_s": {m: statistics.median(v) for m, v in times.items()},

@@ -31,7 +31,7 @@ import sys
 import time
 from pathlib import Path
 
-from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average  # noqa: E402
+from .harness import FreshRunError, arguments, environment, fresh_run, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_heave.yaml"
@@ -180,7 +180,7 @@ def write(out_dir, name, env, rows, rounds, total):
     try:
         from importlib.metadata import version
         rockit_version = version("rockit-meco")
-    except Exception:  # noqa: BLE001 - the version is provenance, not a requirement
+    except Exception:  # the version is provenance, not a requirement
         rockit_version = "unknown"
     env = {**env, "rockit_meco": rockit_version}
     write_json(out.with_suffix(".json"), {"environment": env, "problem": str(PROBLEM.relative_to(ROOT)),

@@ -21,15 +21,15 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from offshore_ocp.control.prediction import predictor_from_config  # noqa: E402
-from offshore_ocp.devices.aframe import simulate as aframe_simulate  # noqa: E402
-from offshore_ocp.io.config import load_config  # noqa: E402
-from offshore_ocp.io.results import write_json  # noqa: E402
+from offshore_ocp.control.prediction import predictor_from_config
+from offshore_ocp.devices.aframe import simulate as aframe_simulate
+from offshore_ocp.io.config import load_config
+from offshore_ocp.io.results import write_json
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"

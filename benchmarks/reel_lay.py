@@ -29,7 +29,7 @@ from offshore_ocp.devices.reel_lay.sweep import sweep
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 
-from .harness import environment, header_lines, load_average  # noqa: E402
+from .harness import environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 SWEEP_TARGET_S = 10.0

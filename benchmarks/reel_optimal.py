@@ -31,7 +31,7 @@ from offshore_ocp.devices.reel_lay.optimal import solve_optimal
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS_S = {8.0: 45.0, 6.0: 120.0}     # build + solve, per sea period

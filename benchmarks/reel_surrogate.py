@@ -24,18 +24,19 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # threaded BLAS on this shared 2-core machine:
 os.environ.setdefault("OMP_NUM_THREADS", "1")        # training was ~30x slower under load
 
-import statistics  # noqa: E402
-import sys  # noqa: E402
-import time  # noqa: E402
-from pathlib import Path  # noqa: E402
+import statistics
+import sys
+import time
+from functools import partial
+from pathlib import Path
 
-import casadi as ca  # noqa: E402
-import numpy as np  # noqa: E402
+import casadi as ca
+import numpy as np
 
-from offshore_ocp.devices.reel_lay.loop import ReelLoop  # noqa: E402
-from offshore_ocp.devices.reel_lay.metrics import reel_metrics  # noqa: E402
-from offshore_ocp.devices.reel_lay.reel import ReelLay, ReelProperties  # noqa: E402
-from offshore_ocp.devices.reel_lay.surrogate import (  # noqa: E402
+from offshore_ocp.devices.reel_lay.loop import ReelLoop
+from offshore_ocp.devices.reel_lay.metrics import reel_metrics
+from offshore_ocp.devices.reel_lay.reel import ReelLay, ReelProperties
+from offshore_ocp.devices.reel_lay.surrogate import (
     KNOWLEDGE_VARIANTS,
     WEIGHTS,
     FeatureSpec,
@@ -45,9 +46,9 @@ from offshore_ocp.devices.reel_lay.surrogate import (  # noqa: E402
     tension_data,
     train_mlp,
 )
-from offshore_ocp.io.results import write_json  # noqa: E402
+from offshore_ocp.io.results import write_json
 
-from .harness import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 AMPLITUDES, PERIODS = (1.0, 2.0, 3.0, 4.0), (6.0, 8.0, 10.0, 12.0)
@@ -91,9 +92,9 @@ def speed(lay, mlp, sur, loop, X_run, repeats):
         t0 = time.perf_counter()
         ReelSurrogate(lay, mlp).run(mode, case)                               # fresh: includes the build
         out[f"surrogate_{mode}_first_call_s"] = time.perf_counter() - t0
-        out[f"surrogate_{mode}_run_50s_s"] = median_time(lambda: sur.run(mode, case), repeats)
+        out[f"surrogate_{mode}_run_50s_s"] = median_time(partial(sur.run, mode, case), repeats)
         loop.run(mode, case)
-        out[f"lumped_{mode}_run_50s_s"] = median_time(lambda: loop.run(mode, case), repeats)
+        out[f"lumped_{mode}_run_50s_s"] = median_time(partial(loop.run, mode, case), repeats)
         out[f"speedup_{mode}"] = out[f"lumped_{mode}_run_50s_s"] / out[f"surrogate_{mode}_run_50s_s"]
     out["surrogate_rhs_instructions"] = int(sur.casadi_model().rhs.n_instructions())
     out["lumped_rhs_instructions"] = int(loop.model.rhs.n_instructions())
@@ -103,7 +104,7 @@ def speed(lay, mlp, sur, loop, X_run, repeats):
         fine.run("active", case)
         out["lumped_finer"].append({"n_segments": n_seg, "substeps": fine.substeps,
                                     "rhs_instructions": int(fine.model.rhs.n_instructions()),
-                                    "active_run_50s_s": median_time(lambda: fine.run("active", case), repeats)})
+                                    "active_run_50s_s": median_time(partial(fine.run, "active", case), repeats)})
     return out
 
 

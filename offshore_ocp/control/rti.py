@@ -90,7 +90,7 @@ def _linearisation(layout, cost, X, U, P):
     f, A, B, Fd, r, Rx, Ru, Rd = stage.map(N)(X[:, :-1], U, P)
     end = stage(X[:, -1], ca.DM.zeros(nu), P[:, -1])
     nr = r.shape[0]
-    blocks = lambda M, width, k: M[:, k * width:(k + 1) * width]          # noqa: E731
+    blocks = lambda M, width, k: M[:, k * width:(k + 1) * width]
     Jr = ca.diagcat(*[ca.horzcat(blocks(Rx, nx, k), blocks(Ru, nu, k)) for k in range(N)], end[5])
     shift = ca.DM(ca.Sparsity.triplet(N * nx, nw, list(range(N * nx)),
                                       [nx + k * layout.stride + nu + i for k in range(N) for i in range(nx)]),

@@ -99,7 +99,7 @@ def jonswap_moment(n, hs, tp, gamma=None, omega_min=0.0, omega_max=np.inf):
     """
     gamma = _resolve_gamma(hs, tp, gamma)
     wp = peak_frequency(tp)
-    f = lambda w: w**n * jonswap(w, hs, tp, gamma)  # noqa: E731
+    f = lambda w: w**n * jonswap(w, hs, tp, gamma)
     # split at the peak and in the tail so the quadrature sees the narrow peak
     cuts = [omega_min, 0.2 * wp, 0.8 * wp, wp, 1.3 * wp, 3.0 * wp, 10.0 * wp, omega_max]
     cuts = sorted({c for c in cuts if omega_min <= c <= omega_max})

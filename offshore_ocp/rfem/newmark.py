@@ -94,7 +94,7 @@ class ConstrainedNewmark:
         w = self.constraint_rhs(q_pred, v_pred)
         a_new = a
         scale = max(1.0, np.abs(a).max())
-        for it in range(1, max_iter + 1):
+        for it in range(1, max_iter + 1):  # noqa: B007 -- the count is read after the loop
             q_new, v_new = newmark_update(q_pred, v_pred, a_new, h)
             rhs = force(t_next, q_new, v_new) + base
             if self._force_jacobian is not None:

@@ -14,7 +14,7 @@ import pytest
 
 pytest.importorskip("moordyn", reason="the MoorDyn crosscheck needs moordyn: pip install '.[crosscheck]'")
 
-from benchmarks import moordyn_lines as ml  # noqa: E402
+from benchmarks import moordyn_lines as ml
 
 SEGMENTS = 40                # the comparison's resolution, both codes
 STATIC_TOL = 1e-3            # target 1 %; the top segment's tension moves 0.2 % from 40 to 80 segments

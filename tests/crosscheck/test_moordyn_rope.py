@@ -12,7 +12,7 @@ import pytest
 
 pytest.importorskip("moordyn", reason="the MoorDyn crosscheck needs moordyn: pip install '.[crosscheck]'")
 
-from benchmarks import moordyn_lines as ml  # noqa: E402
+from benchmarks import moordyn_lines as ml
 
 SEGMENTS = 10
 AMPLITUDE_TOL = 0.005        # target 2 %

@@ -208,7 +208,7 @@ class FlexibleJibCrane:
         self.rope_damping = b0
         free = list(range(2, 2 + m)) + [5 + m, 6 + m]             # modes, x_L, y_L; and L0, mount
         rows = list(range(2, 2 + m)) + [5 + m, 6 + m, 7 + m]
-        for it in range(30):
+        for it in range(30):  # noqa: B007 -- the count is read after the loop
             par = self._par()
             E = np.asarray(self._static_rows(q, base, drv, par)).ravel()[rows]
             _, _, _, _, rho = (np.asarray(x).ravel() for x in self._rD(q, np.zeros(self.n), base, par))

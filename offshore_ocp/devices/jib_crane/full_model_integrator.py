@@ -75,7 +75,7 @@ def integrate(crane, base, drv, h, start, every, tol, max_iter, refresh_every):
             if lu is None or since >= refresh_every or attempt == 1:
                 lu = sla.lu_factor(jac_f().reshape(n, n, order="F"), check_finite=False)
                 since, refreshes = 0, refreshes + 1
-            for it in range(1, max_iter + 1):
+            for it in range(1, max_iter + 1):  # noqa: B007 -- the count is read after the loop
                 da = sla.lu_solve(lu, res_f(), check_finite=False)
                 a1 -= da
                 total_it += 1

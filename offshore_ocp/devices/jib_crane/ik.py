@@ -207,7 +207,7 @@ class IkDrives:
             raise ValueError(f"the IK drives cover {self.horizon} s, the OCP {grid[-1]} s")
         h = np.diff(grid)
         parts = []
-        for control, par, sl in ocp.decision_layout():
+        for control, par, _ in ocp.decision_layout():
             if not isinstance(par, PiecewiseConstant):
                 raise ValueError(f"control {control!r} is not piecewise constant")
             if control in DRIVE_OF_CONTROL:

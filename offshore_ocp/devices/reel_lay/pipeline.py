@@ -333,7 +333,7 @@ class Pipeline:
         q = self.initial_guess(top) if q0 is None else np.asarray(q0, float).copy()
         r = np.asarray(self._static_res(q, top4)).ravel()
         scale = self.cfg.pipe.submerged_weight * self.l0
-        for it in range(max_iter):
+        for it in range(max_iter):  # noqa: B007 -- the count is read after the loop
             if np.max(np.abs(r)) < tol * scale:
                 break
             J = np.asarray(self._static_jac(q, top4))

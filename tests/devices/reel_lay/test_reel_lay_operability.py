@@ -96,7 +96,7 @@ def test_a_failed_case_is_an_error_and_the_others_come_back(short_cfg):
 def test_swaying_sum_derivatives():
     a, w, phi = np.array([0.01, 0.02]), np.array([0.6, 0.9]), np.array([0.3, -1.0])
     t, h = 7.3, 1e-4
-    S = lambda s: swaying_sum(s, a, w, phi)[0]  # noqa: E731
+    S = lambda s: swaying_sum(s, a, w, phi)[0]
     _, dS, ddS = swaying_sum(t, a, w, phi)
     assert dS == pytest.approx((S(t + h) - S(t - h)) / (2 * h), rel=1e-7)
     assert ddS == pytest.approx((S(t + h) - 2 * S(t) + S(t - h)) / h ** 2, rel=1e-4)
