@@ -1,5 +1,6 @@
 """Shared by the operability benchmarks: run ``ocp operability`` as a user does, time it,
 and write the phases' results and the markdown that sums them up."""
+import argparse
 import json
 import subprocess
 import sys
@@ -8,7 +9,18 @@ from pathlib import Path
 
 import yaml
 
+from .harness import RESULTS
+
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def phase_arguments(doc, phases, argv=None):
+    """An operability benchmark's command line: the phases to run (all by default; "report"
+    only rewrites the markdown) and ``--out-dir`` (default benchmarks/results)."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
+    ap.add_argument("phases", nargs="*", choices=tuple(phases) + ("report",), default=list(phases))
+    ap.add_argument("--out-dir", default=str(RESULTS))
+    return ap.parse_args(argv)
 
 
 def study_variant(problem, folder, name, **block):

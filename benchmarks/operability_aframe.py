@@ -13,14 +13,13 @@ and the summary benchmarks/results/operability_aframe.md is rewritten from those
   grid: 36 cases, 12 of them MPC) with 1 and with 2 workers, run 1 2 1 2: the wall time of the
   command and the speed-up (target >= 1.8x). The whole study on 1 worker would take hours.
 """
-import argparse
 import shutil
 import statistics
 import tempfile
 from pathlib import Path
 
-from ._operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant
-from .harness import RESULTS, environment, header_lines, load_average
+from ._operability import ROOT, load_phases, phase_arguments, run_study, save_phase, study_lines, study_variant
+from .harness import environment, header_lines, load_average, write_markdown
 
 NAME = "operability_aframe"
 PROBLEM = ROOT / "problems/aframe_operability.yaml"
@@ -109,14 +108,11 @@ def report(results):
                       f"{r['workers']} worker(s): " + ", ".join(f"{c} {v:.2f}" for c, v in
                                                                  r["per_case_wall_time_s"].items())
                       for r in p["runs"][:2]), ""]
-    (Path(results) / f"{NAME}.md").write_text("\n".join(lines))
+    write_markdown(Path(results) / NAME, lines)
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("phases", nargs="*", choices=PHASES + ("report",), default=list(PHASES))
-    ap.add_argument("--out-dir", default=str(RESULTS))
-    args = ap.parse_args()
+    args = phase_arguments(__doc__, PHASES)
     results = Path(args.out_dir)
     for phase in args.phases:
         if phase == "table":

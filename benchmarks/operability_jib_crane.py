@@ -9,12 +9,11 @@ idle and the IK feedforward + PID, and the MPC on a sub-grid.
   column next to the others' and its cost per case (a 120 s MPC case is two orders of
   magnitude dearer than a compiled one, so the full grid with MPC is left to a cluster).
 """
-import argparse
 import tempfile
 from pathlib import Path
 
-from ._operability import ROOT, load_phases, run_study, save_phase, study_lines, study_variant
-from .harness import RESULTS, environment, header_lines, load_average
+from ._operability import ROOT, load_phases, phase_arguments, run_study, save_phase, study_lines, study_variant
+from .harness import environment, header_lines, load_average, write_markdown
 
 NAME = "operability_jib_crane"
 PROBLEM = ROOT / "problems/jib_crane_operability.yaml"
@@ -48,14 +47,11 @@ def report(results):
         lines += [f"- MPC phase: load average at start {m['environment']['load_average_1_5_15_min_at_start']}, "
                   f"at end {m['environment']['load_average_1_5_15_min_at_end']}", ""]
         lines += _section(m["summary"], "idle, PID and MPC on a sub-grid")
-    (Path(results) / f"{NAME}.md").write_text("\n".join(lines))
+    write_markdown(Path(results) / NAME, lines)
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("phases", nargs="*", choices=PHASES + ("report",), default=list(PHASES))
-    ap.add_argument("--out-dir", default=str(RESULTS))
-    args = ap.parse_args()
+    args = phase_arguments(__doc__, PHASES)
     results = Path(args.out_dir)
     for phase in args.phases:
         if phase == "table":
