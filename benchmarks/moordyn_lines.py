@@ -36,7 +36,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
 REEL_PROBLEM = ROOT / "problems" / "reel_lay.yaml"
 AFRAME_PROBLEM = ROOT / "problems" / "aframe_heave.yaml"
 

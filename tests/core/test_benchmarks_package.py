@@ -54,3 +54,9 @@ def test_the_fresh_run_reads_the_last_line_or_the_result_file(tmp_path, monkeypa
     with pytest.raises(harness.FreshRunError, match="exit 1: it broke"):
         harness.fresh_run("probe", ["--fail"])
     assert harness.median([3.0, None, 1.0, 2.0]) == 2.0 and harness.median([None]) is None
+
+
+def test_the_shared_modules_find_the_repository():
+    from benchmarks import harness, moordyn_lines
+    assert harness.ROOT == moordyn_lines.ROOT == BENCHMARKS.parent
+    assert (harness.ROOT / "problems").is_dir()
