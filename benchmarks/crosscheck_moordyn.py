@@ -1,9 +1,9 @@
 """Benchmark: the reel-lay pipeline and the A-frame rope against MoorDyn v2.
 
-    python benchmarks/crosscheck_moordyn.py [--quick] [--out-dir DIR]
+    python -m benchmarks.crosscheck_moordyn [--quick] [--out-dir DIR]
 
 Pipeline: the reference lay of problems/reel_lay.yaml with the passive case's top path
-prescribed (tests/crosscheck/moordyn_lines.py), 50 s, both codes at 20 / 40 / 80 / 160
+prescribed (benchmarks/moordyn_lines.py), 50 s, both codes at 20 / 40 / 80 / 160
 segments (the project also at the file's 10): static top tension, touchdown, dynamic top
 tension range and the RMS difference of the top tension series; MoorDyn's time step
 halved; MoorDyn with the pipe's bending stiffness and with seabed friction, which the
@@ -22,18 +22,16 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(ROOT / "tests" / "crosscheck"))
-import moordyn_lines as ml  # noqa: E402
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from . import moordyn_lines as ml  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average  # noqa: E402
 
 PIPE_COMPARED = 40
 ROPE_COMPARED = 10
-# the issue's targets: (limit, unit of the shown difference)
+# the crosscheck's targets: (limit, unit of the shown difference)
 PIPE_TARGETS = {"static_top_tension_rel": 0.01, "tension_range_rel": 0.05, "tension_rms_diff_over_range": 0.05}
 ROPE_TARGETS = {"load_amplitude_rel": 0.02, "load_rms_diff_m": 0.05}
 LONG_STATIC = "static solve to TmaxIC 1000 s, threshIC 1e-8"

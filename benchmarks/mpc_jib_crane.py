@@ -1,9 +1,9 @@
 """Benchmark: closed-loop load stabilisation of the jib crane with its auxiliary system on
-the supply vessel in an irregular sea (issue 7, the crane after the A-frame): MPC (every
+the supply vessel in an irregular sea: MPC (every
 solver x predictor), feedforward (quasi-static IK on the measured motion) + PID, the
 open-loop drive and the drives idle.
 
-    python benchmarks/mpc_jib_crane.py [--quick] [--realtime | --predictors] [--out-dir DIR]
+    python -m benchmarks.mpc_jib_crane [--quick] [--realtime | --predictors] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, bow-quartering (problems/jib_crane_mpc.yaml), 10 minutes at 10 Hz;
 plant rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late, MRU noise on
@@ -12,7 +12,7 @@ most 5 % of the idle one (the 95 % of the A-frame's efficiency), per-step solve 
 < 10 ms and 99th percentile < 30 ms, limits never violated. Two extra rows run the MPC and
 the PID with a noise-free MRU (how much of the residual error is measurement noise).
 Then the real-time table (benchmarks/_realtime.py): the MPC as sqp-rti with each QP solver,
-in Python and compiled, beside today's sqp in the same run.
+in Python and compiled, beside the plain sqp MPC in the same run.
 ``--predictors``: only the sqp MPC with every predictor (benchmarks/_predictors.py), then
 the learned predictors on the raw MRU record (``mru_filter_s: null``), and a diagnosis: the
 best predictor's samples up to the first interval's end with perfect preview after (what the
@@ -27,17 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
+from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config
 from offshore_ocp.devices.jib_crane import codegen as jib_crane_codegen
 from offshore_ocp.devices.jib_crane import simulate as jib_crane_simulate
 from offshore_ocp.io.config import load_config
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-from _predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table  # noqa: E402
-from _realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
-
-from offshore_ocp.control.prediction import PerfectPreview, predictor_from_config  # noqa: E402
+from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results
+from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table
+from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/jib_crane_mpc.yaml"

@@ -1,7 +1,7 @@
 """Benchmark: one A-frame MPC step (problems/aframe_mpc.yaml, closed_loop.mpc) in offshore_ocp's
 RecedingHorizon (solver ipopt) and in do-mpc (pip ``do-mpc``), the same NLP, step by step.
 
-    python benchmarks/peers_mpc.py [--quick] [--steps N] [--out-dir DIR]
+    python -m benchmarks.peers_mpc [--quick] [--steps N] [--out-dir DIR]
 
 The same NLP in both: do-mpc's discrete-time model whose right-hand side is the project's
 own interval function F (``interval_function``: 2 RK4 steps per 0.1 s interval, SX, called
@@ -33,8 +33,7 @@ from offshore_ocp.devices.aframe.simulate import receding_horizon
 from offshore_ocp.io.config import load_config
 from offshore_ocp.io.results import write_json
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"

@@ -1,7 +1,7 @@
 """Benchmark: the motion predictors apart from the loop, on the A-frame pulley of the shipped
 supply vessel.
 
-    python benchmarks/prediction.py [--quick] [--out-dir DIR]
+    python -m benchmarks.prediction [--quick] [--out-dir DIR]
 
 For each sea state (Hs 1-4 m, Tp 6-14 s, head and beam seas; a wind sea with a swell; a
 sea going from Hs 2 to 3.5 m over the 10 minutes) the MRU record of problems/aframe_mpc.yaml
@@ -21,16 +21,15 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from offshore_ocp.control.prediction import predictor_from_config  # noqa: E402
-from offshore_ocp.devices.aframe import simulate as aframe_simulate  # noqa: E402
-from offshore_ocp.io.config import load_config  # noqa: E402
-from offshore_ocp.io.results import write_json  # noqa: E402
+from offshore_ocp.control.prediction import predictor_from_config
+from offshore_ocp.devices.aframe import simulate as aframe_simulate
+from offshore_ocp.io.config import load_config
+from offshore_ocp.io.results import write_json
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"

@@ -1,7 +1,7 @@
 """Benchmark: the optimal reel-drive moment (multiple shooting + IPOPT) against the
 feedforward PI, on the 10-segment reel-lay model over 50 s (section 10.4 extension).
 
-    python benchmarks/reel_optimal.py [--quick] [--continuation F ...] [--out-dir DIR]
+    python -m benchmarks.reel_optimal [--quick] [--continuation F ...] [--out-dir DIR]
 
 Cases: the reference sea (A = 4 deg, T = 8 s, limits not binding for the PI) and the
 short sea (A = 4 deg, T = 6 s, power limit binding). Each: the active closed loop (50 Hz,
@@ -31,8 +31,7 @@ from offshore_ocp.devices.reel_lay.optimal import solve_optimal
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGETS_S = {8.0: 45.0, 6.0: 120.0}     # build + solve, per sea period

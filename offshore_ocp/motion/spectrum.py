@@ -99,7 +99,7 @@ def jonswap_moment(n, hs, tp, gamma=None, omega_min=0.0, omega_max=np.inf):
     """
     gamma = _resolve_gamma(hs, tp, gamma)
     wp = peak_frequency(tp)
-    f = lambda w: w**n * jonswap(w, hs, tp, gamma)  # noqa: E731
+    f = lambda w: w**n * jonswap(w, hs, tp, gamma)
     # split at the peak and in the tail so the quadrature sees the narrow peak
     cuts = [omega_min, 0.2 * wp, 0.8 * wp, wp, 1.3 * wp, 3.0 * wp, 10.0 * wp, omega_max]
     cuts = sorted({c for c in cuts if omega_min <= c <= omega_max})
@@ -136,6 +136,24 @@ def cos2s_spreading(theta, s):
     c = math.exp(gammaln(s + 1.0) - gammaln(s + 0.5)) / (2.0 * math.sqrt(math.pi))
     out = c * np.abs(np.cos(0.5 * np.angle(np.exp(1j * th)))) ** (2.0 * s)
     return out if out.ndim else float(out)
+
+
+#: directions the cos-2s spreading is integrated over, -pi to pi (2 degrees apart)
+SPREADING_DIRECTIONS = 181
+
+
+def spreading_directions(s, points=SPREADING_DIRECTIONS):
+    """The quadrature of a spreading: (relative directions theta (rad), weights summing to 1),
+    so that int f(theta) D(theta) dtheta ~ sum_k weights_k f(theta_k). ``s`` None: a
+    long-crested sea, the one direction 0. The trapezoid rule over ``points`` directions from
+    -pi to pi, D renormalised on them."""
+    if s is None:
+        return np.zeros(1), np.ones(1)
+    th = np.linspace(-math.pi, math.pi, points)
+    step = np.full(points, th[1] - th[0])
+    step[[0, -1]] *= 0.5
+    w = np.asarray(cos2s_spreading(th, float(s))) * step
+    return th, w / w.sum()
 
 
 def cos2s_quantile(q, s, points=4001):
