@@ -21,12 +21,12 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
+from _environment import arguments, environment, header_lines, load_average
 
-from offshore_ocp.analysis.hindcast import read_hindcast  # noqa: E402
-from offshore_ocp.analysis.window_limits import StudyTable  # noqa: E402
-from offshore_ocp.analysis.windows_run import run_windows  # noqa: E402
-from offshore_ocp.schema.windows import WindowsConfig  # noqa: E402
+from offshore_ocp.analysis.hindcast import read_hindcast
+from offshore_ocp.analysis.window_limits import StudyTable
+from offshore_ocp.analysis.windows_run import run_windows
+from offshore_ocp.schema.windows import WindowsConfig
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDY = ROOT / "benchmarks" / "results" / "operability_aframe"

@@ -19,8 +19,8 @@ vessel:
     centre_of_gravity: [0.0, 0.0, 2.0]      # x forward, y port, z up from the waterline
     roll_damping_ratio: 0.05                # viscous roll damping, of critical
     panel_size: 3.0                         # a coarse mesh: 1 % on the heave period (benchmarks/)
-    omega_range_rad_s: [0.2, 2.0]
-    n_omegas: 30
+    omega_range_rad_s: [0.2, 2.6]           # to 2.4 s: all but 1 % of a Tp 8 s sea
+    n_omegas: 40
     heading_step_deg: 30.0
 
 aframe:

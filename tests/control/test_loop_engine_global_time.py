@@ -32,7 +32,7 @@ def forced_first_order():
 def numpy_loop(a, y0=0.2):
     """The same sampled loop written out: the law sees y of period max(k - delay, 0), RK4
     holds u over the period."""
-    f = lambda t, y, u: (-y + u + a * np.sin(t)) / TAU           # noqa: E731
+    f = lambda t, y, u: (-y + u + a * np.sin(t)) / TAU
     h, y, seen, U, Y = PERIOD / SUBSTEPS, y0, [], [], []
     for k in range(N):
         seen.append(y)
