@@ -24,6 +24,9 @@ import offshore_ocp
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "benchmarks" / "results"
+#: the 1-min load average below which a run on the 2-core machine counts as quiet (the
+#: benchmark's own process makes about 1)
+QUIET_LOAD = 1.3
 
 
 class FreshRunError(RuntimeError):
@@ -133,7 +136,7 @@ def environment(command, load_start, load_end):
 def header_lines(env, total_s):
     """The provenance lines every results file starts with (markdown list items)."""
     la0, la1 = env["load_average_1_5_15_min_at_start"], env["load_average_1_5_15_min_at_end"]
-    busy = max((la0 or [0])[:1] + (la1 or [0])[:1]) > 0.5
+    busy = max((la0 or [0])[:1] + (la1 or [0])[:1]) > QUIET_LOAD
     return [
         f"- date (UTC): {env['date_utc']}",
         f"- machine: {env['platform']}, {env['cpu']}, {env['cpu_count']} CPUs",

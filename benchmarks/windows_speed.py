@@ -1,6 +1,6 @@
 """Benchmark: how fast the weather windows are on the shipped 22-year hindcast.
 
-    python benchmarks/windows_speed.py [--quick] [--out-dir DIR]
+    python -m benchmarks.windows_speed [--quick] [--out-dir DIR]
 
 The shipped A-frame study (benchmarks/results/operability_aframe: 3 controllers, 4 relative
 headings) and the shipped NORA10 series (64,280 steps of 3 h): the windows and the campaign
@@ -20,13 +20,12 @@ import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import arguments, environment, header_lines, load_average
-
 from offshore_ocp.analysis.hindcast import read_hindcast
 from offshore_ocp.analysis.window_limits import StudyTable
 from offshore_ocp.analysis.windows_run import run_windows
 from offshore_ocp.schema.windows import WindowsConfig
+
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 STUDY = ROOT / "benchmarks" / "results" / "operability_aframe"

@@ -186,7 +186,17 @@ def _array(da, dims, name, path):
             raise ValueError(f"{path}: {name} has no {dim} dimension")
         if dim in DOF_DIMS:
             da = da.isel({dim: _dof_index(da[dim].values, dim, name, path)})
-    return np.asarray(da.transpose(*dims).values)
+    return _complex_of_compound(np.asarray(da.transpose(*dims).values))
+
+
+def _complex_of_compound(values):
+    """Complex values stored as a compound of two floats (h5py's layout, which h5netcdf writes
+    and the netCDF4 library reads back as a structured array) as complex numbers."""
+    names = values.dtype.names
+    if names is None or len(names) != 2:
+        return values
+    real, imag = names
+    return values[real].astype(float) + 1j * values[imag].astype(float)
 
 
 def _dof_index(labels, dim, name, path):
