@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .closed_loop import period_step_function
+from .period_step import period_step_function
 
 
 def law_inputs(law):
@@ -45,6 +45,8 @@ class LoopEngine:
 
     step: ca.Function
     first: ca.Function | None      # the delay buffer's first contents, from period 0
+    seen: ca.Function              # (acc, fixed, column) -> the measurement the law sees
+    names: tuple                   # of the measurement's rows
     nx: int
     nu: int
     ny: int
@@ -56,6 +58,7 @@ class LoopEngine:
     n_fixed: int
     n_column: int
     period: float
+    n_plant_inputs: int = 0        # > 0: the plant's time is local to the period
 
     def initial_acc(self, x0, c0, fixed, column0):
         buf = np.asarray(self.first(x0, np.zeros(self.nu), fixed, column0)).ravel() if self.first else []
@@ -84,6 +87,22 @@ class LoopEngine:
         n, S = out.shape[1], self.substeps
         xs = np.asarray(out)[-self.nx * S:].reshape(self.nx, S, n, order="F")
         return np.column_stack([xs.transpose(0, 2, 1).reshape(self.nx, n * S), np.ravel(x_end)])
+
+    def fine_outputs(self, model, out, acc_end, fixed, plant_inputs):
+        """(t, X, U per period (n x nu), outputs by name) on the fine grid of a ``fine`` run
+        of ``model``, its outputs evaluated at every RK4 step with the period's command
+        (the last point with the last one); ``plant_inputs`` (n_plant_inputs x n)."""
+        _, U, _, _ = self.split(out)
+        n, S, T = U.shape[1], self.substeps, self.period
+        X = self.fine_states(out, self.x_end(acc_end))
+        t = np.arange(n * S + 1) * (T / S)
+        tau = np.r_[np.tile(np.arange(S) * (T / S), n), T] if self.n_plant_inputs else t
+        fixed = np.asarray(fixed, float).reshape(-1, 1)
+        P = np.repeat(np.vstack([np.repeat(fixed, n, axis=1), np.asarray(plant_inputs).reshape(-1, n)]), S, axis=1)
+        P = np.hstack([P, P[:, -1:]])
+        Uf = np.hstack([np.repeat(U, S, axis=1), U[:, -1:]])
+        Y = np.asarray(model.outputs.map(t.size)(tau.reshape(1, -1), X, Uf, P))
+        return t, X, U.T, {name: Y[i] for i, name in enumerate(model.output_names)}
 
 
 def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(), delay_periods=0, fine=False):
@@ -119,8 +138,9 @@ def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(
     out = ca.vertcat(y, u, log, x, ca.vec(xs)) if fine else ca.vertcat(y, u, log, x)
     step = ca.Function("loop_step", [acc, fixed, column], [ca.vertcat(t + period, xf, u, c_next, buf_next), out])
     first = ca.Function("first", [x, u_prev, fixed, column], [ca.repmat(m_now, d, 1)]) if d else None
-    return LoopEngine(step, first, model.nx, model.nu, len(model.output_names), log.numel(), int(substeps), fine,
-                      int(law.n_state), nm * d, nf, ni + ns + nl, float(period))
+    shown = ca.Function("seen", [acc, fixed, column], [seen])
+    return LoopEngine(step, first, shown, names, model.nx, model.nu, len(model.output_names), log.numel(),
+                      int(substeps), fine, int(law.n_state), nm * d, nf, ni + ns + nl, float(period), ni)
 
 
 def run_stepped(engine, acc0, fixed, columns):

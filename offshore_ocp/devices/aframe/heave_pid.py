@@ -1,31 +1,29 @@
-"""The A-frame's feedforward + PID heave compensator written with CasADi operations.
+"""The A-frame's feedforward + PID heave compensator, the industrial standard, written with
+CasADi operations: a law of the loop engine (``control/loop_engine.py``), so ``ocp
+simulate`` and an operability study's cases run it compiled with the plant.
 
-The same law as :class:`~offshore_ocp.control.heave_controllers.FeedforwardPid` (see there):
-rope-speed feedforward of the pulley's velocity along the rope, extrapolated over the
-delay; PID on the depth error (derivative on the measurement through the backward-difference
-filter of :class:`~offshore_ocp.control.pid.PID`, no output limits, so no anti-windup term);
-an inner speed loop on the drum speed carried over the delay by the accelerations it has
-itself applied; both clamped to the drive limits as :func:`clamp_acceleration` does. Written
-symbolically it compiles with the plant into one loop Function
-(:mod:`~offshore_ocp.control.compiled_fed_loop`), so an operability study's PID cases
-cost compiled code only.
+Rope speed = feedforward of the pulley's velocity along the rope (d|SL|/dt = e.(v_S - v_L):
+pay out what the pulley rises along the rope), extrapolated over the delay by the measured
+acceleration, + PID on the load's depth error (haul in if low; derivative on the
+measurement through the backward-difference filter of :class:`~offshore_ocp.control.pid.PID`,
+no output limits, so no anti-windup term), clamped to the speed limit. An inner speed loop
+turns the drum-speed error into acceleration, on top of the rope acceleration to follow;
+the drum speed is the delayed reading carried over the delay by the accelerations the law
+has itself applied. The result is clamped to the drive limits
+(:func:`~offshore_ocp.control.drive_limits.clamp_acceleration`).
+
+``kp`` [1/s], ``ki`` [1/s^2], ``kd`` [-]: the rope-speed correction from the depth error;
+``speed_gain`` [1/s]: drum acceleration per drum-speed error.
 
 State: [integral, derivative, previous measurement, started, the last ``delay``
 accelerations applied (oldest first)].
 """
 import casadi as ca
 
-
-def clamp_acceleration_expr(a, speed, period, speed_max, accel_max):
-    """Symbolic :func:`~offshore_ocp.control.heave_controllers.clamp_acceleration` (no
-    position limit): the speed window first, then the acceleration limit."""
-    a = ca.fmin(ca.fmax(a, -accel_max), accel_max)
-    hi = (speed_max - speed) / period
-    lo = (-speed_max - speed) / period
-    return ca.fmin(ca.fmax(ca.fmin(ca.fmax(a, lo), hi), -accel_max), accel_max)
+from ...control.drive_limits import clamp_acceleration
 
 
-class SymbolicFeedforwardPid:
+class FeedforwardPid:
     """``step(t, m, state) -> (drum acceleration, next state, log)``; ``m`` holds the plant's
     states (load_x/y/z, drum_speed) and the MRU's pulley_{x,y,z}, pulley_v{x,y,z},
     pulley_a{x,y,z} of the period the controller sees."""
@@ -40,7 +38,7 @@ class SymbolicFeedforwardPid:
         self.target = float(target_depth)
         self.speed_max, self.accel_max = speed_max / self.r, accel_max / self.r
         self.kp, self.ki, self.kd = float(kp), float(ki), float(kd)
-        self.tf = self.period            # FeedforwardPid's derivative filter
+        self.tf = self.period            # the derivative filter's time constant
         self.speed_gain = float(speed_gain)
         self.n_state = 4 + self.delay
 
@@ -76,7 +74,7 @@ class SymbolicFeedforwardPid:
                     ca.SX(0))
         speed = m["drum_speed"] + T * since
         a_ff = -ca.dot(direction, accel) / r
-        a = clamp_acceleration_expr(a_ff + self.speed_gain * (speed_ref - speed), speed, T,
+        a = clamp_acceleration(a_ff + self.speed_gain * (speed_ref - speed), speed, T,
                                     self.speed_max, self.accel_max)
         history = ca.vertcat(*applied[1:], a) if self.delay else ca.SX(0, 1)
         nxt = ca.vertcat(integral, derivative, y, 1.0, history)

@@ -3,9 +3,12 @@
 The plant is the simplified A-frame (``models/aframe.py``) with its own parameters (the
 controller's model is wrong on purpose: rope stiffness, load mass), moved by the exact
 pulley kinematics of the vessel's 6-DOF motion, handed over per controller period as a
-Hermite curve (``motion/pulley_input.py``). One period: the controller gets the
-measurements of ``delay`` periods ago and returns the drum acceleration, held while RK4
-integrates the plant over ``substeps`` fine steps.
+Hermite curve (``motion/pulley_input.py``). One period of the loop engine
+(``control/loop_engine.py``): the controller gets the measurements of ``delay`` periods
+ago and returns the drum acceleration, held while RK4 integrates the plant over
+``substeps`` fine steps. A law in CasADi operations (idle, the PID, a replayed drive)
+runs compiled over the whole run; a controller in Python (the MPC) is stepped between
+the engine's periods (``control/stepped_loop.py``).
 
 The motion reference unit has run before the operation starts (``history_s``), so a
 predictor has data to fit at t = 0; its position, velocity and acceleration channels
@@ -13,14 +16,18 @@ carry white noise of ``mru_noise`` (m, m/s, m/s^2; seeded by the sea's seed).
 
 Compensation efficiency: 1 - std(load heave) / std(pulley heave) over <settle_s, end>.
 """
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ...control.fed_loop import run_fed_loop
+from ...control.loop_engine import loop_engine, run_compiled
+from ...control.stepped_loop import run_controller, stepped_engine
 from ...motion.irregular import point_kinematics
 from ...motion.pulley_input import PulleyInput, interval_inputs
 from .model import STATE_NAMES, aframe_model
+
+SENSORS = tuple(f"pulley_{kind}{axis}" for kind in ("", "v", "a") for axis in "xyz")
 
 
 @dataclass
@@ -89,28 +96,56 @@ def plant_model(scenario):
     return aframe_model(scenario.plant_params, PulleyInput(scenario.plant_params.pulley, scenario.period_s))
 
 
-def run(scenario, controller, mru=None, progress=False):
-    """Simulate ``controller`` (a :class:`~offshore_ocp.control.controller.Controller`,
-    ``(k, measured) -> drum acceleration``) on the plant."""
-    mru = MruRecord.of(scenario) if mru is None else mru
-    plant = plant_model(scenario)
+def mru_columns(scenario, mru):
+    """The loop's columns of every period from the MRU record: the plant's motion inputs
+    (the pulley's exact kinematics as Hermite data) and the MRU's noisy channels
+    (``SENSORS``), as two matrices."""
     n, o = scenario.periods, mru.offset
     inputs = interval_inputs(mru.position[o:o + n + 1], mru.velocity[o:o + n + 1])
+    sensors = np.vstack([record[o:o + n].T for record in mru.measured])
+    return inputs, sensors
 
-    def measure(k, x):
-        measured = dict(zip(STATE_NAMES, x.tolist()))
-        for kind, record in zip(("", "v", "a"), mru.measured):
-            measured.update({f"pulley_{kind}{axis}": record[o + k, i] for i, axis in enumerate("xyz")})
-        return measured
 
-    t, _, U, y, wall = run_fed_loop(plant, inputs, controller, measure,
-                                    scenario.period_s, scenario.substeps, scenario.delay_periods,
-                                    progress)
-    pulley_z = point_kinematics(scenario.motion, t, scenario.plant_params.pulley)[0][:, 2]
-    metrics = heave_metrics(scenario, t, y, pulley_z)
+def engine_for(scenario, plant, law=None, fine=False):
+    """The loop engine of ``law`` on ``plant`` for the scenario (its states and the MRU's
+    channels measured, ``delay_periods`` old); without a law, the engine stepped around a
+    controller in Python."""
+    args = (plant, scenario.period_s, scenario.substeps, STATE_NAMES, len(plant.p) - 3, SENSORS,
+            scenario.delay_periods)
+    return stepped_engine(*args, fine=fine) if law is None else loop_engine(args[0], law, *args[1:], fine=fine)
+
+
+def run(scenario, controller, mru=None, progress=False, law_columns=None, name=None):
+    """Simulate ``controller`` on the plant through the loop engine: a law in CasADi
+    operations (``control/loop_engine.py``; ``law_columns``: its inputs per period) as one
+    compiled run, anything else a :class:`~offshore_ocp.control.controller.Controller`
+    stepped from Python between the engine's periods (``control/stepped_loop.py``)."""
+    mru = MruRecord.of(scenario) if mru is None else mru
+    plant = plant_model(scenario)
+    inputs, sensors = mru_columns(scenario, mru)
+    fixed = np.asarray(plant.param_values, float)[:len(plant.p) - inputs.shape[0]]
+    name = name or getattr(controller, "name", "controller")
+    sc = scenario
+    if hasattr(controller, "step"):
+        engine = engine_for(sc, plant, controller, fine=True)
+        columns = np.vstack([inputs, sensors] + ([] if law_columns is None else [law_columns]))
+        acc0 = engine.initial_acc(plant.x0, controller.initial_state(), fixed, columns[:, 0])
+        start = time.perf_counter()
+        ((acc, out),) = run_compiled(engine, acc0, fixed, [columns])
+        wall = time.perf_counter() - start
+    else:
+        engine = engine_for(sc, plant, fine=True)
+        acc, out, wall = run_controller(engine, plant.x0, fixed, np.vstack([inputs, sensors]), controller, name,
+                                        progress)
+    t, X, U, y = engine.fine_outputs(plant, out, acc, fixed, inputs)
+    bad = np.flatnonzero(~np.all(np.isfinite(X), axis=0))
+    if bad.size:                               # a compiled run (a stepped one stops there)
+        raise FloatingPointError(f"closed loop ({name}) diverged at t = {t[bad[0]]:.6g} s")
+    pulley_z = point_kinematics(sc.motion, t, sc.plant_params.pulley)[0][:, 2]
+    metrics = heave_metrics(sc, t, y, pulley_z)
     times = np.asarray(getattr(getattr(controller, "horizon", None), "solve_times", []), dtype=float)
-    return HeaveRun(controller.name, t, y, pulley_z, U[:, 0], metrics, times,
-                    {"wall_time_s": wall, "periods": n, "substeps": scenario.substeps})
+    return HeaveRun(name, t, y, pulley_z, U[:, 0], metrics, times,
+                    {"wall_time_s": wall, "periods": sc.periods, "substeps": sc.substeps})
 
 
 def heave_metrics(scenario, t, y, pulley_z):

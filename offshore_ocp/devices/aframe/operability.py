@@ -1,8 +1,9 @@
 """The A-frame's operability cases: one realisation of one sea with one heave compensator.
 
-``idle`` (the drum at rest) and ``pid`` (:class:`~offshore_ocp.control.heave_controllers.FeedforwardPid`,
-written symbolically) run as one compiled loop Function per controller and duration,
-mapped over a batch of cases; ``mpc`` runs the receding horizon of ``ocp simulate``. Every
+``idle`` (the drum at rest), ``pid`` (``heave_pid.py``) and the ``mpc`` as the real-time
+iteration (``control/rti_law.py``) run as one compiled loop Function per controller and
+duration, mapped over a batch of cases; an MPC that cannot be a Function (another solver,
+a step budget) runs as in ``ocp simulate``, stepped from Python. Every
 case sees the plant, the MRU noise and the sea of ``ocp simulate`` with the case's Hs, Tp,
 heading and seed, for ``operability.duration_s``.
 
@@ -21,17 +22,14 @@ import numpy as np
 from ...analysis.cases import batch_controller, with_sea_state
 from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
-from ...control.compiled_fed_loop import SymbolicIdle
-from ...control.loop_engine import loop_engine, run_compiled
-from ...motion.pulley_input import interval_inputs
-from .heave_pid import SymbolicFeedforwardPid
-from .loop import plant_model
-from .model import STATE_NAMES
+from ...control.command_laws import Idle
+from ...control.loop_engine import run_compiled
+from .heave_pid import FeedforwardPid
+from .loop import SENSORS, engine_for, mru_columns, plant_model  # noqa: F401  (SENSORS: the loop's channels)
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
 from .problem import parameters
 from .simulate import mpc_law, mpc_prediction_columns, mru_record, scenario, simulate
 
-SENSORS = tuple(f"pulley_{kind}{axis}" for kind in ("", "v", "a") for axis in "xyz")
 LIMIT_TOLERANCE = 1e-3
 _LOOPS = LoopCache(4)               # compiled loops of this process, by what they depend on
 
@@ -39,19 +37,18 @@ _LOOPS = LoopCache(4)               # compiled loops of this process, by what th
 def _law(cfg, controller, sc):
     if controller == "pid":
         p = cfg.closed_loop.pid
-        return SymbolicFeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
+        return FeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
                                       sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
                                       speed_gain=p.speed_gain)
     if controller == "mpc":
         return mpc_law(cfg, sc, compile=True)
-    return SymbolicIdle(1)
+    return Idle(1)
 
 
 def _build(cfg, controller, sc):
     plant = plant_model(sc)
     law = _law(cfg, controller, sc)
-    engine = loop_engine(plant, law, sc.period_s, sc.substeps, STATE_NAMES, len(plant.p) - 3, SENSORS,
-                         sc.delay_periods)
+    engine = engine_for(sc, plant, law)
     return engine, engine.run_function(sc.periods), plant, law
 
 
@@ -66,10 +63,7 @@ def _case_data(cfg, sc, law=None):
     """The loop's columns of one case (the plant's motion inputs, the MRU's noisy channels
     and, for the MPC, its predictions), as ``ocp simulate`` makes them."""
     mru = mru_record(cfg, sc)
-    n, o = sc.periods, mru.offset
-    inputs = interval_inputs(mru.position[o:o + n + 1], mru.velocity[o:o + n + 1])
-    sensors = np.vstack([record[o:o + n].T for record in mru.measured])
-    parts = [inputs, sensors]
+    parts = list(mru_columns(sc, mru))
     if getattr(law, "n_inputs", 0):
         parts.append(mpc_prediction_columns(cfg, sc, mru, law))
     return np.vstack(parts)
@@ -151,9 +145,9 @@ def run_cases(cfg, cases):
 
 
 def python_loop_case(cfg, case):
-    """One case run by the Python loop of ``ocp simulate`` (the controllers of
-    ``heave_controllers``): the MPC's cases, and the reference the compiled loops are tested
-    against. Returns (statistics, outputs at the controller samples)."""
+    """One case run by ``ocp simulate``: the MPC's cases that cannot be compiled, and the
+    reference the compiled cases are tested against. Returns (statistics, outputs at the
+    controller samples)."""
     c = with_sea_state(cfg, case, cfg.operability.duration_s)
     result, summary = simulate(c, case.controller)
     sc = scenario(c)

@@ -2,25 +2,33 @@
 plant that differs from its model, in the problem file's sea (``closed_loop`` keys).
 
 Controllers: ``mpc`` (receding horizon, ``closed_loop.mpc``), ``pid`` (feedforward + PID,
-``closed_loop.pid``), ``open-loop`` and ``idle`` (the drum at rest). The open-loop drive is optimised beforehand with
-the sea known: a perfect-preview receding horizon run on the *nominal* plant without
-delay or noise (for compensation over minutes this is the full-horizon optimum, which no
-single NLP over 6000 intervals gives in reasonable time); its accelerations are then
-replayed on the real plant without feedback.
+``closed_loop.pid``, ``heave_pid.py``), ``open-loop`` and ``idle`` (the drum at rest). The open-loop drive is optimised
+beforehand with the sea known: a perfect-preview receding horizon run on the *nominal*
+plant without delay or noise (for compensation over minutes this is the full-horizon
+optimum, which no single NLP over 6000 intervals gives in reasonable time); its
+accelerations are then replayed on the real plant without feedback.
+
+Every run goes through the loop engine (``loop.run``): idle, the PID and the replayed
+drive are laws in CasADi operations compiled over the run; the MPC, whose solver is
+stepped, timed and read after every sample, is called from Python between the engine's
+periods (``control/stepped_loop.py``).
 """
 import dataclasses
 
 import casadi as ca
 import numpy as np
 
+from ...control.command_laws import GivenCommand, Idle
 from ...control.compiled_mpc import ControllerRecord
-from ...control.heave_controllers import FeedforwardPid, Idle, MpcController, OpenLoopDrive, clamp_acceleration
+from ...control.heave_controllers import MpcController
 from ...control.mpc import horizon_from_config, interval_function
 from ...control.prediction import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
 from ...control.rti_law import RtiLaw, prediction_columns
 from ...motion.pulley_input import NAMES, PulleyInput, interval_inputs
 from ...motion.vessel import vessel_motion
+from .heave_pid import FeedforwardPid
+from .limiter import limiter_function
 from .loop import HeaveScenario, MruRecord, run
 from .model import STATE_NAMES, aframe_model
 from .problem import parameters
@@ -82,15 +90,12 @@ def mru_record(cfg, sc):
 def mpc_controller(cfg, sc, mru, solver=None, predictor=None, qp_solver=None, compiled=None):
     horizon = receding_horizon(cfg, solver, qp_solver, compiled)
     model = horizon.model
-    r = parameters(cfg).drum_radius
-    speed = STATE_NAMES.index("drum_speed")      # exact after the carry-forward (drum kinematics)
+    # on the state carried over the delay, whose drum speed is exact (drum kinematics);
+    # with generated phases, the generated limiter
+    limit = limiter_function(sc, parameters(cfg).drum_radius) if compiled is None else compiled["limit"]
 
     def limiter(x, u):
-        return [clamp_acceleration(float(u[0]), x[speed], sc.period_s, sc.speed_max / r, sc.accel_max / r)]
-
-    if compiled is not None:                   # the generated limiter, as on the crane
-        def limiter(x, u):
-            return np.asarray(compiled["limit"](x, u)).ravel()
+        return np.asarray(limit(x, u)).ravel()
 
     m = cfg.closed_loop.mpc
     pred = predictor_from_config(m, sc.period_s, (mru.position, mru.velocity), mru.measured, mru.offset, predictor)
@@ -122,12 +127,13 @@ def pid_controller(cfg, sc):
 
 
 def open_loop_controller(cfg, sc, mru, solver=None, progress=False):
-    """The drive optimised beforehand (module docstring), and the run that made it."""
+    """The drive optimised beforehand (module docstring), one row per period, and the run
+    that made it."""
     nominal = dataclasses.replace(sc, plant_params=parameters(cfg), delay_periods=0)
     exact = dataclasses.replace(mru, measured=(mru.position, mru.velocity, mru.acceleration))
     planner = mpc_controller(cfg, nominal, exact, solver=solver, predictor="perfect")
     planned = run(nominal, planner, exact, progress=progress)
-    return OpenLoopDrive(planned.drum_acceleration), planned
+    return planned.drum_acceleration.reshape(1, -1), planned
 
 
 def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, mru=None, qp_solver=None,
@@ -139,7 +145,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
         raise ValueError(f"controller {controller!r}: expected one of {', '.join(CONTROLLERS)}")
     sc = scenario(cfg)
     mru = mru or mru_record(cfg, sc)
-    extra = {}
+    extra, drive = {}, None
     if controller == "mpc":
         ctrl = mpc_controller(cfg, sc, mru, solver, predictor, qp_solver, compiled)
         ctrl.record = ControllerRecord(ctrl.horizon.layout) if keep_record else None
@@ -149,12 +155,13 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
     elif controller == "pid":
         ctrl = pid_controller(cfg, sc)
     elif controller == "idle":
-        ctrl = Idle()
+        ctrl = Idle(1)
     else:
-        ctrl, planned = open_loop_controller(cfg, sc, mru, solver, progress)
+        drive, planned = open_loop_controller(cfg, sc, mru, solver, progress)
+        ctrl = GivenCommand(1)
         extra = {"planned_on_nominal_plant": planned.metrics, "solver": solver or cfg.closed_loop.mpc.solver,
                  "planning_solve_time_s": float(planned.solve_times_s.sum())}
-    result = run(sc, ctrl, mru, progress=progress)
+    result = run(sc, ctrl, mru, progress=progress, law_columns=drive, name=controller)
     result.controller_record = getattr(ctrl, "record", None)
     if controller == "mpc":
         result.steps = step_table(ctrl, sc.period_s)
