@@ -25,7 +25,7 @@ from ...analysis.statistics import response_statistics
 from ...control.command_laws import Idle
 from ...control.loop_engine import run_compiled
 from .heave_pid import FeedforwardPid
-from .loop import SENSORS, engine_for, mru_columns, plant_model  # noqa: F401  (SENSORS: the loop's channels)
+from .loop import engine_for, mru_columns, plant_model
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
 from .problem import parameters
 from .simulate import mpc_law, mpc_prediction_columns, mru_record, scenario, simulate

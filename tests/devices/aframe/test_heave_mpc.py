@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import problem_data
 
-from offshore_ocp.control.heave_controllers import clamp_acceleration
+from offshore_ocp.control.drive_limits import clamped_acceleration as clamp_acceleration
 from offshore_ocp.control.prediction import AutoregressivePredictor, PerfectPreview
 from offshore_ocp.control.prediction.autoregressive import fit_ar, prediction_matrix
 from offshore_ocp.devices.aframe import simulate as aframe_simulate

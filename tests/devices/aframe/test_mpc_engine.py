@@ -1,16 +1,17 @@
-"""The A-frame's MPC (the real-time iteration) as a law of the loop engine: stepped and
-compiled runs of the one period Function agree, and both give the commands of the
-controller ``ocp simulate`` runs period by period in Python."""
+"""The A-frame's laws in the loop engine (idle, the PID, the MPC as the real-time
+iteration with each predictor): stepped and compiled runs of the one period Function
+agree, and the compiled MPC gives the commands of the controller ``ocp simulate`` steps
+from Python."""
 import numpy as np
 import pytest
 from conftest import problem_data
 
 from offshore_ocp.analysis.cases import Case
-from offshore_ocp.control.loop_engine import loop_engine, run_compiled, run_stepped
+from offshore_ocp.control.command_laws import Idle
+from offshore_ocp.control.loop_engine import run_compiled, run_stepped
 from offshore_ocp.devices.aframe import operability
-from offshore_ocp.devices.aframe.loop import plant_model
-from offshore_ocp.devices.aframe.model import STATE_NAMES
-from offshore_ocp.devices.aframe.simulate import mpc_law, scenario
+from offshore_ocp.devices.aframe.loop import engine_for, plant_model
+from offshore_ocp.devices.aframe.simulate import mpc_law, pid_controller, scenario
 from offshore_ocp.io.config import parse_config
 
 BLOCK = {"hs_m": [1.0, 2.0], "tp_s": [8.0], "controllers": ["idle", "pid", "mpc"], "duration_s": 60.0,
@@ -28,12 +29,26 @@ def case_engine(cfg, case):
 
     c = with_sea_state(cfg, case, cfg.operability.duration_s)
     sc = scenario(c)
-    plant, law = plant_model(sc), mpc_law(c, sc)
-    engine = loop_engine(plant, law, sc.period_s, sc.substeps, STATE_NAMES, len(plant.p) - 3, operability.SENSORS,
-                         sc.delay_periods)
+    laws = {"idle": lambda: Idle(1), "pid": lambda: pid_controller(c, sc), "mpc": lambda: mpc_law(c, sc)}
+    law = laws[case.controller]()
+    plant = plant_model(sc)
+    engine = engine_for(sc, plant, law)
     columns = operability._case_data(c, sc, law)
     fixed = plant.param_values[:3]
     return engine, engine.initial_acc(plant.x0, law.initial_state(), fixed, columns[:, 0]), fixed, columns
+
+
+@pytest.mark.parametrize("controller", ["idle", "pid"])
+def test_stepped_and_compiled_runs_of_idle_and_the_pid_are_equal(controller):
+    """The same SX period Function evaluated period by period and under mapaccum: the
+    same operations in the same order, the same floats."""
+    engine, acc0, fixed, columns = case_engine(config(), Case(controller, 150.0, 9.0, 2.5, 3))
+    columns = columns[:, :300]
+    acc_stepped, stepped = run_stepped(engine, acc0, fixed, columns)
+    ((acc_compiled, compiled),) = run_compiled(engine, acc0, fixed, [columns])
+    assert np.array_equal(compiled, stepped) and np.array_equal(acc_compiled, acc_stepped)
+    _, U, _, _ = engine.split(compiled)
+    assert (np.abs(U[0]).max() > 0.01) == (controller == "pid")
 
 
 @pytest.mark.parametrize("predictor", ["multistep", "kalman", "autoregressive"])
