@@ -1,9 +1,10 @@
-"""What a sampled-data controller is to the closed loops that run it in Python
-(:class:`~offshore_ocp.control.closed_loop.ClosedLoopSimulator`,
+"""What a sampled-data controller is to the closed loops that call it from Python
+(:func:`~offshore_ocp.control.stepped_loop.run_controller`, between the loop engine's
+periods; :class:`~offshore_ocp.control.closed_loop.ClosedLoopSimulator`,
 :func:`~offshore_ocp.control.fed_loop.run_fed_loop`).
 
-The compiled loop (:mod:`~offshore_ocp.control.sampled_loop`) takes controllers written
-in CasADi operations instead, pure functions of an explicit memory, described there.
+The loop engine (:mod:`~offshore_ocp.control.loop_engine`) takes laws written in CasADi
+operations instead, pure functions of an explicit memory, described there.
 """
 from typing import Protocol
 
