@@ -1,4 +1,4 @@
-"""The A-frame's operability cases: the compiled loops against the Python loop of ocp simulate."""
+"""The A-frame's operability cases: the batched compiled loops against ocp simulate's run."""
 import math
 
 import pytest
@@ -18,8 +18,8 @@ def config(**block):
 
 @pytest.mark.parametrize("controller", ["idle", "pid"])
 def test_the_compiled_loop_is_the_python_loop(controller):
-    """The same law, plant, sea and noise: the symbolic controller compiled with the plant
-    gives the statistics of the Python controller in run_fed_loop (both RK4 on the same steps)."""
+    """The same law, plant, sea and noise: the case in a mapped batch, its statistics taken
+    from the samples, gives those of ocp simulate's run on the fine grid."""
     cfg = config()
     case = Case(controller, 150.0, 9.0, 2.5, 3)
     compiled = operability.run_cases(cfg, [case])[0]
