@@ -24,11 +24,10 @@ from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
 from ...control.command_laws import Idle
 from ...control.loop_engine import run_compiled
-from .heave_pid import FeedforwardPid
 from .loop import engine_for, mru_columns, plant_model
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
 from .problem import parameters
-from .simulate import mpc_law, mpc_prediction_columns, mru_record, scenario, simulate
+from .simulate import mpc_law, mpc_prediction_columns, mru_record, pid_controller, scenario, simulate
 
 LIMIT_TOLERANCE = 1e-3
 _LOOPS = LoopCache(4)               # compiled loops of this process, by what they depend on
@@ -36,10 +35,7 @@ _LOOPS = LoopCache(4)               # compiled loops of this process, by what th
 
 def _law(cfg, controller, sc):
     if controller == "pid":
-        p = cfg.closed_loop.pid
-        return FeedforwardPid(parameters(cfg), sc.period_s, sc.delay_periods, cfg.target_depth,
-                                      sc.speed_max, sc.accel_max, kp=p.kp, ki=p.ki, kd=p.kd,
-                                      speed_gain=p.speed_gain)
+        return pid_controller(cfg, sc)
     if controller == "mpc":
         return mpc_law(cfg, sc, compile=True)
     return Idle(1)

@@ -2,11 +2,11 @@
 plant that differs from its model, in the problem file's sea (``closed_loop`` keys).
 
 Controllers: ``mpc`` (receding horizon, ``closed_loop.mpc``), ``pid`` (feedforward + PID,
-``closed_loop.pid``, ``heave_pid.py``), ``open-loop`` and ``idle`` (the drum at rest). The open-loop drive is optimised
-beforehand with the sea known: a perfect-preview receding horizon run on the *nominal*
-plant without delay or noise (for compensation over minutes this is the full-horizon
-optimum, which no single NLP over 6000 intervals gives in reasonable time); its
-accelerations are then replayed on the real plant without feedback.
+``closed_loop.pid``, ``heave_pid.py``), ``open-loop`` and ``idle`` (the drum at rest). The
+open-loop drive is optimised beforehand with the sea known: a perfect-preview receding
+horizon run on the *nominal* plant without delay or noise (for compensation over minutes
+this is the full-horizon optimum, which no single NLP over 6000 intervals gives in
+reasonable time); its accelerations are then replayed on the real plant without feedback.
 
 Every run goes through the loop engine (``loop.run``): idle, the PID and the replayed
 drive are laws in CasADi operations compiled over the run; the MPC, whose solver is
