@@ -26,7 +26,6 @@ from ...control.command_laws import Idle
 from ...control.loop_engine import run_compiled
 from .loop import engine_for, mru_columns, plant_model
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
-from .problem import parameters
 from .simulate import mpc_law, mpc_prediction_columns, mru_record, pid_controller, scenario, simulate
 
 LIMIT_TOLERANCE = 1e-3
