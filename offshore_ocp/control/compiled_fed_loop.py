@@ -20,7 +20,8 @@ study cost compiled code only.
 import casadi as ca
 import numpy as np
 
-from .closed_loop import period_step_function
+from .command_laws import Idle as SymbolicIdle  # noqa: F401  (the drives at rest, a law of these loops)
+from .period_step import period_step_function
 
 
 def fed_loop_function(model, controller, period, substeps, measured, n_periods, n_inputs,
@@ -88,19 +89,3 @@ def run_fed_cases(function, x0, fixed, inputs, sensors, threads=1):
     Y, U, L, _, X = F(X0, P, np.hstack(inputs), np.hstack(sensors))
     periods = X.shape[1] // n
     return tuple(np.asarray(M).reshape(M.shape[0], n, periods).transpose(1, 0, 2) for M in (Y, U, L, X))
-
-
-class SymbolicIdle:
-    """The drives at rest as a symbolic controller: the reference run of a compiled study."""
-
-    n_state = 0
-    log_names = ()
-
-    def __init__(self, n_controls=1):
-        self.n_controls = int(n_controls)
-
-    def initial_state(self):
-        return []
-
-    def step(self, t, m, state):
-        return ca.SX.zeros(self.n_controls), ca.SX(0, 1), ca.SX(0, 1)

@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from .closed_loop import period_step_function
+from .period_step import period_step_function
 
 
 def run_fed_loop(plant, inputs, controller, measure, period, substeps, delay_periods,

@@ -15,7 +15,7 @@ A controller is an object with ``n_state`` (its memory), ``initial_state()``, an
 import casadi as ca
 import numpy as np
 
-from .closed_loop import period_step_function
+from .period_step import period_step_function
 
 
 def loop_function(model, controller, period, substeps, measured, n_periods, delay_periods=0):
