@@ -1,5 +1,6 @@
-"""``ocp simulate`` on the A-frame runs idle and the PID as laws compiled in the loop
-engine, with the numbers the Python loop gave (30 s of the shipped file)."""
+"""``ocp simulate`` on the A-frame runs idle, the PID and the replayed open-loop drive as
+laws compiled in the loop engine, the MPC stepped from Python between the engine's
+periods, with the numbers the Python loop gave (30 s of the shipped file)."""
 import pytest
 from conftest import PROBLEMS
 
@@ -39,11 +40,26 @@ def test_simulate_compiles_the_law_and_keeps_its_numbers(controller, monkeypatch
     assert s["periods"] == 300 and result.t.size == 300 * 10 + 1
 
 
-def test_the_mpc_is_stepped_from_python_through_the_engine(monkeypatch):
-    calls = []
-    stepped = loop.run_controller
-    monkeypatch.setattr(loop, "run_controller", lambda *a, **k: calls.append(a[4]) or stepped(*a, **k))
-    cfg = thirty_seconds()
-    cfg = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"duration_s": 25.0})})
-    _, s = aframe_simulate.simulate(cfg, "mpc", "sqp-rti")
-    assert [c.name for c in calls] == ["mpc"] and s["efficiency"] > 0.9 and s["failed_solves"] == 0
+# efficiency, load heave std (m), the sum of the drum accelerations (rad/s^2) as the Python
+# loop computed them; the same floats on this machine, the bound is the MPC's 0.01 points
+MPC_REFERENCE = {
+    "open-loop": (0.9675066162976185, 0.020152950964381536, 1.9422072658734608),
+    "mpc": (0.994376927751946, 0.0034875253473802634, 1.2685984836041966),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", ["open-loop", "mpc"])
+def test_the_mpc_is_stepped_from_python_through_the_engine(controller, monkeypatch):
+    """The MPC (sqp-rti here; the open loop's planner is the file's sqp) is a Python
+    controller between the engine's periods; the planned drive is replayed compiled."""
+    stepped, compiled = [], []
+    run_controller, run_compiled = loop.run_controller, loop.run_compiled
+    monkeypatch.setattr(loop, "run_controller", lambda *a, **k: stepped.append(a[4].name) or run_controller(*a, **k))
+    monkeypatch.setattr(loop, "run_compiled", lambda *a, **k: compiled.append(1) or run_compiled(*a, **k))
+    result, s = aframe_simulate.simulate(thirty_seconds(), controller, "sqp-rti" if controller == "mpc" else None)
+    assert stepped == ["mpc"] and len(compiled) == (controller == "open-loop")
+    eff, std, total = MPC_REFERENCE[controller]
+    assert abs(s["efficiency"] - eff) < 1e-4
+    assert s["load_heave_std_m"] == pytest.approx(std, rel=1e-3)
+    assert float(result.drum_acceleration.sum()) == pytest.approx(total, rel=1e-3)
