@@ -1,5 +1,6 @@
-"""One controller period of a plant as RK4 substeps with the control held: the plant half
-of every sampled-data loop (:mod:`~offshore_ocp.control.loop_engine`)."""
+"""One controller period of a plant as RK4 substeps with the control held (zero-order
+hold), as one Function: the plant half of every sampled-data loop
+(:mod:`~offshore_ocp.control.loop_engine`)."""
 import casadi as ca
 
 from ..ocp.interval import rk4_interval
