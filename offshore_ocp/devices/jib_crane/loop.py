@@ -73,10 +73,15 @@ class LowPass2:
     def __call__(self, x):
         if self.y1 is None:
             self.y1 = self.y2 = float(x)
-        a = self.a
-        self.y1 = a * self.y1 + (1 - a) * x
-        self.y2 = a * self.y2 + (1 - a) * self.y1
+        self.y1, self.y2 = low_pass_stages(self.a, self.y1, self.y2, x)
         return self.y2
+
+
+def low_pass_stages(a, y1, y2, x):
+    """One sample of :class:`LowPass2` (pole ``a`` per stage) from its stages (y1, y2) on
+    the input x: the next (y1, y2), y2 the output. Numbers or CasADi expressions."""
+    y1 = a * y1 + (1 - a) * x
+    return y1, a * y2 + (1 - a) * y1
 
 
 class JibCraneController:

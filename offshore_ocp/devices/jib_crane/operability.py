@@ -1,12 +1,12 @@
 """The jib crane's operability cases: one realisation of one sea with one controller holding
 the load still.
 
-``idle`` (the drives at rest) and ``pid`` (:class:`~offshore_ocp.devices.jib_crane.feedforward.IkFeedforwardPid`,
-written symbolically in ``symbolic_feedforward.py``) run as one compiled loop Function per
-controller and duration, mapped over a batch of cases; ``mpc`` runs the receding horizon
-of ``ocp simulate``. Every case sees the plant, the MRU record (noise, complementary
-filter) and the sea of ``ocp simulate`` with the case's Hs, Tp, heading and seed, for
-``operability.duration_s``.
+``idle`` (the drives at rest), ``pid`` (:class:`~offshore_ocp.devices.jib_crane.pid.FeedforwardPid`)
+and the real-time iteration's ``mpc`` run as one compiled loop Function per controller and
+duration (``closed_loop.py``), mapped over a batch of cases; an ``mpc`` with a full NLP per
+step or a step budget runs the receding horizon of ``ocp simulate``. Every case sees the
+plant, the MRU record (noise, complementary filter) and the sea of ``ocp simulate`` with the
+case's Hs, Tp, heading and seed, for ``operability.duration_s``.
 
 The statistics are taken at the controller's samples over <settle_s, end>: the load's
 error from its rest position r_L0 (RMS per axis and in 3D, the largest 3D distance), its
@@ -27,15 +27,15 @@ import numpy as np
 from ...analysis.cases import batch_controller, with_sea_state
 from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
-from ...control.compiled_fed_loop import SymbolicIdle
-from ...control.loop_engine import loop_engine, run_compiled
-from ...motion.dof_input import DofInput, interval_inputs
-from .model import PARAM_NAMES, STATE_NAMES, rest_geometry
+from ...control.idle_law import IdleLaw
+from ...control.loop_engine import run_compiled
+from ...motion.dof_input import DofInput
+from .closed_loop import law_engine, periods, run_columns, start
+from .limiter import drive_limits
+from .model import rest_geometry
 from .operability_names import COMPILED, CONTROLLERS, STATISTICS  # noqa: F401  (the device's protocol)
 from .problem import parameters
-from .simulate import DRIVES, closed_loop_limits, models, mpc_law, mpc_prediction_columns, pid_gains, record, simulate
-from .symbolic_feedforward import SENSORS, SymbolicIkFeedforwardPid
-from .symbolic_limiter import SymbolicLimiter
+from .simulate import DRIVES, models, mpc_law, mpc_prediction_columns, pid_law, record, simulate
 
 LIMIT_TOLERANCE = 1e-3
 _LOOPS = LoopCache(4)               # compiled loops of this process, by what they depend on
@@ -43,21 +43,10 @@ _LOOPS = LoopCache(4)               # compiled loops of this process, by what th
 
 def _law(cfg, controller, nominal):
     if controller == "idle":
-        return SymbolicIdle(3)
+        return IdleLaw(3)
     if controller == "mpc":
         return mpc_law(cfg, compile=True)
-    c, g = cfg.closed_loop, cfg.closed_loop.pid
-    return SymbolicIkFeedforwardPid(nominal, DofInput(c.period_s), c.period_s, _delay(cfg),
-                                    SymbolicLimiter(cfg, nominal), pid_gains(cfg), g.z_filter_rad_s,
-                                    g.servo_bandwidth_rad_s)
-
-
-def _delay(cfg):
-    return int(round(cfg.closed_loop.delay_s / cfg.closed_loop.period_s))
-
-
-def _periods(cfg):
-    return int(round(cfg.closed_loop.duration_s / cfg.closed_loop.period_s))
+    return pid_law(cfg, nominal)
 
 
 def _loop(cfg, controller, n):
@@ -69,23 +58,18 @@ def _loop(cfg, controller, n):
 
 def _build(cfg, controller, n):
     _, plant, nominal, _ = models(cfg)
-    c = cfg.closed_loop
     law = _law(cfg, controller, nominal)
-    engine = loop_engine(plant, law, c.period_s, c.substeps, STATE_NAMES, len(DofInput.names), SENSORS, _delay(cfg))
+    engine = law_engine(cfg, plant, law)
     return engine, engine.run_function(n), plant, law
 
 
-def _case_data(cfg, plant, law):
-    """The plant's start and the loop's columns of one case (its motion inputs, the MRU's
-    channels and, for the MPC, its predictions), as ``ocp simulate`` makes them."""
-    n, rec = _periods(cfg), record(cfg)
-    o = rec.offset
-    inputs = interval_inputs(rec.values[o:o + n + 1], rec.rates[o:o + n + 1])
-    parts = [inputs, rec.measured[0][o:o + n].T, rec.measured[1][o:o + n].T]
-    if getattr(law, "n_inputs", 0):
-        parts.append(mpc_prediction_columns(cfg, rec, law))
-    x0 = np.asarray(plant.rest.start_state(inputs[:, 0])).ravel()
-    return x0, np.vstack(parts)
+def _case_data(cfg, plant, law, engine):
+    """(fixed parameters, first accumulator, the loop's columns) of one case (its motion
+    inputs, the MRU's channels and, for the MPC, its predictions), as ``ocp simulate`` makes
+    them."""
+    inputs, columns = run_columns(cfg, record(cfg), law, mpc_prediction_columns)
+    fixed, acc0 = start(plant, law, engine, inputs, columns)
+    return fixed, acc0, columns
 
 
 def statistics(cfg, y, solver_failures=0):
@@ -101,7 +85,7 @@ def statistics(cfg, y, solver_failures=0):
     heave = response_statistics(t[late], load[2], op.mpm_duration_s)
     tension = y["rope_tension"][late] / 1e3
     static = nominal.load_mass * c.plant.load_mass_factor * nominal.gravity / 1e3     # the plant's m_L g
-    limits, _ = closed_loop_limits(cfg, nominal)
+    limits, _ = drive_limits(cfg, nominal)
     at_limit = np.zeros(int(late.sum()), dtype=bool)
     for (accel, rate), (rate_max, accel_max) in zip(DRIVES, limits):
         at_limit |= np.abs(y[rate][late]) >= rate_max * (1 - LIMIT_TOLERANCE)
@@ -129,14 +113,14 @@ def statistics(cfg, y, solver_failures=0):
 def _run_compiled(cfg, cases):
     out = [None] * len(cases)
     configs = [with_sea_state(cfg, case, cfg.operability.duration_s) for case in cases]
-    n = _periods(configs[0])
+    n = periods(configs[0])
     engine, F, plant, law = _loop(cfg, cases[0].controller, n)
-    data = [_case_data(c, plant, law) for c in configs]
-    fixed = plant.param_values[:len(PARAM_NAMES)]
-    acc0 = np.column_stack([engine.initial_acc(x0, law.initial_state(), fixed, col[:, 0]) for x0, col in data])
-    start = time.perf_counter()
-    outs = run_compiled(engine, acc0, fixed, [col for _, col in data], function=F)
-    share = (time.perf_counter() - start) / len(cases)
+    data = [_case_data(c, plant, law, engine) for c in configs]
+    fixed = data[0][0]
+    acc0 = np.column_stack([acc for _, acc, _ in data])
+    begin = time.perf_counter()
+    outs = run_compiled(engine, acc0, fixed, [col for _, _, col in data], function=F)
+    share = (time.perf_counter() - begin) / len(cases)
     T = cfg.closed_loop.period_s
     for i, c in enumerate(configs):
         Y, _, LOG, X = engine.split(outs[i][1])
@@ -176,7 +160,7 @@ def python_loop_case(cfg, case):
     the controller samples)."""
     c = with_sea_state(cfg, case, cfg.operability.duration_s)
     result, summary = simulate(c, case.controller)
-    S, n = c.closed_loop.substeps, _periods(c)
+    S, n = c.closed_loop.substeps, periods(c)
     y = {name: np.asarray(v)[::S][:n] for name, v in result.y.items()}
     failures = summary.get("failed_solves", summary.get("newton_failures", 0))
     return statistics(c, y, failures), y

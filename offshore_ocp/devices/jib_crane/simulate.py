@@ -7,10 +7,12 @@ vessel's six DOFs per period (``motion/dof_input.py``), the plant from the exact
 the controller from a predictor (AR on the six DOFs and their rates, or perfect preview)
 on the MRU record, delayed, noisy and filtered. Controllers: ``mpc``, ``pid`` (the
 quasi-static IK on the measured deck motion as feedforward + one PID per loop axis,
-``control/jib_crane_feedforward.py``), ``open-loop`` (planned with the sea known on the
-nominal plant, replayed without feedback, as for the A-frame) and ``idle`` (drives at
-rest, the reference). Every command passes the drives' limiter (rates, accelerations and
-the element's angle). The document's own feedback loop (10.3.5), with its drive functions
+``pid.py``), ``open-loop`` (planned with the sea known on the nominal plant, replayed
+without feedback, as for the A-frame) and ``idle`` (drives at rest, the reference). The
+idle drives and the feedforward + PID run as laws of the loop engine
+(``closed_loop.py``); the MPC and the open loop in the fed loop (``control/fed_loop.py``).
+Every command passes the drives' limiter (``limiter.py``: rates, accelerations and the
+element's angle). The document's own feedback loop (10.3.5), with its drive functions
 known beforehand, runs on its own plant in ``benchmarks/jib_closed_loop.py``.
 
 Metric: the RMS of the load's deviation from its rest position, per axis and in 3D, over
@@ -24,7 +26,8 @@ import numpy as np
 
 from ...control.compiled_mpc import ControllerRecord
 from ...control.fed_loop import run_fed_loop
-from ...control.heave_controllers import Idle, MpcController, OpenLoopDrive, clamp_acceleration
+from ...control.heave_controllers import MpcController, OpenLoopDrive
+from ...control.idle_law import IdleLaw
 from ...control.mpc import horizon_from_config, interval_function
 from ...control.mru_filter import complementary_filter
 from ...control.prediction import predictor_from_config
@@ -33,10 +36,11 @@ from ...control.rti_law import RtiLaw, prediction_columns
 from ...motion.dof_input import NAMES, DofInput, interval_inputs
 from ...motion.irregular import dof_kinematics
 from ...motion.vessel import vessel_motion
-from .drives import limits_by_drive
-from .feedforward import IkFeedforwardPid
+from .closed_loop import delay_periods, run_law
 from .gains import LoopGains
+from .limiter import DriveLimiter, drive_limits
 from .model import STATE_NAMES, jib_crane_model
+from .pid import FeedforwardPid
 from .problem import parameters
 
 CONTROLLERS = ("mpc", "pid", "open-loop", "idle")
@@ -65,18 +69,6 @@ class DofRecord:
     rates: np.ndarray
     measured: tuple
     offset: int
-
-
-def closed_loop_limits(cfg, params):
-    """[(rate, acceleration)] per drive (drum, theta, gamma) in the drives' own units
-    (rad/s, rad/s^2) and the element's angle limit (rad); all must be given."""
-    missing = [k for k in ("rope_speed", "rope_acceleration", "element_angle_deg", "element_rate_deg_s",
-                           "element_acceleration_deg_s2") if getattr(cfg.limits, k) is None]
-    if missing:
-        raise ValueError(f"limits.{missing[0]}: ocp simulate needs the drive limit (null switches it off)")
-    lim = limits_by_drive(cfg, params)
-    return ([(lim[a].rate, lim[a].acceleration) for a in ("drum_angle", "theta", "gamma")],
-            lim["theta"].angle)
 
 
 def record(cfg, margin_s=None):
@@ -122,7 +114,7 @@ def receding_horizon(cfg, model, params, solver=None, qp_solver=None, compiled=N
         y["drum_acceleration"] * params.drum_radius / w.rope_acceleration_m_s2,
         y["theta_acceleration"] / w.element_acceleration_rad_s2,
         y["gamma_acceleration"] / w.element_acceleration_rad_s2)
-    limits, angle = closed_loop_limits(cfg, params)
+    limits, angle = drive_limits(cfg, params)
     states = {rate: (-lim[0], lim[0]) for (_, rate), lim in zip(DRIVES, limits)}
     states.update({"theta": (-angle, angle), "gamma": (-angle, angle)})
     controls = {acc: (-lim[1], lim[1]) for (acc, _), lim in zip(DRIVES, limits)}
@@ -132,17 +124,11 @@ def receding_horizon(cfg, model, params, solver=None, qp_solver=None, compiled=N
 
 
 def limiter_for(cfg, params):
-    """The drives' own limiter: rate and acceleration limits, and theta, gamma kept within
-    the element's angle limit by braking in time."""
-    limits, angle = closed_loop_limits(cfg, params)
-    rate_index = [STATE_NAMES.index(rate) for _, rate in DRIVES]
-    angle_index = [None, STATE_NAMES.index("theta"), STATE_NAMES.index("gamma")]
-    T = cfg.closed_loop.period_s
+    """The drives' own limiter (``limiter.py``) on the model's state vector, in numbers."""
+    limit = DriveLimiter(cfg, params).function()
 
     def limiter(x, u):
-        return [clamp_acceleration(float(u[i]), x[j], T, lim[0], lim[1],
-                                   None if a is None else x[a], None if a is None else angle)
-                for i, (j, a, lim) in enumerate(zip(rate_index, angle_index, limits))]
+        return np.asarray(limit(x, u)).ravel()
     return limiter
 
 
@@ -185,11 +171,11 @@ def pid_gains(cfg):
     return {"z": LoopGains(g.z_kp, g.z_ki), "radial": horizontal, "tangential": horizontal}
 
 
-def pid_controller(cfg, rec, params):
+def pid_law(cfg, params):
+    """The file's feedforward + PID (``pid.py``) for the crane ``params`` (the nominal one)."""
     c, g = cfg.closed_loop, cfg.closed_loop.pid
-    return IkFeedforwardPid(params, DofInput(c.period_s), rec.measured, rec.offset, c.period_s,
-                            int(round(c.delay_s / c.period_s)), limiter_for(cfg, params), STATE_NAMES,
-                            pid_gains(cfg), g.z_filter_rad_s, g.servo_bandwidth_rad_s)
+    return FeedforwardPid(params, DofInput(c.period_s), c.period_s, delay_periods(cfg), DriveLimiter(cfg, params),
+                          pid_gains(cfg), g.z_filter_rad_s, g.servo_bandwidth_rad_s)
 
 
 def run(cfg, plant, rec, controller, delay, progress=False):
@@ -217,7 +203,7 @@ def metrics(cfg, plant, t, y, idle=None):
            "min_rope_tension_kN": float(y["rope_tension_raw"].min() / 1e3),
            "settle_s": cfg.closed_loop.settle_s}
     params = parameters(cfg)
-    limits, angle = closed_loop_limits(cfg, params)
+    limits, angle = drive_limits(cfg, params)
     tol = 1e-9
     violated = False
     for (acc, rate), lim in zip(DRIVES, limits):
@@ -231,40 +217,43 @@ def metrics(cfg, plant, t, y, idle=None):
 
 
 def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False, rec=None, qp_solver=None,
-             compiled=None, keep_record=False):
+             compiled=None, keep_record=False, loop="stepped"):
     """(run, summary) of one closed-loop simulation; ``compiled``: the MPC's generated
     phases (``control/compiled_mpc.py``); ``keep_record``: keep the MPC's inputs and commands per
-    sample in ``run.controller_record``."""
+    sample in ``run.controller_record``; ``loop``: the idle drives' and the feedforward + PID's
+    runs ``"stepped"`` from Python or ``"compiled"`` over the whole run (the same numbers)."""
     if controller not in CONTROLLERS:
         raise ValueError(f"controller {controller!r}: the jib crane takes one of {', '.join(CONTROLLERS)}")
     c = cfg.closed_loop
-    delay = int(round(c.delay_s / c.period_s))
-    closed_loop_limits(cfg, parameters(cfg))          # before anything runs
+    delay = delay_periods(cfg)
+    drive_limits(cfg, parameters(cfg))          # before anything runs
     rec = rec or record(cfg)
     model, plant, nominal, plant_params = models(cfg)
-    idle_run = run(cfg, plant, rec, Idle(plant.nu), delay)
-    t, _, y_idle, _ = idle_run
+    on_engine = loop == "compiled"
+    idle_run = run_law(cfg, plant, rec, IdleLaw(plant.nu), on_engine)
+    t, _, y_idle, _, _ = idle_run
     idle = metrics(cfg, plant, t, y_idle)
-    extra = {}
-    if controller == "idle":
-        ctrl = None                             # the reference run is the result
-    elif controller == "pid":
-        ctrl = pid_controller(cfg, rec, nominal)
-        extra = {"gains": {a: ctrl.gains[a].as_dict() for a in ("z", "radial", "tangential")},
-                 "servo_bandwidth_rad_s": ctrl.ws}
+    extra, ctrl, law = {}, None, None
+    if controller == "pid":
+        law = pid_law(cfg, nominal)
+        extra = {"gains": {a: law.gains[a].as_dict() for a in ("z", "radial", "tangential")},
+                 "servo_bandwidth_rad_s": law.ws}
     elif controller == "mpc":
         ctrl = mpc_controller(cfg, rec, model, nominal, solver, predictor, qp_solver=qp_solver, compiled=compiled)
         ctrl.record = ControllerRecord(ctrl.horizon.layout) if keep_record else None
         extra = {"solver": ctrl.horizon.solver_name, "predictor": ctrl.predictor.name,
                  "build_time_s": ctrl.horizon.build_time_s, "horizon_intervals": ctrl.horizon.N}
-    else:
+    elif controller == "open-loop":
         exact = dataclasses.replace(rec, measured=(rec.values, rec.rates))
         planner = mpc_controller(cfg, exact, model, nominal, solver, "perfect", delay=0)
         _, U_plan, y_plan, _ = run(cfg, model, exact, planner, 0, progress)
         ctrl = OpenLoopDrive(U_plan)
         extra = {"planned_on_nominal_plant": metrics(cfg, model, t, y_plan, idle),
                  "solver": solver or c.mpc.solver}
-    t, U, y, wall = idle_run if ctrl is None else run(cfg, plant, rec, ctrl, delay, progress)
+    if ctrl is not None:
+        t, U, y, wall = run(cfg, plant, rec, ctrl, delay, progress)
+    else:                                       # idle: the reference run is the result
+        t, U, y, log, wall = idle_run if law is None else run_law(cfg, plant, rec, law, on_engine)
     times = np.asarray(ctrl.horizon.solve_times if controller == "mpc" else [], dtype=float)
     result = JibRun(t, y, y_idle, times, getattr(ctrl, "record", None),
                     step_table(ctrl, c.period_s) if controller == "mpc" else None)
@@ -274,7 +263,7 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
     if controller == "mpc":
         summary.update(solver_summary(ctrl))
     elif controller == "pid":
-        summary["newton_failures"] = ctrl.newton_failures     # IK iterates not finite, the last kept
+        summary["newton_failures"] = int(log.sum())     # IK iterates not finite, the last kept
     return result, summary
 
 
