@@ -1,26 +1,21 @@
-"""The jib crane's operability cases: the compiled loops (idle, and the feedforward + PID
-written symbolically) against the Python loop of ``ocp simulate``, batches, the statistics'
-names, and the operability block refused by name."""
+"""The jib crane's operability cases: the compiled loops (idle, the feedforward + PID)
+against the stepped runs of ``ocp simulate``, batches, the statistics' names, and the
+operability block refused by name."""
 import math
 
-import casadi as ca
 import numpy as np
 import pytest
 from conftest import problem_data
 
 from offshore_ocp.analysis.cases import Case
-from offshore_ocp.control.pid import PID
 from offshore_ocp.devices import REGISTRY
 from offshore_ocp.devices.jib_crane import operability
-from offshore_ocp.devices.jib_crane.loop import LowPass2
 from offshore_ocp.devices.jib_crane.operability_names import COMPILED, CONTROLLERS, STATISTICS
-from offshore_ocp.devices.jib_crane.symbolic_blocks import low_pass_expr, lu_solve_expr, pid_update_expr
 from offshore_ocp.io.config import ConfigError, parse_config
 
-# The compiled PID does the Python controller's floating-point operations in its order
-# (its 3 x 3 solve that of numpy's OpenBLAS): on the machine it was written on both loops
-# agree to the last bit. Another LAPACK may round the Newton step's last bit differently;
-# the loop is stable, so that stays near 1e-15: the bound leaves six orders of room.
+# Both runs evaluate the same law in the same period Function; ocp simulate's outputs are
+# evaluated afterwards on the fine grid, the compiled loop's inside the period, which may
+# round differently in the last bit: the bound leaves six orders of room.
 RTOL = 1e-9
 OPERABILITY = {"hs_m": [2.5], "tp_s": [9.0], "headings_deg": [150.0], "controllers": ["idle", "pid"],
                "criteria": {"rms_load_error_3d_m": {"max": 0.05}}, "duration_s": 40.0}
@@ -73,7 +68,7 @@ def test_compiled_pid_equals_the_python_pid(changes):
     python, y = operability.python_loop_case(cfg, case)
     (compiled,) = operability.run_cases(cfg, [case])
     assert_same(compiled, python)
-    if changes:         # the limiter's branches were taken: the twin's too
+    if changes:         # the limiter's branches were taken
         assert python["time_at_limits_s"] > 1.0
         assert python["peak_element_angle_rad"] == pytest.approx(math.radians(3.0), rel=0.05)
     else:               # the file's gains hold the load: a tenth of the idle drives' error
@@ -126,34 +121,3 @@ def test_the_statistics_are_at_the_controller_samples():
     _, y = operability.python_loop_case(cfg, Case("pid", 150.0, 9.0, 2.5, 1))
     assert {v.size for v in y.values()} == {300}
     assert np.all(np.isfinite(y["load_z"]))
-
-
-@pytest.mark.parametrize("anti_windup", ["back-calculation", "conditional"])
-def test_the_symbolic_blocks_are_their_numeric_originals(anti_windup):
-    """PID.update with output limits (the anti-windup acting), LowPass2 and the 3 x 3 solve,
-    stepped through the same random sequence as CasADi Functions."""
-    rng = np.random.default_rng(5)
-    pid = PID(1.2, 0.8, 0.3, 0.1, anti_windup=anti_windup)
-    y, started, state = ca.SX.sym("y"), ca.SX.sym("started"), ca.SX.sym("s", 3)
-    u, nxt = pid_update_expr(pid, tuple(state[i] for i in range(3)), started, 0.5, y, -0.4, 0.4)
-    step = ca.Function("pid", [y, started, state], [u, ca.vertcat(*nxt)])
-    lp = LowPass2(3.0, 0.1)
-    out, lp_next = low_pass_expr(lp.a, (state[0], state[1]), started, y)
-    low_pass = ca.Function("low_pass", [y, started, state], [out, ca.vertcat(*lp_next, 0.0)])
-    s_pid, s_lp, saturated = np.zeros(3), np.zeros(3), 0
-    measured = 0.5 + 0.5 * np.sin(0.1 * np.arange(200)) + rng.normal(0.0, 0.02, 200)
-    for k, value in enumerate(measured):
-        expected = pid.update(0.5, value, -0.4, 0.4)
-        got, s_pid = (np.asarray(v).ravel() for v in step(value, float(k > 0), s_pid))
-        assert got[0] == pytest.approx(expected, rel=1e-14, abs=1e-15)
-        saturated += pid.saturated
-        got, s_lp = (np.asarray(v).ravel() for v in low_pass(value, float(k > 0), s_lp))
-        assert got[0] == pytest.approx(lp(value), rel=1e-14, abs=1e-15)
-    assert 20 < saturated < 180
-    A, b = ca.SX.sym("A", 3, 3), ca.SX.sym("b", 3)
-    solve = ca.Function("solve", [A, b], [lu_solve_expr(A, b)])
-    for _ in range(200):
-        M, v = rng.normal(size=(3, 3)), rng.normal(size=3)
-        M[:2, 0] = 0.0 if rng.random() < 0.5 else M[:2, 0]       # the IK Jacobian's zeros
-        np.testing.assert_allclose(np.asarray(solve(M, v)).ravel(), np.linalg.solve(M, v), rtol=1e-9,
-                                   atol=1e-12 * np.abs(np.linalg.solve(M, v)).max())

@@ -1,0 +1,141 @@
+"""The jib crane's laws against what they compute: the PID period against the analytic
+closed loop and the anti-windup's fixed points, the IK feedforward against the inverse
+kinematics solved to convergence on the exact motion, and the drive limiter's bounds, hit
+exactly and never exceeded."""
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+from conftest import problem_data
+
+from offshore_ocp.control.pid import PID, first_order_loop_reference
+from offshore_ocp.control.pid_law import pid_step
+from offshore_ocp.devices.jib_crane.feedforward import SENSORS, IkFeedforward
+from offshore_ocp.devices.jib_crane.ik import quasi_static_drives
+from offshore_ocp.devices.jib_crane.limiter import DriveLimiter
+from offshore_ocp.devices.jib_crane.problem import parameters
+from offshore_ocp.io.config import parse_config
+from offshore_ocp.motion import HarmonicSeries, VesselMotion
+from offshore_ocp.motion.dof_input import DofInput
+from offshore_ocp.motion.irregular import dof_kinematics
+
+T = 0.1
+W = 2 * np.pi / 8
+# sines with zero phase: the vessel is at rest at t = 0, where the IK starts from q = 0
+MOTION = VesselMotion(**{dof: HarmonicSeries(0.0, (a,), (W * f,), (0.0,)) for dof, a, f in
+                         (("surge", 0.5, 1.0), ("sway", 0.4, 1.3), ("heave", 1.2, 1.0),
+                          ("roll", 0.05, 0.9), ("pitch", 0.06, 1.1), ("yaw", 0.03, 0.7))})
+
+
+def config(**changes):
+    return parse_config(problem_data("jib_crane_mpc.yaml", **changes))
+
+
+def pid_function(pid, setpoint, u_min=None, u_max=None):
+    """(y, started, memory) -> (u, next memory) of one period."""
+    y, started, memory = ca.SX.sym("y"), ca.SX.sym("started"), ca.SX.sym("m", 3)
+    u, nxt = pid_step(pid, tuple(memory[i] for i in range(3)), started, setpoint, y, u_min, u_max)
+    return ca.Function("pid", [y, started, memory], [u, ca.vertcat(*nxt)])
+
+
+def test_a_p_law_closes_the_analytic_first_order_loop():
+    """u_k = kp (r - y_k) on the exactly discretised first-order plant: y_k of the closed form."""
+    K, tau, kp, n = 2.0, 1.5, 0.8, 60
+    step = pid_function(PID(kp, dt=T), 1.0)
+    a = math.exp(-T / tau)
+    y, memory, ys = 0.0, np.zeros(3), []
+    for k in range(n):
+        ys.append(y)
+        u, memory = step(y, float(k > 0), memory)
+        y = a * y + K * (1 - a) * float(u)
+    np.testing.assert_allclose(ys, first_order_loop_reference(K, tau, kp, T, n), rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("anti_windup", ["back-calculation", "conditional"])
+def test_the_integral_stops_winding_up_at_the_saturated_output(anti_windup):
+    """A constant error the saturated output cannot remove: back-calculation settles the
+    integral where ki e + (u - v) / Tt = 0, conditional integration freezes it once saturated."""
+    kp, ki, hi, e = 0.5, 2.0, 0.3, 1.0
+    pid = PID(kp, ki, dt=T, anti_windup=anti_windup)
+    step = pid_function(pid, e, -hi, hi)
+    memory, outputs = np.zeros(3), []
+    for k in range(400):
+        u, memory = step(0.0, float(k > 0), memory)
+        outputs.append(float(u))
+    assert outputs[-1] == hi and max(outputs) == hi
+    if anti_windup == "back-calculation":       # v = hi + Tt ki e, Tt = kp / ki
+        assert memory[0] + kp * e == pytest.approx(hi + pid.tt * ki * e, rel=1e-12)
+    else:                                       # frozen at the first saturated period's integral
+        first = next(k for k, u in enumerate(outputs) if u == hi)
+        assert memory[0] <= hi - kp * e + ki * T * e * (first + 1)
+        assert memory[0] + kp * e > hi
+
+
+def feedforward_function(params):
+    ff = IkFeedforward(params, DofInput(T))
+    lag, sensors, q_prev = ca.SX.sym("lag"), ca.SX.sym("sensors", len(SENSORS)), ca.SX.sym("q", 3)
+    q, v, failed = ff(lag, dict(zip(SENSORS, ca.vertsplit(sensors))), q_prev)
+    return ca.Function("ff", [lag, sensors, q_prev], [q, v, failed])
+
+
+def test_the_ik_feedforward_follows_the_converged_inverse_kinematics():
+    """Fed the exact DOFs sample by sample, three Newton steps from the last angles give the
+    angles and rates of the IK solved to 1e-12 m on the exact motion (10.55)."""
+    params = parameters(config())
+    times = np.arange(0.0, 12.0 + T / 2, T)
+    exact = quasi_static_drives(params, MOTION, times, tol=1e-12)
+    ff = feedforward_function(params)
+    values, rates, _ = dof_kinematics(MOTION, times)
+    q = np.zeros(3)
+    for k in range(times.size):
+        q, v, failed = (np.asarray(a).ravel() for a in ff(0.0, np.r_[values[:, k], rates[:, k]], q))
+        assert failed[0] == 0.0
+        np.testing.assert_allclose(q, [exact[n][k] for n in ("drum_angle", "theta", "gamma")], rtol=0, atol=1e-10)
+        np.testing.assert_allclose(v, [exact[n][k] for n in ("drum_speed", "theta_rate", "gamma_rate")],
+                                   rtol=0, atol=1e-9)
+    assert np.abs(exact["theta"]).max() > 0.01            # the drives do move
+
+
+def test_the_ik_feedforward_keeps_its_angles_when_newton_fails():
+    ff = feedforward_function(parameters(config()))
+    q_prev = np.array([0.01, -0.02, 0.03])
+    q, _, failed = ff(0.0, np.full(len(SENSORS), np.nan), q_prev)
+    assert float(failed) == 1.0 and np.array_equal(np.asarray(q).ravel(), q_prev)
+
+
+def limiter_and_limits():
+    cfg = config()
+    limiter = DriveLimiter(cfg, parameters(cfg))
+    return limiter.function(), limiter.limits, limiter.angle
+
+
+def states(**named):
+    from offshore_ocp.devices.jib_crane.model import STATE_NAMES
+    return np.array([named.get(n, 0.0) for n in STATE_NAMES])
+
+
+def test_the_limiter_hits_the_acceleration_and_rate_limits_exactly():
+    limit, ((drum_rate, drum_accel), (rate, accel), _), _ = limiter_and_limits()
+    u = np.asarray(limit(states(), [100.0, -100.0, 0.5 * accel])).ravel()
+    assert u[0] == drum_accel and u[1] == -accel and u[2] == 0.5 * accel
+    # a third of a period's acceleration from the rate limit: the rate is reached, not passed
+    speed = drum_rate - accel * T / 3
+    u = np.asarray(limit(states(drum_speed=speed, theta_rate=-(rate - accel * T / 3)), [100.0, -100.0, 0.0])).ravel()
+    assert speed + float(u[0]) * T == pytest.approx(drum_rate, rel=1e-15)
+    assert float(u[1]) == pytest.approx(-accel / 3, rel=1e-12)
+
+
+@pytest.mark.parametrize("push", [1.0, -1.0])
+def test_the_limiter_brakes_theta_onto_the_angle_limit(push):
+    """theta pushed at 100 times its acceleration limit: it comes to rest at the element's
+    angle limit, within one period's braking of it, never past it nor above its rate."""
+    limit, (_, (rate, accel), _), angle = limiter_and_limits()
+    q, v, peak = 0.0, 0.0, 0.0
+    for _ in range(1000):
+        a = float(np.asarray(limit(states(theta=q, theta_rate=v), [0.0, 100 * accel * push, 0.0])).ravel()[1])
+        assert abs(a) <= accel and abs(v + a * T) <= rate * (1 + 1e-15)
+        q, v = q + v * T + a * T * T / 2, v + a * T
+        peak = max(peak, abs(q))
+    assert peak <= angle
+    assert abs(q) > angle - accel * T * T and abs(v) < accel * T
