@@ -1,11 +1,11 @@
 """The jib crane drives' own limiter: each drive's acceleration (drum, theta, gamma) clamped
 to its rate and acceleration limits, and theta, gamma braked in time to stay within the
 element's angle limit (the drum has none), by
-:func:`~offshore_ocp.control.drive_limit.clamp_acceleration`. In CasADi operations, so the
+:func:`~offshore_ocp.control.drive_limits.clamp_acceleration`. In CasADi operations, so the
 one limiter serves the feedforward + PID, the MPC and the generated MPC step."""
 import casadi as ca
 
-from ...control.drive_limit import clamp_acceleration
+from ...control.drive_limits import clamp_acceleration
 from .drives import limits_by_drive
 from .model import STATE_NAMES
 

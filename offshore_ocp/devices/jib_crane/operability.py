@@ -27,7 +27,7 @@ import numpy as np
 from ...analysis.cases import batch_controller, with_sea_state
 from ...analysis.loop_cache import LoopCache
 from ...analysis.statistics import response_statistics
-from ...control.idle_law import IdleLaw
+from ...control.command_laws import Idle
 from ...control.loop_engine import run_compiled
 from ...motion.dof_input import DofInput
 from .closed_loop import law_engine, periods, run_columns, start
@@ -43,7 +43,7 @@ _LOOPS = LoopCache(4)               # compiled loops of this process, by what th
 
 def _law(cfg, controller, nominal):
     if controller == "idle":
-        return IdleLaw(3)
+        return Idle(3)
     if controller == "mpc":
         return mpc_law(cfg, compile=True)
     return pid_law(cfg, nominal)
@@ -67,9 +67,11 @@ def _case_data(cfg, plant, law, engine):
     """(fixed parameters, first accumulator, the loop's columns) of one case (its motion
     inputs, the MRU's channels and, for the MPC, its predictions), as ``ocp simulate`` makes
     them."""
-    inputs, columns = run_columns(cfg, record(cfg), law, mpc_prediction_columns)
-    fixed, acc0 = start(plant, law, engine, inputs, columns)
-    return fixed, acc0, columns
+    rec = record(cfg)
+    predictions = mpc_prediction_columns(cfg, rec, law) if getattr(law, "n_inputs", 0) else None
+    inputs, columns = run_columns(cfg, rec, predictions)
+    fixed, x0 = start(plant, inputs)
+    return fixed, engine.initial_acc(x0, law.initial_state(), fixed, columns[:, 0]), columns
 
 
 def statistics(cfg, y, solver_failures=0):

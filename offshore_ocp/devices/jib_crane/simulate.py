@@ -2,15 +2,16 @@
 with its three drives (drum, theta, gamma) against a plant that differs from its model,
 in the file's sea (``closed_loop`` keys; the same loop as the A-frame's).
 
-The controller's model and the plant are the jib crane of ``models/jib_crane.py`` fed the
-vessel's six DOFs per period (``motion/dof_input.py``), the plant from the exact motion,
-the controller from a predictor (AR on the six DOFs and their rates, or perfect preview)
-on the MRU record, delayed, noisy and filtered. Controllers: ``mpc``, ``pid`` (the
+The controller's model and the plant are the jib crane of ``model.py`` fed the vessel's
+six DOFs per period (``motion/dof_input.py``), the plant from the exact motion, the
+controller from a predictor (``closed_loop.mpc.predictor``, or perfect preview) on the MRU
+record, delayed, noisy and filtered. Controllers: ``mpc``, ``pid`` (the
 quasi-static IK on the measured deck motion as feedforward + one PID per loop axis,
 ``pid.py``), ``open-loop`` (planned with the sea known on the nominal plant, replayed
-without feedback, as for the A-frame) and ``idle`` (drives at rest, the reference). The
-idle drives and the feedforward + PID run as laws of the loop engine
-(``closed_loop.py``); the MPC and the open loop in the fed loop (``control/fed_loop.py``).
+without feedback, as for the A-frame) and ``idle`` (drives at rest, the reference). Every
+run goes through the loop engine (``closed_loop.py``): the idle drives, the feedforward +
+PID and the replayed drive are laws in CasADi operations; the MPC, its solver timed and
+read after every step, is called from Python between the engine's periods.
 Every command passes the drives' limiter (``limiter.py``: rates, accelerations and the
 element's angle). The document's own feedback loop (10.3.5), with its drive functions
 known beforehand, runs on its own plant in ``benchmarks/jib_closed_loop.py``.
@@ -24,10 +25,9 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ...control.command_laws import GivenCommand, Idle
 from ...control.compiled_mpc import ControllerRecord
-from ...control.fed_loop import run_fed_loop
-from ...control.heave_controllers import MpcController, OpenLoopDrive
-from ...control.idle_law import IdleLaw
+from ...control.heave_controllers import MpcController
 from ...control.mpc import horizon_from_config, interval_function
 from ...control.mru_filter import complementary_filter
 from ...control.prediction import predictor_from_config
@@ -36,7 +36,7 @@ from ...control.rti_law import RtiLaw, prediction_columns
 from ...motion.dof_input import NAMES, DofInput, interval_inputs
 from ...motion.irregular import dof_kinematics
 from ...motion.vessel import vessel_motion
-from .closed_loop import delay_periods, run_law
+from .closed_loop import delay_periods, periods, run
 from .gains import LoopGains
 from .limiter import DriveLimiter, drive_limits
 from .model import STATE_NAMES, jib_crane_model
@@ -178,20 +178,6 @@ def pid_law(cfg, params):
                           pid_gains(cfg), g.z_filter_rad_s, g.servo_bandwidth_rad_s)
 
 
-def run(cfg, plant, rec, controller, delay, progress=False):
-    c = cfg.closed_loop
-    n, o = int(round(c.duration_s / c.period_s)), rec.offset
-    inputs = interval_inputs(rec.values[o:o + n + 1], rec.rates[o:o + n + 1])
-
-    def measure(k, x):
-        return dict(zip(STATE_NAMES, x.tolist()))
-
-    x0 = np.asarray(plant.rest.start_state(inputs[:, 0])).ravel()
-    t, _, U, y, wall = run_fed_loop(plant, inputs, controller, measure,
-                                    c.period_s, c.substeps, delay, progress, x0)
-    return t, U, y, wall
-
-
 def metrics(cfg, plant, t, y, idle=None):
     late = t >= cfg.closed_loop.settle_s - 1e-9
     r_L0 = plant.rest.r_L0
@@ -220,51 +206,75 @@ def simulate(cfg, controller="mpc", solver=None, predictor=None, progress=False,
              compiled=None, keep_record=False, loop="stepped"):
     """(run, summary) of one closed-loop simulation; ``compiled``: the MPC's generated
     phases (``control/compiled_mpc.py``); ``keep_record``: keep the MPC's inputs and commands per
-    sample in ``run.controller_record``; ``loop``: the idle drives' and the feedforward + PID's
-    runs ``"stepped"`` from Python or ``"compiled"`` over the whole run (the same numbers)."""
+    sample in ``run.controller_record``; ``loop``: the laws (idle, PID, replayed drive) run
+    ``"stepped"`` from Python or ``"compiled"`` over the whole run, the same numbers; compiled,
+    the real-time iteration's MPC (without a step budget) runs as a law too
+    (:func:`compiled_mpc_law`), else the MPC is stepped between the engine's periods."""
     if controller not in CONTROLLERS:
         raise ValueError(f"controller {controller!r}: the jib crane takes one of {', '.join(CONTROLLERS)}")
     c = cfg.closed_loop
-    delay = delay_periods(cfg)
     drive_limits(cfg, parameters(cfg))          # before anything runs
     rec = rec or record(cfg)
     model, plant, nominal, plant_params = models(cfg)
     on_engine = loop == "compiled"
-    idle_run = run_law(cfg, plant, rec, IdleLaw(plant.nu), on_engine)
+    idle_run = run(cfg, plant, rec, Idle(plant.nu), on_engine)
     t, _, y_idle, _, _ = idle_run
     idle = metrics(cfg, plant, t, y_idle)
-    extra, ctrl, law = {}, None, None
+    extra, ctrl, law, law_columns = {}, None, None, None
     if controller == "pid":
         law = pid_law(cfg, nominal)
         extra = {"gains": {a: law.gains[a].as_dict() for a in ("z", "radial", "tangential")},
                  "servo_bandwidth_rad_s": law.ws}
+    elif controller == "mpc" and on_engine and compiled_mpc_law(cfg, solver, qp_solver, compiled, keep_record):
+        law = mpc_law(cfg)
+        law_columns = mpc_prediction_columns(cfg, rec, law, predictor)
+        extra = {"solver": "sqp-rti", "predictor": predictor or c.mpc.predictor, "horizon_intervals": law.layout.N}
     elif controller == "mpc":
         ctrl = mpc_controller(cfg, rec, model, nominal, solver, predictor, qp_solver=qp_solver, compiled=compiled)
         ctrl.record = ControllerRecord(ctrl.horizon.layout) if keep_record else None
         extra = {"solver": ctrl.horizon.solver_name, "predictor": ctrl.predictor.name,
                  "build_time_s": ctrl.horizon.build_time_s, "horizon_intervals": ctrl.horizon.N}
     elif controller == "open-loop":
-        exact = dataclasses.replace(rec, measured=(rec.values, rec.rates))
-        planner = mpc_controller(cfg, exact, model, nominal, solver, "perfect", delay=0)
-        _, U_plan, y_plan, _ = run(cfg, model, exact, planner, 0, progress)
-        ctrl = OpenLoopDrive(U_plan)
-        extra = {"planned_on_nominal_plant": metrics(cfg, model, t, y_plan, idle),
-                 "solver": solver or c.mpc.solver}
-    if ctrl is not None:
-        t, U, y, wall = run(cfg, plant, rec, ctrl, delay, progress)
-    else:                                       # idle: the reference run is the result
-        t, U, y, log, wall = idle_run if law is None else run_law(cfg, plant, rec, law, on_engine)
-    times = np.asarray(ctrl.horizon.solve_times if controller == "mpc" else [], dtype=float)
+        law, law_columns, extra = open_loop_drive(cfg, rec, model, nominal, idle, solver, progress)
+    if controller == "idle":                    # the reference run is the result
+        t, U, y, log, wall = idle_run
+    else:
+        t, U, y, log, wall = run(cfg, plant, rec, law or ctrl, on_engine, law_columns, progress)
+    times = np.asarray(ctrl.horizon.solve_times if ctrl is not None else [], dtype=float)
     result = JibRun(t, y, y_idle, times, getattr(ctrl, "record", None),
-                    step_table(ctrl, c.period_s) if controller == "mpc" else None)
+                    step_table(ctrl, c.period_s) if ctrl is not None else None)
     summary = {"controller": controller, **extra, **metrics(cfg, plant, t, y, idle),
-               "idle": idle, "wall_time_s": wall, "periods": U.shape[0], "delay_periods": delay,
+               "idle": idle, "wall_time_s": wall, "periods": U.shape[0], "delay_periods": delay_periods(cfg),
                "plant": dataclasses.asdict(plant_params)}
-    if controller == "mpc":
+    if ctrl is not None:
         summary.update(solver_summary(ctrl))
+    elif controller == "mpc":                   # the law's log: QP success, the command before the limiter
+        summary.update({"failed_solves": int(np.count_nonzero(log[0] < 0.5)),
+                        "largest_limiter_correction": float(np.abs(U.T - log[1:]).max())})
     elif controller == "pid":
         summary["newton_failures"] = int(log.sum())     # IK iterates not finite, the last kept
     return result, summary
+
+
+def compiled_mpc_law(cfg, solver=None, qp_solver=None, compiled=None, keep_record=False):
+    """Whether the MPC runs as a law of the loop engine: the file's real-time iteration
+    without a wall-clock step budget, generated phases or a record of its inputs."""
+    m = cfg.closed_loop.mpc
+    return ((solver or m.solver) == "sqp-rti" and m.max_step_ms is None and qp_solver is None and compiled is None
+            and not keep_record)
+
+
+def open_loop_drive(cfg, rec, model, nominal, idle, solver=None, progress=False):
+    """(law, its columns, summary entries) of the drive planned with the sea known: a
+    perfect-preview MPC without delay or noise on the nominal plant, replayed on the real
+    plant without feedback."""
+    exact = dataclasses.replace(rec, measured=(rec.values, rec.rates))
+    at_once = cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"delay_s": 0.0})})
+    planner = mpc_controller(at_once, exact, model, nominal, solver, "perfect", delay=0)
+    t, U_plan, y_plan, _, _ = run(at_once, model, exact, planner, progress=progress)
+    extra = {"planned_on_nominal_plant": metrics(cfg, model, t, y_plan, idle),
+             "solver": solver or cfg.closed_loop.mpc.solver}
+    return GivenCommand(model.nu), U_plan[:periods(cfg)].T, extra
 
 
 def trajectory_table(result):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import problem_data, run_cli
 
-from offshore_ocp.control.drive_limit import clamp_acceleration
+from offshore_ocp.control.drive_limits import clamped_acceleration
 from offshore_ocp.control.mpc import RecedingHorizon
 from offshore_ocp.devices.jib_crane import simulate as jib_crane_simulate
 from offshore_ocp.devices.jib_crane.ik import ik_functions, quasi_static_drives
@@ -93,7 +93,7 @@ def test_limiter_brakes_before_the_angle_limit(start, speed):
     T, accel, rate, angle = 0.1, 0.35, 0.35, 0.5
     x, v, worst = start, speed, 0.0
     for k in range(400):
-        a = float(clamp_acceleration(10.0 if k < 200 else -10.0, v, T, rate, accel, x, angle))
+        a = clamped_acceleration(10.0 if k < 200 else -10.0, v, T, rate, accel, x, angle)
         assert abs(a) <= accel + 1e-12
         x += v * T + a * T * T / 2
         v += a * T

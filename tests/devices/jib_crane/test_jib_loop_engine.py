@@ -8,10 +8,10 @@ import pytest
 from conftest import problem_data
 
 from offshore_ocp.analysis.cases import Case, with_sea_state
-from offshore_ocp.control.idle_law import IdleLaw
+from offshore_ocp.control.command_laws import Idle
 from offshore_ocp.control.loop_engine import run_compiled, run_stepped
 from offshore_ocp.devices.jib_crane import operability
-from offshore_ocp.devices.jib_crane.closed_loop import run_law
+from offshore_ocp.devices.jib_crane.closed_loop import run as run_loop
 from offshore_ocp.devices.jib_crane.operability_names import STATISTICS
 from offshore_ocp.devices.jib_crane.simulate import models, pid_law, record, simulate
 from offshore_ocp.io.config import parse_config
@@ -88,10 +88,10 @@ def short(**changes):
 def test_stepped_and_compiled_runs_of_idle_and_pid_are_equal(controller, changes):
     cfg = short(**changes)
     _, plant, nominal, _ = models(cfg)
-    law = IdleLaw(3) if controller == "idle" else pid_law(cfg, nominal)
+    law = Idle(3) if controller == "idle" else pid_law(cfg, nominal)
     rec = record(cfg)
-    _, U_s, y_s, log_s, _ = run_law(cfg, plant, rec, law)
-    _, U_c, y_c, log_c, _ = run_law(cfg, plant, rec, law, compiled=True)
+    _, U_s, y_s, log_s, _ = run_loop(cfg, plant, rec, law)
+    _, U_c, y_c, log_c, _ = run_loop(cfg, plant, rec, law, compiled=True)
     assert np.array_equal(U_s, U_c) and np.array_equal(log_s, log_c)
     for name in y_s:
         assert np.array_equal(y_s[name], y_c[name]), name
@@ -113,3 +113,17 @@ def test_ocp_simulate_keeps_its_idle_and_pid_figures(controller):
         assert s["newton_failures"] == 0 and not s["limits_violated"]
     _, compiled = simulate(short(), controller, loop="compiled")
     assert compiled["rms_load_error_m"] == e and compiled["max_load_error_m"] == s["max_load_error_m"]
+
+
+def test_ocp_simulates_mpc_stepped_and_compiled_alike():
+    """sqp-rti stepped between the engine's periods (the Python MpcController, its solver
+    timed) and compiled as a law of the engine: the same graphs, limiter and predictions."""
+    cfg = short(**{"closed_loop.mpc.solver": "sqp-rti"})
+    _, stepped = simulate(cfg, "mpc")
+    _, compiled = simulate(cfg, "mpc", loop="compiled")
+    assert compiled["error_ratio_to_idle"] == pytest.approx(stepped["error_ratio_to_idle"], rel=1e-9)
+    assert compiled["rms_load_error_m"] == pytest.approx(stepped["rms_load_error_m"], rel=1e-9)
+    assert compiled["failed_solves"] == stepped["failed_solves"] == 0
+    assert compiled["largest_limiter_correction"] == pytest.approx(stepped["largest_limiter_correction"],
+                                                                   rel=1e-6, abs=1e-12)
+    assert stepped["error_ratio_to_idle"] < 0.2 and "solve_time_ms" in stepped
