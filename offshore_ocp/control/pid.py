@@ -32,6 +32,8 @@ import math
 
 import numpy as np
 
+from .pid_law import pid_step
+
 ANTI_WINDUP = ("back-calculation", "conditional", "none")
 
 
@@ -96,26 +98,15 @@ class PID:
         self.saturated = False
 
     def update(self, setpoint, measurement, u_min=None, u_max=None):
-        """One controller period: the output for set-point r and measurement y."""
-        r, y, h = float(setpoint), float(measurement), self.dt
-        lo = self.u_min if u_min is None else max(self.u_min, float(u_min))
-        hi = self.u_max if u_max is None else min(self.u_max, float(u_max))
-        if lo > hi:                      # limits crossed (e.g. feedforward beyond a bound)
-            lo = hi = 0.5 * (lo + hi)
-        e = r - y
-        if self.kd != 0.0 and self.y_prev is not None:
-            self.derivative = (self.tf * self.derivative - self.kd * (y - self.y_prev)) / (self.tf + h)
-        self.y_prev = y
-        v = self.kp * (self.b * r - y) + self.integral + self.derivative + self.bias
-        u = min(max(v, lo), hi)
+        """One controller period: the output for set-point r and measurement y (the law of
+        ``control/pid_law.py`` on numbers)."""
+        y = float(measurement)
+        started = self.y_prev is not None
+        memory = (self.integral, self.derivative, self.y_prev if started else y)
+        u, (integral, derivative, _), v = pid_step(self, memory, float(started), setpoint, y, u_min, u_max)
+        u, v = float(u), float(v)
+        self.integral, self.derivative, self.y_prev = float(integral), float(derivative), y
         self.saturated = u != v
-        if self.ki != 0.0:
-            step = self.ki * h * e
-            if self.anti_windup == "back-calculation":
-                step += h / self.tt * (u - v)
-            elif self.anti_windup == "conditional" and self.saturated and (v - u) * step > 0:
-                step = 0.0
-            self.integral += step
         self.v, self.u = v, u
         return u
 

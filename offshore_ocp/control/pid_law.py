@@ -1,7 +1,8 @@
 """One period of the discrete PID of :class:`~offshore_ocp.control.pid.PID` in CasADi
-operations, for laws of the loop engine (``control/loop_engine.py``): the gains, derivative
-filter, output limits and anti-windup are a ``PID``'s (see there for the equations); the
-memory is (integral, derivative, previous measurement), carried by the law.
+operations, the one implementation of its law: laws of the loop engine
+(``control/loop_engine.py``) call it on symbols, ``PID.update`` on numbers. The gains,
+derivative filter, output limits and anti-windup are a ``PID``'s (see there for the
+equations); the memory is (integral, derivative, previous measurement).
 
 ``started`` is 0 on the first period (no previous measurement, so no derivative), 1 after.
 Without output limits the anti-windup terms are exactly zero and are left out.
@@ -12,8 +13,9 @@ import casadi as ca
 
 
 def pid_step(pid, memory, started, setpoint, measurement, u_min=None, u_max=None):
-    """(output, next memory) of one ``pid.update(setpoint, measurement, u_min, u_max)``;
-    ``setpoint`` and the limits are numbers, ``measurement`` and ``memory`` symbolic."""
+    """(output, next memory, unsaturated output) of one period of ``pid``; ``setpoint`` and
+    the limits are numbers, ``measurement`` and ``memory`` symbolic or numbers (then the
+    results are CasADi numbers: :meth:`~offshore_ocp.control.pid.PID.update` takes them)."""
     integral, derivative, y_prev = memory
     r, y, h = float(setpoint), measurement, pid.dt
     lo = pid.u_min if u_min is None else max(pid.u_min, float(u_min))
@@ -34,4 +36,4 @@ def pid_step(pid, memory, started, setpoint, measurement, u_min=None, u_max=None
         elif bounded and pid.anti_windup == "conditional":
             step = ca.if_else(ca.logic_and(u != v, (v - u) * step > 0), 0.0, step)
         integral = integral + step
-    return u, (integral, derivative, y)
+    return u, (integral, derivative, y), v

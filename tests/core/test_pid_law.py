@@ -15,7 +15,7 @@ T = 0.1
 def pid_function(pid, setpoint, u_min=None, u_max=None):
     """(y, started, memory) -> (u, next memory) of one period."""
     y, started, memory = ca.SX.sym("y"), ca.SX.sym("started"), ca.SX.sym("m", 3)
-    u, nxt = pid_step(pid, tuple(memory[i] for i in range(3)), started, setpoint, y, u_min, u_max)
+    u, nxt, _ = pid_step(pid, tuple(memory[i] for i in range(3)), started, setpoint, y, u_min, u_max)
     return ca.Function("pid", [y, started, memory], [u, ca.vertcat(*nxt)])
 
 

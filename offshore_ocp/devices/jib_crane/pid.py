@@ -87,7 +87,7 @@ class FeedforwardPid:
         out, pid_memory = [], []
         for i, (e, r, pid) in enumerate(zip(self.axis_vectors, self.setpoints, self.pids)):
             y = float(e[0]) * load[0] + float(e[1]) * load[1] + float(e[2]) * load[2]
-            u, s = pid_step(pid, tuple(memory[3 + 3 * i + j] for j in range(3)), started, r, y)
+            u, s, _ = pid_step(pid, tuple(memory[3 + 3 * i + j] for j in range(3)), started, r, y)
             out.append(u)
             pid_memory += list(s)
         return out, pid_memory, list(stages)
