@@ -40,15 +40,16 @@ Gains (:func:`rule_gains`): horizontal loops from the pendulum frequency sqrt(g 
 the drag; the drum loop from the rope-load axial frequency sqrt(c_l / m), with the z
 measurement low-passed below that lightly damped mode. :func:`linear_margins` gives the
 linearised loops' margins. :class:`JibCraneLoop` puts it together (plant on a possibly
-scaled sea, servos, controller, simulator, metrics).
+scaled sea, servos, controller, the loop engine stepped around it, metrics).
 """
 import math
+import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ...control.closed_loop import ClosedLoopSimulator
 from ...control.pid import PID
+from ...control.stepped_loop import run_controller, stepped_engine
 from .drives import DRIVES, DriveLimit, Feedforward, limits_by_drive, servo_plant
 from .gains import GainRule, drive_sensitivities, linear_margins, loop_frequencies, rule_gains
 from .model import jib_crane_model
@@ -246,8 +247,12 @@ class JibCraneLoop:
         self.nominal = self.plant if nominal_motion is None else jib_crane_model(params, self.nominal_motion)
         self.target = np.asarray(self.nominal.rest.r_L0, dtype=float)
         self.servo = servo_plant(self.plant, servo_bandwidth, self.limits, rate_gain, braking)
-        self.sim = ClosedLoopSimulator(self.servo, self.period, self.substeps, measured=MEASURED,
-                                       delay=self.delay)
+        n = self.delay / self.period
+        if self.delay < 0 or abs(n - round(n)) > 1e-9 * max(1.0, n):
+            raise ValueError(f"delay {self.delay} s is not a whole number of periods of {self.period} s")
+        # the servos' plant in global time, stepped around the controller in Python
+        self.engine = stepped_engine(self.servo, self.period, self.substeps, MEASURED, 0, (), int(round(n)),
+                                     fine=True)
         self.sensitivity = drive_sensitivities(params, self.nominal_motion)
         self.frequencies = loop_frequencies(self.nominal, params)
         self.rule = rule
@@ -309,6 +314,45 @@ class JibCraneLoop:
         gains = gains or (self.gains(kind) if kind in ("p", "pid") else {})
         ctrl = self.controller(feedforward, kind, gains, **controller_options)
         x0 = self.initial_state(feedforward) if x0 is None else x0
-        res = self.sim.run(ctrl, t_end, x0=x0)
+        res = self.simulate(ctrl, t_end, x0)
         return LoopRun(kind, res, load_error_metrics(res, self.target, windows),
                        drive_usage(res, self.limits), gains)
+
+    def simulate(self, controller, t_end, x0):
+        """The servos' plant under ``controller`` over <0, t_end> in the loop engine: a
+        :class:`LoopResult` on the fine grid."""
+        n = int(round(t_end / self.period))
+        fixed = np.asarray(self.servo.param_values, dtype=float)
+        timed = TimedController(controller)
+        acc, out, wall = run_controller(self.engine, x0, fixed, np.zeros((0, n)), timed, "jib crane")
+        t, X, U, y = self.engine.fine_outputs(self.servo, out, acc, fixed, np.zeros((0, n)))
+        S = self.substeps
+        Uf = np.vstack([np.repeat(U, S, axis=0), U[-1:]]).T
+        return LoopResult(t, dict(zip(self.servo.x.names, X)), dict(zip(self.servo.u.names, Uf)), y,
+                          {"wall_time_s": wall, "controller_time_s": timed.seconds, "periods": n, "substeps": S,
+                           "fine_step_s": self.period / S, "period_s": self.period})
+
+
+@dataclass
+class LoopResult:
+    """Trajectories on the fine grid ``t``: states ``x``, inputs ``u`` (held over each
+    period), outputs ``y``, by name; ``stats``: wall time, controller time, periods."""
+
+    t: np.ndarray
+    x: dict
+    u: dict
+    y: dict
+    stats: dict
+
+
+class TimedController:
+    """A controller whose calls are timed (``seconds``, summed)."""
+
+    def __init__(self, controller):
+        self.controller, self.seconds = controller, 0.0
+
+    def __call__(self, k, measured):
+        start = time.perf_counter()
+        u = self.controller(k, measured)
+        self.seconds += time.perf_counter() - start
+        return u
