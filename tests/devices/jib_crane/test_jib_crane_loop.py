@@ -1,4 +1,4 @@
-"""Feedback control: offshore_ocp/control (PID, closed-loop simulator, jib crane loops of 10.3.5)."""
+"""Feedback control: offshore_ocp/control (PID, the loop engine stepped around it, jib crane loops of 10.3.5)."""
 import math
 
 import casadi as ca
@@ -7,8 +7,9 @@ import pytest
 from conftest import PROBLEMS, problem_data
 
 from offshore_ocp import Model, load_problem
-from offshore_ocp.control import PID, ClosedLoopSimulator
+from offshore_ocp.control import PID
 from offshore_ocp.control.pid import first_order_loop_reference
+from offshore_ocp.control.stepped_loop import run_controller, stepped_engine
 from offshore_ocp.devices import build_problem
 from offshore_ocp.devices.jib_crane.drives import Feedforward
 from offshore_ocp.devices.jib_crane.gains import drive_sensitivities
@@ -36,22 +37,33 @@ def exact_first_order(pid, r, n, dt, y0=0.0):
     return np.array(ys), np.array(us)
 
 
+def engine_run(model, period, substeps, n, controller, delay_periods=0):
+    """(fine grid, outputs on it, the measurement the controller saw per period) of a run of
+    ``controller`` on ``model`` (global time, its first state measured) from rest."""
+    engine = stepped_engine(model, period, substeps, model.x.names[:1], 0, (), delay_periods, fine=True)
+    fixed, none = np.asarray(model.param_values, float), np.zeros((0, n))
+    seen = []
+    acc, out, _ = run_controller(engine, np.zeros(model.nx), fixed, none,
+                                 lambda k, m: (seen.append(m[model.x.names[0]]), controller(k, m))[1])
+    t, _, _, y = engine.fine_outputs(model, out, acc, fixed, none)
+    return t, y, np.asarray(seen)
+
+
 # ---- PID -------------------------------------------------------------------------------------
 def test_p_step_response_matches_the_analytic_closed_loop():
     dt, kp, n = 0.01, 1.5, 600
     ys, _ = exact_first_order(PID(kp, dt=dt), 1.0, n, dt)
     np.testing.assert_allclose(ys, first_order_loop_reference(K, TAU, kp, dt, n), atol=1e-12)
-    # the same loop through the generic simulator (RK4, 10 steps a period) ...
-    res = ClosedLoopSimulator(first_order_model(), dt, substeps=10, measured=("y",)).run(
-        (lambda pid: lambda t, m: [pid.update(1.0, m["y"])])(PID(kp, dt=dt)), n * dt, x0=[0.0])
-    np.testing.assert_allclose(res.measurements["y"], first_order_loop_reference(K, TAU, kp, dt, n),
-                               atol=1e-9)
+    # the same loop through the loop engine (RK4, 10 steps a period) ...
+    t, y, seen = engine_run(first_order_model(), dt, 10, n, (lambda pid: lambda k, m: [pid.update(1.0, m["y"])])(
+        PID(kp, dt=dt)))
+    np.testing.assert_allclose(seen, first_order_loop_reference(K, TAU, kp, dt, n), atol=1e-9)
     # ... and the continuous-time closed loop y = y_inf (1 - exp(-(1 + K kp) t / tau)),
     # which the sampled loop approaches to O(dt)
     y_inf = K * kp / (1 + K * kp)
-    analytic = y_inf * (1 - np.exp(-(1 + K * kp) * res.t / TAU))
-    assert np.max(np.abs(res.y["y"] - analytic)) < 2 * (1 + K * kp) * dt / TAU * y_inf
-    assert abs(res.y["y"][-1] - y_inf) < 1e-6          # the P controller's steady-state error
+    analytic = y_inf * (1 - np.exp(-(1 + K * kp) * t / TAU))
+    assert np.max(np.abs(y["y"] - analytic)) < 2 * (1 + K * kp) * dt / TAU * y_inf
+    assert abs(y["y"][-1] - y_inf) < 1e-6          # the P controller's steady-state error
 
 
 def test_integral_removes_the_steady_state_error():
@@ -90,12 +102,10 @@ def test_derivative_acts_on_the_measurement_and_reset():
 
 def test_measurement_delay():
     clock = Model.from_casadi(ca.SX.sym("clock"), ca.SX.sym("u"), ca.SX(1.0), name="clock")
-    seen = []
-    sim = ClosedLoopSimulator(clock, 0.1, substeps=2, measured=("clock",), delay=0.3)
-    sim.run(lambda tk, m: (seen.append(m["clock"]), [0.0])[1], 1.0, x0=[0.0])
+    _, _, seen = engine_run(clock, 0.1, 2, 10, lambda k, m: [0.0], delay_periods=3)
     np.testing.assert_allclose(seen, [0.0, 0.0, 0.0, 0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6], atol=1e-12)
-    with pytest.raises(ValueError):
-        ClosedLoopSimulator(clock, 0.1, delay=0.05)
+    with pytest.raises(ValueError, match="not a whole number of periods"):
+        JibCraneLoop.from_ocp(load_problem(PROBLEMS / "jib_crane_aux.yaml"), period=0.1, delay=0.05)
 
 
 # ---- the jib crane loops ---------------------------------------------------------------------
