@@ -20,8 +20,8 @@ import numpy as np
 
 from ...control.command_laws import GivenCommand, Idle
 from ...control.compiled_mpc import ControllerRecord
-from ...control.heave_controllers import MpcController
 from ...control.mpc import horizon_from_config, interval_function
+from ...control.mpc_controller import MpcController
 from ...control.prediction import predictor_from_config
 from ...control.report import controller_line, solve_time_lines, solver_summary, step_table
 from ...control.rti_law import RtiLaw, prediction_columns

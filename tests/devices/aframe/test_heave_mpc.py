@@ -194,7 +194,7 @@ def test_a_failed_solve_follows_the_last_converged_plan():
     each step), not the failed solves' answers."""
     from types import SimpleNamespace
 
-    from offshore_ocp.control.heave_controllers import MpcController
+    from offshore_ocp.control.mpc_controller import MpcController
 
     class Stub:
         N = 3

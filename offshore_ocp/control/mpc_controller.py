@@ -1,48 +1,15 @@
-"""Controllers called from Python once per period, each a
-:class:`~offshore_ocp.control.controller.Controller`, ``controller(k, measured) -> u_k``.
-
-What a controller is given at step k (the ``measured`` dict, ``delay`` periods old): the
-plant's state and the motion reference unit's channels at sample k - delay.
-
-- :class:`MpcController`: receding horizon (``control/mpc.py``, ``control/rti.py``) on its
-  own model, the motion over the horizon from a predictor; the delayed state is first
-  carried forward over the delay with the model and the controls it has itself applied
-  since. Stepped between the loop engine's periods (``control/stepped_loop.py``).
-- :class:`Idle`, :class:`OpenLoopDrive`: the drives at rest, a drive computed beforehand
-  replayed without feedback (the loop engine's laws of ``control/command_laws.py`` do the
-  same in CasADi operations).
-
-``clamp_acceleration``: the drives' limiter on numbers (``control/drive_limits.py``).
+"""The MPC as a controller called from Python once per period (a
+:class:`~offshore_ocp.control.controller.Controller`, ``controller(k, measured) -> u_k``),
+stepped between the loop engine's periods (``control/stepped_loop.py``) where its solver is
+no Function: receding horizon (``control/mpc.py``, ``control/rti.py``) on its own model, the
+motion over the horizon from a predictor. What it is given at step k (``measured``,
+``delay`` periods old): the plant's state and the motion reference unit's channels at sample
+k - delay; the delayed state is first carried forward over the delay with the model and the
+controls it has itself applied since.
 """
 import time
 
 import numpy as np
-
-from .drive_limits import clamped_acceleration as clamp_acceleration  # noqa: F401  (on numbers, for Python limiters)
-
-
-class Idle:
-    """The drives at rest (zero accelerations): the reference the others are measured by."""
-
-    name = "idle"
-
-    def __init__(self, n_controls=1):
-        self.zero = np.zeros(int(n_controls))
-
-    def __call__(self, k, measured):
-        return self.zero
-
-
-class OpenLoopDrive:
-    name = "open-loop"
-
-    def __init__(self, accelerations):
-        a = np.asarray(accelerations, dtype=float)
-        self.accelerations = a.reshape(a.shape[0], -1)     # one row per period
-
-    def __call__(self, k, measured):
-        a = self.accelerations
-        return a[k] if k < a.shape[0] else np.zeros(a.shape[1])
 
 
 class MpcController:
