@@ -1,7 +1,7 @@
 """offshore_ocp: optimal control of offshore cranes and pipe-lay equipment, on CasADi."""
 import os
 
-__version__ = "0.1.0"
+from .version import __version__
 
 # The matrices here are small (an AR fit, a 3x3 solve): a threaded BLAS only costs, and on a
 # busy machine its spinning threads made an AR fit 40x slower. Set before numpy loads; a

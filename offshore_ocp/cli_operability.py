@@ -69,7 +69,7 @@ def _output_folder(args, input_error):
 
 
 def _store(out, args, input_error):
-    from .analysis.store import CaseStore, StoreError
+    from .operability.store import CaseStore, StoreError
     try:
         return CaseStore(out / "cases.jsonl", fresh=args.fresh)
     except StoreError as err:
@@ -78,8 +78,8 @@ def _store(out, args, input_error):
 
 def scatter_diagram(cfg, path, input_error):
     """The diagram of ``operability.scatter.file`` (or the shipped one), read as the study does."""
-    from .analysis.scatter import read_scatter
     from .io.operability_files import scatter_path
+    from .operability.scatter import read_scatter
     file = scatter_path(cfg, path)
     if file is not None and file.resolve() == Path(path).resolve():
         raise input_error(f"{path}: operability.scatter.file: {file} is the problem file itself, not a scatter table")
@@ -106,7 +106,7 @@ def vessel_table(cfg, path, device, input_error):
 
 
 def _executor(args, input_error):
-    from .analysis.executors import DaskExecutor, SerialExecutor
+    from .operability.executors import DaskExecutor, SerialExecutor
     if args.workers == 0:
         return SerialExecutor()
     try:
@@ -133,11 +133,11 @@ def _progress(args):
 
 
 def run_operability(args, load, device_offering, input_error, interrupted):
-    from .analysis import operability as report
-    from .analysis.operability_plots import plot_map, plot_polar
-    from .analysis.study import run_study
     from .io.operability_files import write_cases_csv
     from .io.results import AtomicOutput, provenance, write_json
+    from .operability import table as report
+    from .operability.plots import plot_map, plot_polar
+    from .operability.study import run_study
 
     check_execution(args, input_error)
     cfg = load(args.file)

@@ -16,8 +16,8 @@ import re
 
 import yaml
 
+from ..input_file import InputFileError, decode_text, read_input_bytes
 from ..schema.numbers import EXPONENT_FORM
-from .input_file import InputFileError, decode_text, read_input_bytes
 
 MAX_BYTES = 4 * 1024 * 1024
 MAX_NODES = 10_000

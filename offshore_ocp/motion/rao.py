@@ -106,7 +106,7 @@ class RaoTable:
         path = Path(path)
         if axes not in ("mss", "fwd-port-up"):
             raise ValueError(f"axes must be 'mss' or 'fwd-port-up', not {axes!r}")
-        from ..io.input_file import read_input_text
+        from ..input_file import read_input_text
         text = read_input_text(path, what="RAO table")
         try:
             records = _csv_records(csv.DictReader(io.StringIO(text, newline="")), path)

@@ -68,8 +68,8 @@ def _records(path, ulen):
 
 def _text(path):
     """The file's text, through the reader of every input file (a regular UTF-8 file of at
-    most :data:`~offshore_ocp.io.input_file.TABLE_BYTES`)."""
-    from ..io.input_file import read_input_text
+    most :data:`~offshore_ocp.input_file.TABLE_BYTES`)."""
+    from ..input_file import read_input_text
     return read_input_text(path, what="WAMIT file")
 
 

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from offshore_ocp.analysis.store import CaseStore, case_key
+from offshore_ocp.operability.store import CaseStore, case_key
 
 
 def test_keys_depend_on_content_and_parameters_not_on_their_order():
@@ -33,7 +33,7 @@ def test_a_rerun_finds_the_finished_cases_and_drops_a_cut_line(tmp_path):
 
 
 def test_another_version_or_code_hash_makes_another_key(tmp_path):
-    from offshore_ocp.analysis.store import code_identity
+    from offshore_ocp.operability.store import code_identity
     ours = code_identity()
     assert set(ours) == {"offshore_ocp", "code_sha256"} and len(ours["code_sha256"]) == 64
     store = CaseStore(tmp_path / "cases.jsonl")
@@ -60,7 +60,7 @@ def test_the_code_hash_follows_the_package_files(tmp_path):
         shutil.copytree(src, tmp_path / name / "offshore_ocp", ignore=shutil.ignore_patterns("__pycache__", "data"))
     edited = tmp_path / "b" / "offshore_ocp" / "analysis" / "cases.py"
     edited.write_text(edited.read_text() + "\n# one more line\n")
-    code = "from offshore_ocp.analysis.store import code_identity; print(code_identity()['code_sha256'])"
+    code = "from offshore_ocp.operability.store import code_identity; print(code_identity()['code_sha256'])"
     hashes = [subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                              cwd=tmp_path, env={"PYTHONPATH": str(tmp_path / name), "PATH": ""}).stdout.strip()
               for name in ("a", "a", "b")]
@@ -69,9 +69,9 @@ def test_the_code_hash_follows_the_package_files(tmp_path):
 
 def test_each_stored_case_records_its_provenance(tmp_path):
     from offshore_ocp.analysis.cases import Case
-    from offshore_ocp.analysis.executors import SerialExecutor
-    from offshore_ocp.analysis.store import FORMAT, code_identity
-    from offshore_ocp.analysis.study import StudyRun, _run_round
+    from offshore_ocp.operability.executors import SerialExecutor
+    from offshore_ocp.operability.store import FORMAT, code_identity
+    from offshore_ocp.operability.study import StudyRun, _run_round
 
     class Device:
         name = "fake"
@@ -83,7 +83,7 @@ def test_each_stored_case_records_its_provenance(tmp_path):
         def run(self, device, cfg, tasks, on_done):
             for batch in tasks:
                 for case in batch:
-                    from offshore_ocp.analysis.store import case_provenance
+                    from offshore_ocp.operability.store import case_provenance
                     on_done(case, {"statistics": {"x": case.hs_m}, "error": None, "wall_time_s": 0.1,
                                    "worker": "w:1", "provenance": case_provenance("w:1")})
 
@@ -100,8 +100,8 @@ def test_each_stored_case_records_its_provenance(tmp_path):
 
 def test_a_case_from_a_worker_of_other_code_is_not_stored(tmp_path):
     from offshore_ocp.analysis.cases import Case
-    from offshore_ocp.analysis.executors import SerialExecutor
-    from offshore_ocp.analysis.study import StudyRun, _run_round
+    from offshore_ocp.operability.executors import SerialExecutor
+    from offshore_ocp.operability.study import StudyRun, _run_round
 
     class Device:
         name = "fake"
@@ -131,7 +131,7 @@ def test_a_case_from_a_worker_of_other_code_is_not_stored(tmp_path):
     (b'{"key": "a", "format": "offshore_ocp operability case 2"}\nplain text\n', "line 2 is no case"),
 ])
 def test_a_file_that_is_no_store_is_refused_and_left_as_it_is(tmp_path, content, reason):
-    from offshore_ocp.analysis.store import StoreError
+    from offshore_ocp.operability.store import StoreError
     path = tmp_path / "cases.jsonl"
     path.write_bytes(content)
     for fresh in (False, True):
@@ -145,7 +145,7 @@ def test_a_file_that_is_no_store_is_refused_and_left_as_it_is(tmp_path, content,
 def test_a_fifo_where_the_store_goes_is_refused_without_blocking(tmp_path):
     import os
 
-    from offshore_ocp.analysis.store import StoreError
+    from offshore_ocp.operability.store import StoreError
     path = tmp_path / "cases.jsonl"
     os.mkfifo(path)
     with pytest.raises(StoreError, match="a FIFO"):

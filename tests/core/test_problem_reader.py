@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 from conftest import run_cli
 
-from offshore_ocp.io import input_file, problem_text
+from offshore_ocp import input_file
+from offshore_ocp.io import problem_text
 from offshore_ocp.io.config import ConfigError, load_config
 from offshore_ocp.io.problem_text import MAX_BYTES, MAX_DEPTH, MAX_NODES, read_problem_text
 

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..analysis.limit_rule import limit_in_tp
+
 
 @dataclass(frozen=True)
 class ScatterDiagram:
@@ -62,8 +64,8 @@ def _edges(bins, path, what):
 
 def _rows(path):
     """The non-empty CSV rows of a scatter table, read through the reader of every input file
-    (a regular file within :data:`~offshore_ocp.io.input_file.TABLE_BYTES`, UTF-8)."""
-    from ..io.input_file import read_input_text
+    (a regular file within :data:`~offshore_ocp.input_file.TABLE_BYTES`, UTF-8)."""
+    from ..input_file import read_input_text
     text = read_input_text(path, what="scatter table")
     try:
         return [r for r in csv.reader(io.StringIO(text, newline="")) if r]
@@ -148,10 +150,10 @@ def read_scatter(path=None):
 def workable(diagram, tp_s, limiting_hs_m, alpha=1.0):
     """The n_hs x n_tp mask of cells below the operational limit alpha x limiting Hs.
 
-    ``tp_s``, ``limiting_hs_m``: the operability table's Tp values and limiting Hs there,
-    interpolated linearly in Tp and held constant beyond its ends.
+    ``tp_s``, ``limiting_hs_m``: the operability table's Tp values and limiting Hs there, read
+    between them by the rule of ``limit_rule.py`` (the one the weather windows use).
     """
-    limit = alpha * np.interp(diagram.tp_centres_s, np.asarray(tp_s, float), np.asarray(limiting_hs_m, float))
+    limit = alpha * limit_in_tp(tp_s, limiting_hs_m, diagram.tp_centres_s)
     return diagram.hs_edges_m[1:, None] <= limit[None, :] + 1e-12
 
 
