@@ -55,22 +55,30 @@ def batches(cases, compiled, workers, largest=16):
     return tasks
 
 
+#: the scheduler's web routes without ``--dashboard``: the health check only (its info pages
+#: would show the study's workers and logs as the dashboard does)
+QUIET_ROUTES = ["distributed.http.health"]
+
+
 def local_cluster(n, dashboard=False):
-    """A LocalCluster of ``n`` single-threaded worker processes on 127.0.0.1, its dashboard on
-    a free loopback port when asked, else none; the workers start with SIGINT ignored (a
-    disposition a spawned process keeps, and Python leaves as it finds it)."""
+    """A LocalCluster of ``n`` single-threaded worker processes on 127.0.0.1. Every socket
+    it opens is on the loopback: the scheduler's web server on a free port of 127.0.0.1,
+    serving the dashboard when asked, else the health check only. The workers start with
+    SIGINT ignored (a disposition a spawned process keeps, and Python leaves as it finds it)."""
     import logging
     import signal
     import warnings
 
+    import dask
     from dask.distributed import LocalCluster
+    routes = dask.config.get("distributed.scheduler.http.routes") if dashboard else QUIET_ROUTES
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        with warnings.catch_warnings():         # e.g. "port in use": not the user's business
-            warnings.simplefilter("ignore")
+        with warnings.catch_warnings(), dask.config.set({"distributed.scheduler.http.routes": routes}):
+            warnings.simplefilter("ignore")     # e.g. "port in use": not the user's business
             return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                dashboard_address="127.0.0.1:0" if dashboard else None,
-                                silence_logs=logging.ERROR)
+                                dashboard_address="127.0.0.1:0", worker_dashboard_address=None,
+                                scheduler_kwargs={"dashboard": bool(dashboard)}, silence_logs=logging.ERROR)
     finally:
         signal.signal(signal.SIGINT, previous)
 
@@ -106,6 +114,7 @@ class DaskExecutor:
 
         self.retries = int(retries)
         self.cluster, self._problem = None, None
+        self.dashboard = bool(dashboard) and not scheduler
         if scheduler:
             self.client = Client(scheduler, timeout="10s")
             self.description = f"the Dask scheduler at {scheduler}"
@@ -118,7 +127,9 @@ class DaskExecutor:
 
     @property
     def dashboard_link(self):
-        return None if self.cluster is None else getattr(self.cluster, "dashboard_link", None)
+        if self.cluster is None or not self.dashboard:
+            return None
+        return getattr(self.cluster, "dashboard_link", None)
 
     def run(self, device, cfg, tasks, on_done):
         from dask.distributed import as_completed

@@ -3,15 +3,18 @@ any process starts or anything is created; signals end in one line naming what w
 the local cluster closed to the network."""
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
+import urllib.error
+import urllib.request
 
 import pytest
 from conftest import problem_data
 from conftest import run_cli as run
 
-from offshore_ocp.analysis import executors
+from offshore_ocp.operability import executors
 
 BLOCK = {"hs_m": [0.5, 1.0], "tp_s": [7.0], "headings_deg": [180.0], "seeds": [1], "duration_s": 60.0,
          "controllers": ["idle"], "criteria": {"load_heave_std_m": {"max": 0.05}}}
@@ -117,41 +120,78 @@ def test_a_table_short_of_the_grid_seas_is_refused_before_the_study(tmp_path, wr
 # ----------------------------------------------------------------------------- the cluster and signals
 
 
-def listening_addresses(port):
-    """The local addresses with a TCP socket listening on ``port`` (Linux's /proc/net/tcp*)."""
-    found = set()
-    for name, width in (("/proc/net/tcp", 8), ("/proc/net/tcp6", 32)):
+def _listening_sockets():
+    """{socket inode: (address, port)} of every TCP socket listening on this machine (Linux)."""
+    found = {}
+    for name in ("/proc/net/tcp", "/proc/net/tcp6"):
         try:
             lines = open(name).read().splitlines()[1:]
         except OSError:
             continue
         for line in lines:
-            local, state = line.split()[1], line.split()[3]
-            address, port_hex = local.split(":")
-            if state == "0A" and int(port_hex, 16) == port:
-                found.add(address if width == 32 else ".".join(str(b) for b in bytes.fromhex(address)[::-1]))
+            fields = line.split()
+            address, port_hex = fields[1].split(":")
+            if fields[3] == "0A":
+                raw = bytes.fromhex(address)
+                if len(raw) == 4:
+                    shown = ".".join(str(b) for b in raw[::-1])
+                else:                             # IPv6: four little-endian words
+                    words = b"".join(raw[i:i + 4][::-1] for i in range(0, 16, 4))
+                    shown = socket.inet_ntop(socket.AF_INET6, words)
+                found[int(fields[9])] = (shown, int(port_hex, 16))
     return found
 
 
-def test_the_local_cluster_listens_on_the_loopback_and_serves_no_dashboard_unless_asked():
+def _sockets_of(pids):
+    """The listening (address, port) pairs held by the processes ``pids``."""
+    listening, held = _listening_sockets(), set()
+    for pid in pids:
+        for fd in os.listdir(f"/proc/{pid}/fd"):
+            try:
+                target = os.readlink(f"/proc/{pid}/fd/{fd}")
+            except OSError:
+                continue
+            if target.startswith("socket:["):
+                inode = int(target[8:-1])
+                if inode in listening:
+                    held.add(listening[inode])
+    return held
+
+
+def _cluster_pids(executor):
+    workers = executor.client.run(os.getpid)
+    nannies = executor.client.run(os.getppid)
+    return {os.getpid(), *workers.values(), *nannies.values()}
+
+
+def _status(port, path):
+    try:
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}{path}", timeout=10) as reply:
+            return reply.status
+    except urllib.error.HTTPError as err:
+        return err.code
+
+
+@pytest.mark.parametrize("dashboard", [False, True])
+def test_every_socket_of_the_local_cluster_is_on_the_loopback(dashboard):
+    """Scheduler, nannies, workers and web server: all listen on 127.0.0.1 only; without
+    --dashboard the web server answers the health check and serves no page of the study."""
     if not os.path.exists("/proc/net/tcp"):
         pytest.skip("no /proc/net/tcp to read the listening sockets from")
-    plain = executors.DaskExecutor(workers=1)
+    executor = executors.DaskExecutor(workers=1, dashboard=dashboard)
     try:
-        info = plain.client.scheduler_info()
-        assert "dashboard" not in info["services"] and plain.dashboard_link is None
-        addresses = [plain.client.scheduler.address, *info["workers"]]
-        assert all(a.startswith("tcp://127.0.0.1:") for a in addresses), addresses
-        assert all(listening_addresses(int(a.rsplit(":", 1)[1])) == {"127.0.0.1"} for a in addresses)
+        held = _sockets_of(_cluster_pids(executor))
+        web = executor.client.scheduler_info()["services"]["dashboard"]
+        assert len(held) >= 4 and (("127.0.0.1", web) in held), held   # scheduler, web, nanny, worker
+        assert {address for address, _ in held} == {"127.0.0.1"}, held
+        assert _status(web, "/health") == 200
+        pages = [_status(web, p) for p in ("/status", "/info/main/workers.html", "/json/identity.json")]
+        if dashboard:
+            assert pages[0] == 200 and executor.dashboard_link.startswith(f"http://127.0.0.1:{web}/")
+        else:
+            assert pages == [404, 404, 404] and executor.dashboard_link is None
     finally:
-        plain.close()
-    shown = executors.DaskExecutor(workers=1, dashboard=True)
-    try:
-        port = shown.client.scheduler_info()["services"]["dashboard"]
-        assert listening_addresses(port) == {"127.0.0.1"}
-        assert shown.dashboard_link.startswith(f"http://127.0.0.1:{port}/")
-    finally:
-        shown.close()
+        executor.close()
 
 
 def _study_process(study, out, workers):
@@ -185,5 +225,25 @@ def test_sigterm_says_terminated_and_names_the_store_only_when_it_holds_cases(tm
     proc.send_signal(signal.SIGTERM)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 143, err
-    assert err == "error: terminated; no case finished, nothing written\n", err
+    assert err in ("error: terminated; no case finished, nothing written\n",   # in the study
+                   "error: terminated; nothing written\n"), err                # while the cluster started
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("signum, code, word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130,
+                                                                                      "interrupted")])
+def test_a_signal_after_a_finished_case_names_the_store_that_holds_it(study, tmp_path, capsys, monkeypatch, signum,
+                                                                      code, word):
+    from offshore_ocp.operability import study as study_module
+
+    def one_case_then_the_signal(cfg, device, executor, store, bar):
+        store.add("k" * 64, {"statistics": {}, "error": None})
+        os.kill(os.getpid(), signum)
+        time.sleep(5)
+        raise AssertionError("no signal came")
+    monkeypatch.setattr(study_module, "run_study", one_case_then_the_signal)
+    out = tmp_path / "o"
+    result, _, err = run(["operability", study, "--out", out, "--workers", "0", "--no-progress"], capsys)
+    assert result == code and err == (f"error: {word}; 1 finished cases kept in {out / 'cases.jsonl'}: the same "
+                                      "command resumes\n"), err
+    assert os.listdir(out) == ["cases.jsonl"]

@@ -4,7 +4,6 @@ files an operability block names; each refused in one line, exit 2."""
 import math
 import os
 
-import numpy as np
 import pytest
 import yaml
 from conftest import problem_data
@@ -40,7 +39,7 @@ def test_a_wamit_table_that_stops_at_7_5_s_in_a_tp_9_s_sea_is_refused_with_the_s
     share = float(err.split("s, and ")[1].split(" %")[0])
     assert "longest period is 7.5 s" in err and "Tp 9 s lies at longer periods" in err and share > 10, err
     assert not (tmp_path / "o").exists()
-    # the full table: the same sea is accepted, and the heave is what the short table lost
+    # the same sea on the full table is accepted
     full = problem_data("aframe_mpc.yaml")
     write_wamit(load_rao(), tmp_path / "full.4", ulen=1.0)
     full["vessel"]["sea_state"]["rao_file"] = "full.4"
@@ -147,5 +146,4 @@ def test_validate_accepts_a_good_scatter_file(tmp_path, write_problem, capsys):
     (tmp_path / "long.csv").write_text("hs_m,tp_s,probability\n1.0,8.0,0.5\n2.0,9.0,0.5\n")
     path = write_problem(problem_data("aframe_mpc.yaml", operability={**BLOCK, "scatter": {"file": "long.csv"}}))
     code, out, err = run(["validate", path], capsys)
-    assert code == 0 and out.endswith("ok (aframe, " + out.split("ok (aframe, ")[1]), err
-    assert np.isfinite(1.0)
+    assert code == 0 and out.startswith(f"{path}: ok (aframe, ") and err == "", err
