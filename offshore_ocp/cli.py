@@ -315,6 +315,11 @@ def cmd_verify(args):
     verifier = device.module("verify")
     if cfg.full_model is None:
         raise InputError(f"{args.file}: full_model: required by ocp verify (the full model's data)")
+    if hasattr(verifier, "check_size"):
+        try:
+            verifier.check_size(cfg)
+        except ValueError as err:
+            raise InputError(f"{args.file}: {err}") from None
     out = output_folder(args, "verify", Path(args.source) if args.source
                         else Path("results") / Path(args.file).stem)
     if args.source:
@@ -326,6 +331,11 @@ def cmd_verify(args):
             traj = read_trajectories(path, verifier.COLUMNS, cfg.horizon_s)
         except (ValueError, OSError) as err:
             raise InputError(str(err) if isinstance(err, ValueError) else f"{path}: {err.strerror}") from None
+        if hasattr(verifier, "check_drive"):
+            try:
+                verifier.check_drive(cfg, traj, path)
+            except ValueError as err:
+                raise InputError(str(err)) from None
         horizon, source = float(traj["t_s"][-1]), str(path)
     else:
         _, ocp, result, idle = solve_file(args.file, args.method)

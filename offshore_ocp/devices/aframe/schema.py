@@ -78,6 +78,54 @@ class FullAFrameConfig(Strict):
     baumgarte_rate: Finite = Field(20.0, ge=0.01, le=1000, description="Baumgarte stabilisation rate (drift_control: "
                                                                        "baumgarte), 1/s")
 
+    @model_validator(mode="after")
+    def _a_frame_that_stands(self):
+        """Beams and servomotors of a length, the hinges apart, the frame a plane, each
+        servomotor's leg end on its leg: otherwise the frame's constraints are singular."""
+        check_frame_geometry(self)
+        return self
+
+
+#: points closer than this are one point for the frame's geometry, m
+SAME_POINT_M = 1e-3
+
+
+def _distance(a, b):
+    return sum((x - y) ** 2 for x, y in zip(a, b)) ** 0.5
+
+
+def _off_segment(point, start, end):
+    """Distance of ``point`` from the segment start-end."""
+    d = [e - s for s, e in zip(start, end)]
+    w = [p - s for s, p in zip(start, point)]
+    t = max(0.0, min(1.0, sum(a * b for a, b in zip(w, d)) / sum(a * a for a in d)))
+    return _distance(point, [s + t * a for s, a in zip(start, d)])
+
+
+def check_frame_geometry(fm):
+    """ValueError naming the keys of a frame that cannot stand (see FullAFrameConfig)."""
+    pairs = [("hinge_left", "hinge_right", "the two deck hinges at one point"),
+             ("hinge_left", "leg_top_left", "the left leg has no length"),
+             ("hinge_right", "leg_top_right", "the right leg has no length"),
+             ("leg_top_left", "leg_top_right", "the top beam has no length"),
+             ("servo_deck_left", "servo_leg_left", "the left servomotor has no length"),
+             ("servo_deck_right", "servo_leg_right", "the right servomotor has no length")]
+    for a, b, what in pairs:
+        gap = _distance(getattr(fm, a), getattr(fm, b))
+        if gap < SAME_POINT_M:
+            raise ValueError(f"{a} and {b}: {what} ({gap:.3g} m apart; at least {SAME_POINT_M * 1e3:g} mm)")
+    leg = [t - h for h, t in zip(fm.hinge_left, fm.leg_top_left)]
+    top = [r - left for left, r in zip(fm.leg_top_left, fm.leg_top_right)]
+    normal = [leg[1] * top[2] - leg[2] * top[1], leg[2] * top[0] - leg[0] * top[2], leg[0] * top[1] - leg[1] * top[0]]
+    if _distance(normal, (0, 0, 0)) < SAME_POINT_M * _distance(leg, (0, 0, 0)) * _distance(top, (0, 0, 0)):
+        raise ValueError("hinge_left, leg_top_left and leg_top_right: on one line; the frame spans no plane")
+    for side in ("left", "right"):
+        end = getattr(fm, f"servo_leg_{side}")
+        off = _off_segment(end, getattr(fm, f"hinge_{side}"), getattr(fm, f"leg_top_{side}"))
+        if off > 1e-6:
+            raise ValueError(f"servo_leg_{side}: {list(end)} is not on the {side} leg's centreline "
+                             f"(hinge_{side} to leg_top_{side}; {off:.3g} m off)")
+
 
 class LimitsConfig(Strict):
     """Drive limits; null switches a limit off."""

@@ -13,10 +13,44 @@ from scipy.interpolate import CubicHermiteSpline
 from ...analysis.statistics import half_peak_to_peak
 from ...motion.vessel import vessel_motion
 from .full_model import full_aframe_from_config
+from .full_model_size import check_full_model_size
 
 # what a trajectories.csv must hold to be replayed here
 COLUMNS = ("t_s", "drum_angle_rad", "drum_speed_rad_s", "load_z_m", "rope_tension_N",
                   "idle_load_z_m")
+
+
+#: a rope speed no winch reaches, m/s: the bound of a drive whose file sets no rope_speed limit
+FASTEST_ROPE_M_S = 100.0
+
+
+def check_size(cfg):
+    """ValueError naming the keys of a full frame too large for this process's memory."""
+    check_full_model_size(cfg)
+
+
+def check_drive(cfg, traj, path):
+    """ValueError naming the row of a drum angle that pays out or reels in more rope than
+    the rope's length at rest, or a drum speed past the rope-speed limit (the file's, with
+    a margin for the solver's tolerance, or a speed no winch reaches)."""
+    a = cfg.aframe
+    length = _distance(a.pulley, a.drum_centre) + _distance(a.pulley, a.load.start)
+    limit = cfg.limits.rope_speed
+    fastest = FASTEST_ROPE_M_S if limit is None else 1.01 * limit + 1e-6
+    for column, bound, what in (("drum_angle_rad", length, f"the rope's length at rest, {length:.4g} m"),
+                                ("drum_speed_rad_s", fastest, "the rope-speed limit, " + (
+                                    f"{fastest:.4g} m/s" if limit is not None else
+                                    f"{fastest:g} m/s (none set: a speed no winch reaches)"))):
+        rope = a.drum_radius * np.abs(traj[column])
+        if np.any(rope > bound):
+            row = int(np.argmax(rope > bound))
+            unit = "m" if column == "drum_angle_rad" else "m/s"
+            raise ValueError(f"{path}:{row + 2}: {column} {traj[column][row]:.4g} moves the rope {rope[row]:.4g} "
+                             f"{unit} (drum_radius x {column}), beyond {what}: not a drive of this A-frame")
+
+
+def _distance(p, q):
+    return float(np.linalg.norm(np.subtract(p, q)))
 
 
 def depth_metrics(t, z, tension, target, horizon):
