@@ -4,9 +4,8 @@ against what this process may use (``ocp/size.py``).
 The frame's matrices are dense in its n = 6 (3 e + 1) + 3 coordinates (e elements per
 beam): mass, stiffness, damping, the full eigen-decomposition that sets the damping, the
 Newmark step's matrix and its factors, about a dozen n x n arrays at the peak. The replay
-computes the body forces of every RFE at every time step at once. The coefficients are
-tracemalloc peaks of the build and of the body forces (103 bytes per n^2 and 122 bytes per
-step and RFE, the same at 20 and 40 elements per beam), with a margin.
+computes the body forces of every RFE at every time step at once. The coefficients are the
+measured peaks of the two (benchmarks/results/full_aframe_memory.md) with a margin.
 """
 from ...ocp import size
 
