@@ -16,10 +16,10 @@ multiple of it is a gap; any other interval is refused), Hs in (0, 30] m, Tp in 
 directions in [0, 360] deg. A gap or an empty value is kept as a missing step (NaN on the
 regular grid): it is no workable time and breaks every window across it.
 """
-import gzip
 import hashlib
 import io
 import math
+import zlib
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -88,10 +88,7 @@ def read_hindcast(path=None):
         columns = _netcdf(path)
     else:
         if data[:2] == b"\x1f\x8b":
-            try:
-                data = gzip.decompress(data)
-            except (OSError, EOFError) as err:
-                raise HindcastError(f"{path}: not a readable gzip file ({err})") from None
+            data = _gunzip(path, data)
         try:
             text = data.decode("utf-8-sig")
         except UnicodeDecodeError as err:
@@ -101,14 +98,31 @@ def read_hindcast(path=None):
 
 
 def _bytes(path):
+    from ..input_file import InputFileError, read_input_bytes
     try:
-        if path.stat().st_size > MAX_BYTES:
-            raise HindcastError(f"{path}: larger than {MAX_BYTES // 2**20} MiB")
-        return path.read_bytes()
-    except IsADirectoryError:
-        raise HindcastError(f"{path}: a folder, not a hindcast file") from None
-    except OSError as err:
-        raise HindcastError(f"{path}: cannot read the hindcast ({err.strerror or type(err).__name__})") from None
+        return read_input_bytes(path, limit=MAX_BYTES, what="hindcast file")
+    except InputFileError as err:
+        raise HindcastError(f"{path}: {err.reason}") from None
+
+
+def _gunzip(path, data):
+    """The text of a gzip file (of one member or more), at most MAX_BYTES of it: a small
+    file may unpack to gigabytes."""
+    parts, size = [], 0
+    while data:
+        unpack = zlib.decompressobj(wbits=16 + zlib.MAX_WBITS)
+        try:
+            part = unpack.decompress(data, MAX_BYTES + 1 - size)
+        except zlib.error as err:
+            raise HindcastError(f"{path}: not a readable gzip file ({err})") from None
+        size += len(part)
+        if size > MAX_BYTES or unpack.unconsumed_tail:
+            raise HindcastError(f"{path}: unpacks to more than {MAX_BYTES // 2**20} MiB")
+        if not unpack.eof:
+            raise HindcastError(f"{path}: not a readable gzip file (cut off)")
+        parts.append(part)
+        data = unpack.unused_data
+    return b"".join(parts)
 
 
 def _is_nora10(text):

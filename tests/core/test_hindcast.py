@@ -89,9 +89,9 @@ def test_missing_columns_and_bad_dates_are_refused(tmp_path, text, message):
 
 
 def test_unreadable_files_are_refused(tmp_path):
-    with pytest.raises(HindcastError, match="cannot read the hindcast"):
+    with pytest.raises(HindcastError, match="no such hindcast file"):
         read_hindcast(tmp_path / "none.csv")
-    with pytest.raises(HindcastError, match="a folder"):
+    with pytest.raises(HindcastError, match="a directory, not a hindcast file"):
         read_hindcast(tmp_path)
     bad = tmp_path / "b.csv"
     bad.write_bytes(b"\xff\xfe\x00garbage")

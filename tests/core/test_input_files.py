@@ -166,7 +166,8 @@ def test_a_fifo_as_trajectories_is_refused(tmp_path):
 def test_the_reader_has_no_other_open_of_an_input_file():
     """The readers of input files go through input_file.py: none opens its file itself."""
     root = Path(__file__).resolve().parents[2] / "offshore_ocp"
-    for name in ("operability/scatter.py", "motion/rao_wamit.py", "io/trajectory_file.py", "io/problem_text.py"):
+    for name in ("operability/scatter.py", "motion/rao_wamit.py", "io/trajectory_file.py", "io/problem_text.py",
+                 "analysis/hindcast.py"):
         text = (root / name).read_text()
         assert "open(" not in text and ".read_text(" not in text, name
     assert math.isfinite(MAX_RAO)
