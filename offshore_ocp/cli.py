@@ -265,7 +265,7 @@ def cmd_windows(args):
 
     def run_study(folder):
         study_args = SimpleNamespace(file=args.file, out=str(folder), workers=args.workers, scheduler=None,
-                                     fresh=False, no_plot=False, no_progress=args.no_progress)
+                                     dashboard=False, fresh=False, no_plot=False, no_progress=args.no_progress)
         run_operability(study_args, _load, _device_offering, InputError, Interrupted)
     run_windows_verb(args, _load, InputError, output_folder, check_finite, run_study)
 

@@ -18,6 +18,8 @@ def check_execution(args, input_error):
     if args.scheduler is not None and not args.scheduler.strip():
         raise input_error("--scheduler: an empty address; give one (tcp://host:8786), or leave the option out "
                           "for a local cluster")
+    if args.scheduler:
+        check_scheduler_address(args.scheduler, input_error)
     if args.scheduler and args.workers is not None:
         raise input_error("--workers and --scheduler: give one (the cluster has its own workers)")
     if args.scheduler and args.dashboard:
@@ -38,6 +40,31 @@ def check_execution(args, input_error):
         raise input_error(f"--workers {shown}: at most {most} ({WORKERS_PER_CORE} per core, {cores} cores here): a "
                           "case runs on one core, more workers only share the cores and each takes memory")
     _check_worker_resources(args.workers, shown, input_error)
+
+
+#: the transports of Dask that reach another process (inproc stays in this one)
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+
+
+def check_scheduler_address(address, input_error):
+    """A scheduler's address is [scheme://]host[:port]; refused in one line before any connection."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+    shown = address if len(address) <= 80 else f"{address[:60]}... ({len(address)} characters)"
+
+    def refuse(reason):
+        return input_error(f"--scheduler {shown}: {reason}; give tcp://host:8786 (or tls:// for a cluster "
+                           "with TLS)")
+    try:
+        scheme, location = parse_address(address.strip())
+        host, port = parse_host_port(location, 8786)
+    except (ValueError, TypeError) as err:
+        raise refuse(f"not a scheduler address ({str(err).splitlines()[0][:120]})") from None
+    if scheme not in SCHEDULER_SCHEMES:
+        raise refuse(f"the scheme {scheme!r} is none of {', '.join(SCHEDULER_SCHEMES)}")
+    if not host or len(host) > 253:
+        raise refuse("no host" if not host else f"a host name of {len(host)} characters (at most 253)")
+    if not 0 < int(port) < 65536:
+        raise refuse(f"the port {port} is not 1 to 65535")
 
 
 def _check_worker_resources(workers, shown, input_error):

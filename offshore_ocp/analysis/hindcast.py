@@ -154,7 +154,10 @@ def _nora10(path, text):
 
 def _csv(path, text):
     import csv
-    rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
+    try:
+        rows = [r for r in csv.reader(io.StringIO(text)) if any(c.strip() for c in r)]
+    except csv.Error as err:
+        raise HindcastError(f"{path}: not a CSV table ({err})") from None
     if len(rows) < 2:
         raise HindcastError(f"{path}: a CSV hindcast needs a header row and at least one row")
     header = [c.strip().lower() for c in rows[0]]

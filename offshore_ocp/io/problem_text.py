@@ -63,6 +63,9 @@ def decode(data):
 # ----------------------------------------------------------------------------- YAML
 
 
+#: the longest integer read; Python refuses to convert one past 4300 digits, and no count
+#: of a problem file needs more than a few
+MAX_INTEGER_DIGITS = 100
 # an implicit resolver matches at the start only
 EXPONENT_FLOAT = re.compile(f"^(?:{EXPONENT_FORM.pattern})$")
 
@@ -111,12 +114,20 @@ class ProblemLoader(yaml.SafeLoader):
             raise ProblemTextError(f"line {line}: more than {MAX_NODES} values, aliases expanded{why}: "
                                    f"not a problem file")
 
+    def construct_yaml_int(self, node):
+        digits = len(node.value)
+        if digits > MAX_INTEGER_DIGITS:
+            raise ProblemTextError(f"line {node.start_mark.line + 1}, column {node.start_mark.column + 1}: an integer "
+                                   f"of {digits} digits (at most {MAX_INTEGER_DIGITS}): not a problem file's number")
+        return super().construct_yaml_int(node)
+
     def construct_mapping(self, node, deep=False):
         if isinstance(node, yaml.MappingNode):
             _no_duplicate_keys(self, node)
         return super().construct_mapping(node, deep=deep)
 
 
+ProblemLoader.add_constructor("tag:yaml.org,2002:int", ProblemLoader.construct_yaml_int)
 ProblemLoader.add_implicit_resolver("tag:yaml.org,2002:float", EXPONENT_FLOAT, list("-+0123456789."))
 
 

@@ -11,10 +11,16 @@ windows' provenance lists them.
 """
 import hashlib
 import json
+import os
 from pathlib import Path
+
+from ..input_file import InputFileError, read_input_text
 
 NOT_COMPARED = ("windows", "operability.scatter", "operability.alpha_factor")
 NEEDED = ("controllers", "headings_deg", "tp_s", "limiting_hs_m", "problem", "provenance")
+LISTS = ("controllers", "headings_deg", "tp_s")
+#: a study's summary of 10^4 cells is a few MB
+SUMMARY_BYTES = 256 * 2**20
 
 
 class StudyError(ValueError):
@@ -44,16 +50,22 @@ def read_study(folder, cfg, problem_file):
     path = folder / "operability.json"
     if not folder.is_dir():
         raise StudyError(f"--study {folder}: no such folder (run ocp operability {problem_file} first)")
-    try:
-        summary = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
+    if not os.path.lexists(path):
         raise StudyError(f"--study {folder}: no operability.json there: not a finished study (run ocp "
-                         f"operability {problem_file} --out {folder})") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
+                         f"operability {problem_file} --out {folder})")
+    try:
+        summary = json.loads(read_input_text(path, limit=SUMMARY_BYTES, what="operability.json of a study"))
+    except InputFileError as err:
+        raise StudyError(f"--study {folder}: operability.json: {err.reason}") from None
+    except (json.JSONDecodeError, RecursionError) as err:
         raise StudyError(f"--study {folder}: operability.json cannot be read ({type(err).__name__})") from None
     missing = [k for k in NEEDED if not isinstance(summary, dict) or k not in summary]
     if missing:
         raise StudyError(f"--study {folder}: operability.json has no {missing[0]}: not a finished study")
+    wrong = [k for k in NEEDED if not isinstance(summary[k], list if k in LISTS else dict)]
+    if wrong:
+        kind = "a list" if wrong[0] in LISTS else "a block"
+        raise StudyError(f"--study {folder}: operability.json: {wrong[0]} is not {kind}: not a finished study")
     return summary, compare(summary, cfg, problem_file, folder)
 
 

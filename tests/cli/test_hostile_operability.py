@@ -63,6 +63,11 @@ def test_workers_the_memory_cannot_hold_are_refused(study, tmp_path, capsys, no_
     (["--scheduler", ""], "--scheduler: an empty address"),
     (["--scheduler", "  "], "--scheduler: an empty address"),
     (["--scheduler", "tcp://127.0.0.1:1", "--dashboard"], "--dashboard and --scheduler"),
+    (["--scheduler", "tcp://"], "--scheduler tcp://: no host"),
+    (["--scheduler", "inproc://x"], "the scheme 'inproc' is none of tcp, tls"),
+    (["--scheduler", "tcp://[::1"], "--scheduler tcp://[::1: not a scheduler address"),
+    (["--scheduler", "tcp://h:99999"], "the port 99999 is not 1 to 65535"),
+    (["--scheduler", "x" * 5000], "(5000 characters): a host name of 5000 characters"),
     (["--workers", "0", "--dashboard"], "--dashboard and --workers 0"),
 ])
 def test_bad_cluster_options_are_refused(study, tmp_path, capsys, no_cluster, extra, message):

@@ -147,3 +147,11 @@ def test_validate_accepts_a_good_scatter_file(tmp_path, write_problem, capsys):
     path = write_problem(problem_data("aframe_mpc.yaml", operability={**BLOCK, "scatter": {"file": "long.csv"}}))
     code, out, err = run(["validate", path], capsys)
     assert code == 0 and out.startswith(f"{path}: ok (aframe, ") and err == "", err
+
+
+def test_an_integer_of_300000_digits_names_its_line(tmp_path, capsys):
+    """Python refuses to convert an integer past 4300 digits (a ValueError of its own)."""
+    (tmp_path / "p.yaml").write_text("name: x\nhorizon_s: " + "9" * 300_000 + "\n")
+    code, _, err = run(["validate", tmp_path / "p.yaml"], capsys)
+    assert code == 2 and one_line(err), err
+    assert "line 2, column 12: an integer of 300000 digits (at most 100)" in err
