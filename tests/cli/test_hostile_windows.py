@@ -56,3 +56,41 @@ def test_a_gzip_of_two_members_is_read_as_one_text(tmp_path):
     (tmp_path / "s.csv.gz").write_bytes(gzip.compress(("time,hs_m,tp_s\n" + "\n".join(rows[:4]) + "\n").encode())
                                         + gzip.compress(("\n".join(rows[4:]) + "\n").encode()))
     assert len(hindcast.read_hindcast(tmp_path / "s.csv.gz").hs_m) == 8
+
+
+def test_a_hindcast_line_past_the_csv_field_limit_is_one_line(tmp_path, capsys):
+    (tmp_path / "series.csv").write_text("time,hs_m,tp_s\n" + "9" * 300_000 + "\n")
+    code, _, err = run(["windows", fixed_file(tmp_path, "series.csv"), "--out", tmp_path / "o"], capsys)
+    assert code == 2 and "series.csv: not a CSV table (field larger than field limit" in err and one_line(err), err
+
+
+@pytest.mark.parametrize("content, reason", [
+    (None, "operability.json: a FIFO (named pipe), not a regular file"),
+    ("[" * 100_000 + "]" * 100_000, "operability.json cannot be read (RecursionError)"),
+    ('{"controllers": [], "headings_deg": [], "tp_s": [], "limiting_hs_m": {}, "problem": {}, "provenance": [1]}',
+     "operability.json: provenance is not a block"),
+])
+def test_a_study_folder_whose_summary_is_no_summary_is_refused(tmp_path, capsys, content, reason):
+    from conftest import PROBLEMS
+    study = tmp_path / "study"
+    study.mkdir()
+    if content is None:
+        os.mkfifo(study / "operability.json")
+    else:
+        (study / "operability.json").write_text(content)
+    code, _, err = run(["windows", PROBLEMS / "aframe_operability.yaml", "--study", study, "--out", tmp_path / "o"],
+                       capsys)
+    assert code == 2 and f"--study {study}: " in err and reason in err and one_line(err), err
+    assert not (tmp_path / "o").exists()
+
+
+def test_run_study_runs_the_study_then_the_windows(tmp_path, write_problem, capsys):
+    from conftest import problem_data
+    block = {"hs_m": [0.5, 1.0], "tp_s": [7.0], "headings_deg": [180.0], "seeds": [1], "duration_s": 60.0,
+             "controllers": ["idle"], "criteria": {"load_heave_std_m": {"max": 0.05}}}
+    data = problem_data("aframe_mpc.yaml", operability=block, windows={"duration_h": 12})
+    path = write_problem(data, "study.yaml")
+    code, out, err = run(["windows", path, "--study", tmp_path / "s", "--run-study", "--workers", "0", "--out",
+                          tmp_path / "w", "--no-plot", "--no-progress"], capsys)
+    assert code == 0, err
+    assert (tmp_path / "s" / "operability.json").is_file() and (tmp_path / "w" / "windows.json").is_file()
