@@ -48,26 +48,31 @@ def test_the_shipped_full_frames_stand():
 # ----------------------------------------------------------------------------- the full model's size
 
 
-def test_200_elements_per_beam_are_refused_by_the_estimate_before_anything_runs(tmp_path, write_problem, capsys,
-                                                                              monkeypatch):
-    """The schema allows 200; over the 60 s horizon they need about 2.9 GB, past what 2 GB
-    allow; 10 (the shipped frame) need 0.2 GB and pass the check."""
-    monkeypatch.setattr(size, "machine_memory_bytes", lambda: 2e9)
+def test_200_elements_per_beam_are_refused_by_the_estimate_before_anything_runs(tmp_path, write_problem, capsys):
+    """The schema allows 200; their two replays over the 60 s horizon are 3.1e11 steps x n^2,
+    hours on one core (on any machine: the bound is of the work, not of this machine)."""
     path = write_problem(problem_data("aframe_heave.yaml", **{"full_model.elements_per_beam": 200}))
     code, _, err = run(["verify", path, "--out", tmp_path / "o", "--no-plot"], capsys)
     assert code == 2 and one_line(err), err
-    assert ("full_model.elements_per_beam / time_step_s: 200 elements per beam over 60 s in steps of 0.005 s need "
-            "about 2.9 GB, this machine has 2.0 GB") in err, err
+    assert ("full_model.elements_per_beam / time_step_s: 200 elements per beam over 60 s in steps of 0.005 s are "
+            "3.1e+11 steps x coordinates^2 of replay (2 runs x 12001 steps x 3609^2), past 1e+11") in err, err
     assert not (tmp_path / "o").exists()
     verify.check_size(parse_config(problem_data("aframe_heave.yaml")))
 
 
-def test_the_estimate_grows_with_the_machine_limit_not_a_fixed_cap(monkeypatch):
-    cfg = parse_config(problem_data("aframe_heave.yaml", **{"full_model.elements_per_beam": 200}))
+def test_the_work_is_that_of_two_replays_of_dense_steps():
+    assert full_model_size.replay_work(10, 60.0, 0.005) == 2 * 12001 * 189**2
+    assert full_model_size.replay_work(200, 6.0, 0.005) < full_model_size.MOST_REPLAY_WORK     # a shorter run
+
+
+def test_a_full_model_past_the_memory_is_refused_with_the_estimate(monkeypatch):
+    """100 elements per beam pass the work bound and need about 1.1 GB."""
+    cfg = parse_config(problem_data("aframe_heave.yaml", **{"full_model.elements_per_beam": 100}))
     monkeypatch.setattr(size, "machine_memory_bytes", lambda: 64e9)
     verify.check_size(cfg)
-    monkeypatch.setattr(size, "machine_memory_bytes", lambda: 3e9)
-    with pytest.raises(ValueError, match="need about 2.9 GB"):
+    monkeypatch.setattr(size, "machine_memory_bytes", lambda: 1e9)
+    with pytest.raises(ValueError, match=r"100 elements per beam over 60 s in steps of 0.005 s need about 1\.1 GB, "
+                                         r"this machine has 1\.0 GB"):
         verify.check_size(cfg)
 
 
