@@ -8,8 +8,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from ..input_file import InputFileError, read_input_text
 from .codegen import LIBRARY, write_sources
 
+#: a manifest is a few kB
+MANIFEST_BYTES = 2**20
 PHASES = ("start", "prepare", "feedback", "fallback", "limit")
 RECORD_HEADER = "# offshore_ocp mpc record {nx} {nd} {N} {nu} {steps}"
 
@@ -29,9 +32,11 @@ def load_compiled(out_dir, rti, limit):
     if not manifest_path.is_file():
         raise ValueError(f"--compiled {out_dir}: no manifest.json (not written by ocp codegen)")
     try:
-        manifest = json.loads(manifest_path.read_text())
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        manifest = json.loads(read_input_text(manifest_path, limit=MANIFEST_BYTES, what="manifest of ocp codegen"))
+    except (InputFileError, json.JSONDecodeError, RecursionError):
         raise ValueError(f"--compiled {out_dir}: manifest.json cannot be read") from None
+    if not isinstance(manifest, dict):
+        raise ValueError(f"--compiled {out_dir}: manifest.json is no manifest of ocp codegen (not a mapping)")
     if not library.is_file():
         raise ValueError(f"--compiled {out_dir}: no {LIBRARY}; build it with make -C {out_dir} "
                          "(or ocp codegen --build)")

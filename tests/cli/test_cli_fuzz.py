@@ -1,7 +1,8 @@
-"""Generated hostile command lines and input files for the verbs the schema fuzz does not
-reach: ``ocp operability``'s options, folders and named files, ``ocp vessel``'s RAO files
-and sea options, ``ocp codegen``'s options and ``ocp windows``' options, hindcasts and
-study folders.
+"""Generated hostile command lines and input files for every verb, beyond the problem
+file's schema (``tests/core/test_schema_fuzz.py``): ``ocp operability``'s options, folders
+and named files, ``ocp vessel``'s RAO files and sea options, ``ocp codegen``'s options,
+``ocp windows``' options, hindcasts and study folders, and the options, folders and files of
+``validate``, ``solve``, ``verify`` (``--from``), ``simulate`` (``--compiled``) and ``sweep``.
 
 Each verb's generator varies one option or file at a time from a good command (every value
 of every dimension), then draws combinations from ``random.Random(SEED)``. Each case runs
@@ -11,8 +12,9 @@ of every dimension), then draws combinations from ``random.Random(SEED)``. Each 
   that was changed, no traceback, and the folder as it was (nothing created, changed or
   removed);
 - accepted: exit 0, or the command reached the verb's expensive work (the Dask cluster or
-  the study, the C code, the compiler, windows on a long hindcast), which is stopped here to
-  keep the suite fast; operability and windows with nothing created before it.
+  the study, the C code, the compiler, windows on a long hindcast, the solver, the closed
+  loop, the full model, the sweep), which is stopped here to keep the suite fast; with
+  nothing created before it, but for codegen, whose work is the writing.
 
 Anything else ends badly: another exit code, more lines, a traceback or internal error, an
 exception out of ``main``, a changed folder, or a case past ``CASE_SECONDS``. The counts per
@@ -37,7 +39,7 @@ SEED = 20261225
 COMBINATIONS = {"operability": 40, "vessel": 30, "codegen": 12, "windows": 30}
 CASE_SECONDS = 30
 #: the verbs that create nothing before their work starts (codegen's work is the writing)
-UNTOUCHED_UNTIL_WORK = ("operability", "windows")
+UNTOUCHED_UNTIL_WORK = ("operability", "windows", "solve", "verify", "simulate", "sweep")
 LONGEST_SERIES = 1000       # ocp windows runs on a series this long; a longer one stops as reached
 STUDY = ROOT / "benchmarks" / "results" / "operability_aframe"
 CORES = os.cpu_count() or 1
@@ -488,8 +490,126 @@ def windows_cases(rng):
     return [windows_case(c) for c in one + draws]
 
 
+# ----------------------------------------------------------------------------- the older verbs
+
+
+COMPILED = ("missing", "empty folder", "a file", "manifest a list", "manifest garbage", "manifest fifo",
+            "manifest of another", "no library", "a list and a library")
+FROM = ("missing", "empty folder", "a file", "good", "angle 1e300", "speed 1e300", "binary", "fifo", "header only",
+        "other columns", "cut off")
+
+
+def _compiled(folder, kind):
+    path = folder / "compiled"
+    if kind == "missing":
+        return path
+    if kind == "a file":
+        path.write_text("x\n")
+        return path
+    path.mkdir()
+    manifest = path / "manifest.json"
+    if kind in ("manifest a list", "a list and a library"):
+        manifest.write_text("[1, 2]\n")
+        if kind == "a list and a library":
+            (path / "libmpc_step.so").write_bytes(b"\x7fELF garbage")
+    elif kind == "manifest garbage":
+        manifest.write_bytes(b"\xff\x00{")
+    elif kind == "manifest fifo":
+        os.mkfifo(manifest)
+    elif kind in ("manifest of another", "no library"):
+        manifest.write_text(json.dumps({"format": "offshore_ocp mpc step", "source_sha256": "0" * 64}))
+        if kind == "manifest of another":
+            (path / "libmpc_step.so").write_bytes(b"\x7fELF garbage")
+    return path
+
+
+def _from(folder, kind):
+    from test_hostile_full_models import _drive_table
+    path = folder / "from"
+    if kind == "missing":
+        return path
+    if kind == "a file":
+        path.write_text("x\n")
+        return path
+    if kind in ("good", "angle 1e300", "speed 1e300"):
+        return _drive_table(path, horizon_s=6.0, angle=1e300 if kind == "angle 1e300" else 0.0,
+                            speed=1e300 if kind == "speed 1e300" else 0.0)
+    path.mkdir()
+    table = path / "trajectories.csv"
+    if kind == "binary":
+        table.write_bytes(bytes(range(256)))
+    elif kind == "fifo":
+        os.mkfifo(table)
+    elif kind == "header only":
+        table.write_text("t_s,drum_angle_rad,drum_speed_rad_s,load_z_m,rope_tension_N,idle_load_z_m\n")
+    elif kind == "other columns":
+        table.write_text("a,b\n0,1\n6,2\n")
+    elif kind == "cut off":
+        table.write_text("t_s,drum_angle_rad,drum_speed_rad_s,load_z_m,rope_tension_N,idle_load_z_m\n0,0,0,-3")
+    return path
+
+
+# each verb: (the shipped file and its changes, {dimension: values}, how a value becomes argv, names)
+SHORT_AFRAME = ("aframe_heave.yaml", {"horizon_s": 6.0})
+OLDER = {
+    "validate": (SHORT_AFRAME, {"problem": PROBLEM_KINDS}),
+    "solve": (SHORT_AFRAME, {"--method": ("ipopt", "sqp", "nelder-mead", "ik", "pid", "newton", ""),
+                             "out": OUT_KINDS, "problem": PROBLEM_KINDS,
+                             "file": ("reel_lay.yaml", "jib_crane_aux.yaml", "aframe_mpc.yaml")}),
+    "verify": (SHORT_AFRAME, {"--from": FROM, "--method": ("ipopt", "sqp", "pid", ""), "out": OUT_KINDS,
+                              "file": ("reel_lay.yaml", "aframe_mpc.yaml"), "problem": PROBLEM_KINDS}),
+    "simulate": (("aframe_mpc.yaml", {}), {"--controller": ("mpc", "pid", "open-loop", "idle", "lqr", ""),
+                                           "--solver": ("sqp", "sqp-rti", "fatrop", "ipopt", "newton"),
+                                           "--qp-solver": ("hpipm", "qrqp", "osqp", "nonsense"),
+                                           "--predictor": ("exact", "nonsense", ""), "--compiled": COMPILED,
+                                           "--record": (True,), "out": OUT_KINDS,
+                                           "file": ("reel_lay.yaml", "jib_crane_mpc.yaml", "aframe_heave.yaml"),
+                                           "problem": PROBLEM_KINDS}),
+    "sweep": (("reel_lay.yaml", {"pipeline.segments": 4}), {"out": OUT_KINDS, "file": ("aframe_mpc.yaml",),
+                                                            "problem": PROBLEM_KINDS}),
+}
+OLDER_NAMES = {"problem": ("p.yaml", *DEVICE_FILES), "out": ("--out",), "file": ("ocp ",),
+               "--from": ("--from", "trajectories.csv"), "--compiled": ("--compiled",), "--record": ("--record",)}
+
+
+def older_case(verb, choice):
+    (name, changes), _ = OLDER[verb]
+
+    def build(folder):
+        data = problem_data(choice.get("file", name), **(changes if "file" not in choice else {}))
+        problem = _problem(folder, choice.get("problem", "good"), data)
+        argv = [verb, problem]
+        if verb != "validate":
+            argv += ["--out", _out(folder, choice.get("out", "new"), problem), "--no-plot"]
+        for option, value in choice.items():
+            if option == "--from":
+                argv += ["--from", _from(folder, value)]
+            elif option == "--compiled":
+                argv += ["--compiled", _compiled(folder, value)]
+            elif option == "--record":
+                argv += ["--record"]
+            elif option.startswith("--"):
+                argv += [option, value]
+        return argv + (["--no-progress"] if verb == "simulate" else [])
+    label = ", ".join(f"{k} {v!r}"[:80] for k, v in choice.items()) or "good"
+    names = tuple(n for k in choice for n in OLDER_NAMES.get(k, (k,)))
+    return Case(verb, label, build, names)
+
+
+def older_cases(verb):
+    def generate(rng):
+        dims = OLDER[verb][1]
+        one = [{dim: v} for dim, values in dims.items() for v in values] + [{}]
+        draws = []
+        for _ in range(COMBINATIONS.get(verb, 15)):
+            choice = {dim: rng.choice(values) for dim, values in dims.items() if rng.random() < 0.4}
+            draws.append(choice)
+        return [older_case(verb, c) for c in one + draws]
+    return generate
+
+
 GENERATORS = {"operability": operability_cases, "vessel": vessel_cases, "codegen": codegen_cases,
-              "windows": windows_cases}
+              "windows": windows_cases, **{verb: older_cases(verb) for verb in OLDER}}
 
 
 # ----------------------------------------------------------------------------- running a case
@@ -532,6 +652,14 @@ def stops(monkeypatch):
         return run_windows(windows, series, table)
 
     monkeypatch.setattr(windows_run, "run_windows", short_series_only)
+    import offshore_ocp.cli as cli
+    from offshore_ocp.devices import REGISTRY
+    monkeypatch.setattr(cli, "solver_options", reached)
+    monkeypatch.setattr(cli, "cmd_report", reached)
+    for device in REGISTRY.values():
+        for verb, function in (("simulate", "simulate"), ("verify", "verify"), ("sweep", "sweep")):
+            if device.offers(verb):
+                monkeypatch.setattr(device.module(verb), function, reached)
     read_hindcast, shipped = hindcast.read_hindcast, []
 
     def shipped_once(path=None):

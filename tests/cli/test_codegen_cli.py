@@ -139,3 +139,16 @@ def test_simulate_record_and_compiled_refuse_bad_options(argv, message, tmp_path
     path = write_problem(sixty_seconds("aframe_mpc.yaml"))
     code, _, err = run(["simulate", path, *[a.format(tmp=tmp_path) for a in argv], "--no-plot"], capsys)
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("manifest, message", [("[1, 2]\n", "is no manifest of ocp codegen (not a mapping)"),
+                                               ("\xff{", "manifest.json cannot be read")])
+def test_a_manifest_that_is_no_mapping_is_refused(tmp_path, write_problem, capsys, manifest, message):
+    folder = tmp_path / "cg"
+    folder.mkdir()
+    (folder / "manifest.json").write_bytes(manifest.encode("latin-1"))
+    (folder / "libmpc_step.so").write_bytes(b"\x7fELF not a library")
+    path = write_problem(sixty_seconds("aframe_mpc.yaml"))
+    code, _, err = run(["simulate", path, "--compiled", folder, "--no-plot", "--out", tmp_path / "o"], capsys)
+    assert code == 2 and message in err and err.count("\n") == 1, err
+    assert not (tmp_path / "o").exists()
