@@ -153,5 +153,7 @@ def test_verify_needs_the_full_model_block(tmp_path, write_problem, capsys):
 
 
 def test_servomotor_must_sit_on_a_leg():
-    with pytest.raises(ValueError, match="not on a leg"):
+    """The problem file's schema refuses it, naming the key and the distance."""
+    with pytest.raises(ValueError, match=r"full_model.servo_leg_left: \[2.0, -4.0, 8.0\] is not on the left leg's "
+                                         r"centreline \(hinge_left to leg_top_left; 0.447 m off\)"):
         full_aframe_from_config(config(servo_leg_left=[2.0, -4.0, 8.0]))
