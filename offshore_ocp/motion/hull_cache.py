@@ -43,6 +43,10 @@ def hull_key(hull):
     return digest.hexdigest()
 
 
+#: a hull's panel mesh of 10^6 panels is about 100 MB of text
+MESH_BYTES = 256 * 2**20
+
+
 def capytaine_version():
     """The installed Capytaine's version (read without importing it); ValueError if absent."""
     try:
@@ -53,12 +57,13 @@ def capytaine_version():
 
 def mesh_bytes(hull):
     """The mesh file's bytes, b"" for a box."""
+    from ..input_file import InputFileError, read_input_bytes
     if hull.mesh is None:
         return b""
     try:
-        return Path(hull.mesh).read_bytes()
-    except OSError as err:
-        raise ValueError(f"hull.mesh: {hull.mesh}: cannot be read: {err.strerror or err}") from None
+        return read_input_bytes(hull.mesh, limit=MESH_BYTES, what="mesh file")
+    except InputFileError as err:
+        raise ValueError(f"hull.mesh: {hull.mesh}: {err.reason}") from None
 
 
 def load_table(path, key):

@@ -7,6 +7,7 @@ tests; the cache tests run a box at 2 frequencies."""
 import importlib.metadata
 import json
 import math
+import os
 import subprocess
 import sys
 
@@ -302,8 +303,14 @@ def test_mesh_errors_name_the_file(bem, tmp_path, name, content, reason):
     with pytest.raises(ValueError) as err:
         hull_rao_table(HullConfig(mesh=str(path), n_omegas=2), cache_dir=tmp_path)
     assert str(err.value).startswith(f"hull.mesh: {path}: {reason}") and "\n" not in str(err.value)
-    with pytest.raises(ValueError, match=r"^hull.mesh: .*missing.gdf: cannot be read"):
+    with pytest.raises(ValueError, match=r"^hull.mesh: .*missing.gdf: no such mesh file"):
         hull_rao_table(HullConfig(mesh=str(tmp_path / "missing.gdf")), cache_dir=tmp_path)
+
+
+def test_a_fifo_as_mesh_is_refused_without_being_opened(tmp_path):
+    os.mkfifo(tmp_path / "hull.gdf")
+    with pytest.raises(ValueError, match=r"^hull.mesh: .*hull.gdf: a FIFO \(named pipe\), not a regular file"):
+        hull_rao_table(HullConfig(mesh=str(tmp_path / "hull.gdf"), n_omegas=2), cache_dir=tmp_path)
 
 
 @pytest.mark.slow
