@@ -55,6 +55,10 @@ def batches(cases, compiled, workers, largest=16):
     return tasks
 
 
+#: the loggers of the local cluster's scheduler, which runs in this process
+QUIET_LOGGERS = ("distributed", "distributed.scheduler", "distributed.core", "distributed.nanny",
+                 "distributed.deploy.spec", "distributed.batched")
+
 #: the scheduler's web routes without ``--dashboard``: the health check only (its info pages
 #: would show the study's workers and logs as the dashboard does)
 QUIET_ROUTES = ["distributed.http.health"]
@@ -158,6 +162,20 @@ class DaskExecutor:
                 self.client.cancel(list(futures))
 
     def close(self):
-        self.client.close()
-        if self.cluster is not None:
+        """Close the client and the local cluster. Its scheduler (in this process) logs the
+        scattered problem lost with the workers as an error; here that is the shutdown asked
+        for, so the scheduler's loggers are held at CRITICAL while it closes."""
+        import logging
+        if self.cluster is None:
+            self.client.close()
+            return
+        loggers = [logging.getLogger(name) for name in QUIET_LOGGERS]
+        levels = [logger.level for logger in loggers]
+        for logger in loggers:
+            logger.setLevel(logging.CRITICAL)
+        try:
+            self.client.close()
             self.cluster.close()
+        finally:
+            for logger, level in zip(loggers, levels):
+                logger.setLevel(level)

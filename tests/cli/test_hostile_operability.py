@@ -206,7 +206,40 @@ def _study_process(study, out, workers):
                             stderr=subprocess.PIPE, text=True, env=env, start_new_session=True)
 
 
-def _wait_for_workers_then(proc, seconds=3.0):
+def _catches(pid, signum):
+    """Whether process ``pid`` has a handler of its own for ``signum`` (its SigCgt mask)."""
+    try:
+        status = open(f"/proc/{pid}/status").read()
+    except OSError:
+        return False
+    mask = next(int(line.split()[1], 16) for line in status.splitlines() if line.startswith("SigCgt:"))
+    return bool(mask >> (signum - 1) & 1)
+
+
+def _group_size(pgid):
+    count = 0
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                count += os.getpgid(int(name)) == pgid
+            except OSError:
+                pass
+    return count
+
+
+def _wait_for_workers_then(proc, seconds=3.0, workers=0, limit=180.0):
+    """Wait until the command catches SIGINT and SIGTERM (its handlers are installed: a
+    loaded machine may take seconds to import) and, with ``workers``, until its group holds
+    that many more processes; then ``seconds`` more."""
+    if not os.path.exists("/proc/self/status"):
+        time.sleep(seconds + 6.0)
+        return
+    start = time.monotonic()
+    while not (_catches(proc.pid, signal.SIGINT) and _catches(proc.pid, signal.SIGTERM)
+               and _group_size(proc.pid) >= 1 + workers):
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - start < limit, "the study did not start"
+        time.sleep(0.2)
     time.sleep(seconds)
     assert proc.poll() is None, proc.communicate()
 
@@ -216,7 +249,7 @@ def test_ctrl_c_at_the_terminal_is_one_line_without_worker_tracebacks(tmp_path, 
     study = write_problem(problem_data("aframe_mpc.yaml", operability={**BLOCK, "hs_m": [0.5, 1.0, 1.5, 2.0],
                                                                           "duration_s": 300.0}), "s.yaml")
     proc = _study_process(study, tmp_path / "o", "1")
-    _wait_for_workers_then(proc, 6.0)
+    _wait_for_workers_then(proc, 3.0, workers=2)        # a nanny and its worker
     os.killpg(proc.pid, signal.SIGINT)
     out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, err
