@@ -190,3 +190,22 @@ def test_a_control_groups_limit_is_read_from_the_group_and_its_parents(tmp_path,
     assert size.cgroup_memory_bytes(tmp_path / "self", root) == 2 * 2**30
     (mount / "user.slice" / name).write_text("max\n" if not v1 else "9223372036854771712\n")
     assert size.cgroup_memory_bytes(tmp_path / "self", root) is None
+
+
+@pytest.mark.parametrize("column", ["drum_angle_rad", "drum_speed_rad_s", "theta_rad", "theta_rate_rad_s",
+                                    "gamma_rad", "gamma_rate_rad_s"])
+def test_a_jib_drive_of_1e300_is_refused_by_verify_from(tmp_path, write_problem, capsys, column):
+    from offshore_ocp.devices.jib_crane import verify as jib
+    path = write_problem(problem_data("jib_crane_aux.yaml"))
+    folder = tmp_path / "from"
+    folder.mkdir()
+    t = np.linspace(0.0, 20.0, 41)
+    table = {c: np.zeros_like(t) for c in jib.COLUMNS}
+    table["t_s"], table["load_z_m"], table["dynamic_coefficient"] = t, t * 0 - 10.0, t * 0 + 1.0
+    table[column] = t * 0 + 1e300
+    lines = [",".join(table)] + [",".join(repr(float(v[i])) for v in table.values()) for i in range(t.size)]
+    (folder / "trajectories.csv").write_text("\n".join(lines) + "\n")
+    code, _, err = run(["verify", path, "--from", folder, "--no-plot"], capsys)
+    assert code == 2 and one_line(err), err
+    assert err.startswith(f"error: {folder / 'trajectories.csv'}:2: {column} 1e+300 is beyond ") and "crane" in err
+    assert os.listdir(folder) == ["trajectories.csv"]
