@@ -1,14 +1,14 @@
-"""Benchmark: closed-loop heave compensation of the A-frame on the supply vessel's stern
-(issue 7): MPC (every solver x predictor), feedforward + PID, and the open-loop drive.
+"""Benchmark: closed-loop heave compensation of the A-frame on the supply vessel's stern:
+MPC (every solver x predictor), feedforward + PID, and the open-loop drive.
 
-    python benchmarks/mpc_aframe.py [--quick] [--realtime | --predictors] [--out-dir DIR]
+    python -m benchmarks.mpc_aframe [--quick] [--realtime | --predictors] [--out-dir DIR]
 
 Sea: Hs 2.5 m, Tp 9 s, head seas (problems/aframe_mpc.yaml), 10 minutes at 10 Hz; plant
 rope stiffness -20 %, load mass +10 %, every measurement 0.1 s late; rope speed <= 2.5 m/s,
 acceleration <= 2 m/s^2. Targets: efficiency >= 95 % with the predictor; per-step solve
 median < 10 ms and 99th percentile < 30 ms; limits never violated.
 Then the real-time table (benchmarks/_realtime.py): the MPC as sqp-rti with each QP solver,
-in Python and compiled, beside today's sqp in the same run.
+in Python and compiled, beside the plain sqp MPC in the same run.
 ``--predictors``: only the sqp MPC with every predictor, in the file's sea, a wind sea with
 a swell and a sea going from Hs 2 to 3.5 m over the run (benchmarks/_predictors.py);
 targets with the best predictor: efficiency >= 98.5 % in the file's sea, >= 98 % in the
@@ -24,11 +24,10 @@ from offshore_ocp.devices.aframe import codegen as aframe_codegen
 from offshore_ocp.devices.aframe import simulate as aframe_simulate
 from offshore_ocp.io.config import load_config
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results  # noqa: E402
-from _environment import arguments, environment, header_lines, load_average  # noqa: E402
-from _predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table, with_sea  # noqa: E402, E501
-from _realtime import cases, device_run, realtime_option, run_cases, section, suffix  # noqa: E402
+from ._closed_loop import NOTES, SOLVER_HEADER, solve_time_note, solver_cell, solver_cells, solver_fields, write_results
+from ._predictors import PREDICTORS, best, predictors_option, run_predictors, study_lines, table, with_sea
+from ._realtime import cases, device_run, realtime_option, run_cases, section, suffix
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems/aframe_mpc.yaml"

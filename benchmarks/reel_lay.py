@@ -2,7 +2,7 @@
 document's ">3x" claim with controller errors, the readings of the power budget, and
 convergence in the number of pipe segments.
 
-    python benchmarks/reel_lay.py [--quick]
+    python -m benchmarks.reel_lay [--quick]
 
 1. Sweep A in {1,2,3,4} deg x T in {6,8,10,12} s, passive and active (32 runs of 50 s at
    50 Hz): time of the whole ``sweep`` (median of 5, build included). Target: < 10 s.
@@ -29,8 +29,7 @@ from offshore_ocp.devices.reel_lay.sweep import sweep
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from _environment import environment, header_lines, load_average  # noqa: E402
+from .harness import environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 SWEEP_TARGET_S = 10.0

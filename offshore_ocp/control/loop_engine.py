@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .closed_loop import period_step_function
+from .period_step import period_step_function
 
 
 def law_inputs(law):
@@ -45,6 +45,8 @@ class LoopEngine:
 
     step: ca.Function
     first: ca.Function | None      # the delay buffer's first contents, from period 0
+    seen: ca.Function              # (acc, fixed, column) -> the measurement the law sees
+    names: tuple                   # of the measurement's rows
     nx: int
     nu: int
     ny: int
@@ -56,6 +58,7 @@ class LoopEngine:
     n_fixed: int
     n_column: int
     period: float
+    n_plant_inputs: int = 0        # > 0: the plant's time is local to the period
 
     def initial_acc(self, x0, c0, fixed, column0):
         buf = np.asarray(self.first(x0, np.zeros(self.nu), fixed, column0)).ravel() if self.first else []
@@ -65,8 +68,15 @@ class LoopEngine:
         """Function (acc0, fixed, columns) -> (acc_end, outs): the run compiled by mapaccum."""
         acc = ca.MX.sym("acc0", self.step.size1_in(0))
         fixed = ca.MX.sym("fixed", self.n_fixed)
-        cols = ca.MX.sym("columns", self.n_column, int(n_periods))
-        A, out = self.step.mapaccum("loop", int(n_periods))(acc, ca.repmat(fixed, 1, int(n_periods)), cols)
+        n = int(n_periods)
+        cols = ca.MX.sym("columns", self.n_column, n)
+        if self.n_column:
+            A, out = self.step.mapaccum("loop", n)(acc, ca.repmat(fixed, 1, n), cols)
+        else:       # CasADi's mapaccum over an empty input builds far slower: the step without it
+            sym = ca.SX if self.step.is_a("SXFunction") else ca.MX
+            a, f = (sym.sym(s, self.step.sparsity_in(i)) for i, s in enumerate(("acc", "fixed")))
+            step = ca.Function("loop_step", [a, f], self.step(a, f, ca.DM(0, 1)))
+            A, out = step.mapaccum("loop", n)(acc, ca.repmat(fixed, 1, n))
         return ca.Function("closed_loop", [acc, fixed, cols], [A[:, -1], out], ["acc0", "fixed", "columns"],
                            ["acc_end", "out"])
 
@@ -84,6 +94,22 @@ class LoopEngine:
         n, S = out.shape[1], self.substeps
         xs = np.asarray(out)[-self.nx * S:].reshape(self.nx, S, n, order="F")
         return np.column_stack([xs.transpose(0, 2, 1).reshape(self.nx, n * S), np.ravel(x_end)])
+
+    def fine_outputs(self, model, out, acc_end, fixed, plant_inputs):
+        """(t, X, U per period (n x nu), outputs by name) on the fine grid of a ``fine`` run
+        of ``model``, its outputs evaluated at every RK4 step with the period's command
+        (the last point with the last one); ``plant_inputs`` (n_plant_inputs x n)."""
+        _, U, _, _ = self.split(out)
+        n, S, T = U.shape[1], self.substeps, self.period
+        X = self.fine_states(out, self.x_end(acc_end))
+        t = np.arange(n * S + 1) * (T / S)
+        tau = np.r_[np.tile(np.arange(S) * (T / S), n), T] if self.n_plant_inputs else t
+        fixed = np.asarray(fixed, float).reshape(-1, 1)
+        P = np.repeat(np.vstack([np.repeat(fixed, n, axis=1), np.asarray(plant_inputs).reshape(-1, n)]), S, axis=1)
+        P = np.hstack([P, P[:, -1:]])
+        Uf = np.hstack([np.repeat(U, S, axis=1), U[:, -1:]])
+        Y = np.asarray(model.outputs.map(t.size)(tau.reshape(1, -1), X, Uf, P))
+        return t, X, U.T, {name: Y[i] for i, name in enumerate(model.output_names)}
 
 
 def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(), delay_periods=0, fine=False):
@@ -118,9 +144,12 @@ def loop_engine(model, law, period, substeps, measured, n_inputs, sensor_names=(
     acc = ca.vertcat(t, x, u_prev, c, buf)
     out = ca.vertcat(y, u, log, x, ca.vec(xs)) if fine else ca.vertcat(y, u, log, x)
     step = ca.Function("loop_step", [acc, fixed, column], [ca.vertcat(t + period, xf, u, c_next, buf_next), out])
-    first = ca.Function("first", [x, u_prev, fixed, column], [ca.repmat(m_now, d, 1)]) if d else None
-    return LoopEngine(step, first, model.nx, model.nu, len(model.output_names), log.numel(), int(substeps), fine,
-                      int(law.n_state), nm * d, nf, ni + ns + nl, float(period))
+    # the buffer's first contents: the measurement at t = 0 (the run's start, initial_acc)
+    m_first = m_now if local else ca.substitute(m_now, t, sym(0.0))
+    first = ca.Function("first", [x, u_prev, fixed, column], [ca.repmat(m_first, d, 1)]) if d else None
+    shown = ca.Function("seen", [acc, fixed, column], [seen])
+    return LoopEngine(step, first, shown, names, model.nx, model.nu, len(model.output_names), log.numel(),
+                      int(substeps), fine, int(law.n_state), nm * d, nf, ni + ns + nl, float(period), ni)
 
 
 def run_stepped(engine, acc0, fixed, columns):
@@ -135,14 +164,16 @@ def run_stepped(engine, acc0, fixed, columns):
 
 def run_compiled(engine, acc0, fixed, columns, threads=1, function=None):
     """A batch of runs through one ``mapaccum`` Function mapped over cases: ``acc0`` (rows x
-    cases), ``columns`` a list of per-case (n_column x n) matrices; returns the per-case
-    (acc_end, out) of each. ``function``: the engine's :meth:`~LoopEngine.run_function` for n
-    periods, when it is kept."""
+    cases), ``fixed`` the plant's fixed parameters (one column for every case, or one
+    column per case), ``columns`` a list of per-case (n_column x n) matrices; returns the
+    per-case (acc_end, out) of each. ``function``: the engine's
+    :meth:`~LoopEngine.run_function` for n periods, when it is kept."""
     n_cases, n = len(columns), columns[0].shape[1]
     F = engine.run_function(n) if function is None else function
     if n_cases > 1:
         F = F.map(n_cases, "thread", max(1, min(int(threads), n_cases)))
-    P = np.repeat(np.asarray(fixed, float).reshape(-1, 1), n_cases, axis=1)
+    P = np.asarray(fixed, float)
+    P = P if P.ndim == 2 else np.repeat(P.reshape(-1, 1), n_cases, axis=1)
     acc, out = F(np.asarray(acc0, float).reshape(-1, n_cases), P, np.hstack(columns))
     acc, out = np.asarray(acc), np.asarray(out)
     return [(acc[:, i], out[:, i * n:(i + 1) * n]) for i in range(n_cases)]

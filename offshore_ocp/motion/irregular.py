@@ -45,7 +45,7 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.integrate import trapezoid as _trapezoid
 
 from . import spectrum as _sp
-from .harmonic import DOF_NAMES, HarmonicSeries, VesselMotion
+from .harmonic import DOF_NAMES, HarmonicSeries, VesselMotion, wrap_phase
 from .rao import RaoTable, load_rao
 
 GRAVITY = 9.81
@@ -140,16 +140,12 @@ def wave_components(hs, tp, seed, n_components=200, gamma=None, heading_deg=180.
     return WaveComponents(omega, amplitude, phase, headings, domega, density)
 
 
-def _wrap(phase):
-    return np.angle(np.exp(1j * phase))
-
-
 def _series(amplitude, omega, phase_cos, min_amplitude=0.0):
     """HarmonicSeries of sum a cos(omega t + phase_cos), components with a <= min dropped."""
     keep = amplitude > min_amplitude
     return HarmonicSeries(0.0, tuple(float(a) for a in amplitude[keep]),
                           tuple(float(w) for w in omega[keep]),
-                          tuple(float(p) for p in _wrap(phase_cos[keep] + 0.5 * math.pi)))
+                          tuple(float(p) for p in wrap_phase(phase_cos[keep] + 0.5 * math.pi)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,7 +184,7 @@ class IrregularSea:
         dx = -np.cos(beta) if self.frame == "project" else np.cos(beta)
         k = c.omega**2 / GRAVITY
         phase = c.phase - k * (x * dx + y * np.sin(beta))
-        return _sum_harmonics(c.amplitude, c.omega, _wrap(phase + 0.5 * math.pi), t)
+        return _sum_harmonics(c.amplitude, c.omega, wrap_phase(phase + 0.5 * math.pi), t)
 
 
 def irregular_sea(hs, tp, heading_deg, seed, n_components=200, gamma=None, spreading_s=None,
@@ -226,7 +222,7 @@ def irregular_vessel_motion(hs, tp, heading_deg, seed, n_components=200, gamma=N
 
 
 def response_std(dof, hs, tp, heading_deg, gamma=None, spreading_s=None, rao=None,
-                 frame="project", omega_range=None, points=4001, directions=181):
+                 frame="project", omega_range=None, points=4001):
     """sqrt(int int |RAO(w, beta + theta)|^2 S(w) D(theta) dtheta dw), the continuous
     spectral standard deviation of one DOF; ``dof="elevation"`` gives sqrt(m0)."""
     gamma = _sp._resolve_gamma(hs, tp, gamma)
@@ -237,14 +233,9 @@ def response_std(dof, hs, tp, heading_deg, gamma=None, spreading_s=None, rao=Non
         return float(math.sqrt(_trapezoid(s, w)))
     table = load_rao(rao)
     i = DOF_NAMES.index(dof)
-    if spreading_s is None:
-        h2 = np.abs(table(w, heading_deg, frame)[i]) ** 2
-    else:
-        th = np.linspace(-math.pi, math.pi, directions)
-        d = _sp.cos2s_spreading(th, float(spreading_s))
-        d = d / _trapezoid(d, th)
-        hh = np.abs(table(w[:, None], heading_deg + np.degrees(th)[None, :], frame)[i]) ** 2
-        h2 = _trapezoid(hh * d[None, :], th, axis=1)
+    th, weights = _sp.spreading_directions(spreading_s)
+    h2 = sum(weight * np.abs(table(w, heading_deg + math.degrees(angle), frame)[i]) ** 2
+             for angle, weight in zip(th, weights))
     return float(math.sqrt(_trapezoid(h2 * s, w)))
 
 
@@ -259,7 +250,7 @@ def differentiate(series, order=1):
     w = np.asarray(series.omegas, dtype=float)
     p = np.asarray(series.phases, dtype=float)
     return HarmonicSeries(0.0, tuple(float(x) for x in a * w**order), series.omegas,
-                          tuple(float(x) for x in _wrap(p + order * 0.5 * math.pi)))
+                          tuple(float(x) for x in wrap_phase(p + order * 0.5 * math.pi)))
 
 
 def _sum_harmonics(amplitude, omega, phase, t):

@@ -703,7 +703,7 @@ def run_case(case, folder, capsys):
         code = "reached"
     except SystemExit as exit_:             # argparse's usage errors: the process's exit code
         code = exit_.code
-    except BaseException as err:            # noqa: BLE001 - anything else out of main ends badly
+    except BaseException as err:            # anything else out of main ends badly
         capsys.readouterr()
         return "badly", (f"past {CASE_SECONDS} s" if isinstance(err, TimedOut)
                          else f"{type(err).__name__} out of main: {err}")
