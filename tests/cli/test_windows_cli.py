@@ -175,7 +175,7 @@ SERIES_HEADER = "time,hs_m,tp_s\n"
     ("2000-01-01T00:00,1,8\n2000-01-01T03:00,30.5,8\n", "row 3: Hs 30.5 is outside (0, 30]"),
     ("2000-01-01T00:00,1,8\n2000-01-01T03:00,1,40.5\n", "row 3: Tp 40.5 is outside [1, 40]"),
     (b"\x00\xff\xfe garbage", "not UTF-8 text"),
-    (None, "a folder, not a hindcast file"),
+    (None, "a directory, not a hindcast file"),
 ])
 def test_a_bad_series_is_one_line_naming_the_row_and_exit_2(tmp_path, capsys, content, message):
     series = tmp_path / "s.csv"
