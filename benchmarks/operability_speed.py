@@ -1,9 +1,10 @@
-"""Operability case speed: one A-frame case per controller, run by the compiled loop
+"""Operability case speed: one case per device and controller, run by the compiled loop
 engine (mapaccum) and stepped from Python, at 120 s and 1200 s.
 
-The case: problems/aframe_operability.yaml's set-up with the MPC as sqp-rti (hpipm) and
-the multistep predictor, Hs 2 m, Tp 9 s, head seas, seed 1, the file's plant, noise and
-delay at 10 Hz. Modes, run in turn (A B A B) in this one process:
+The cases: problems/aframe_operability.yaml's and problems/jib_crane_operability.yaml's
+set-ups with the MPC as sqp-rti (hpipm) and the multistep predictor, Hs 2 m, Tp 9 s, head
+seas, seed 1, the file's plant, noise and delay. Modes, run in turn (A B A B) in this one
+process:
 
 - ``compiled``: ``operability.run_cases`` as a study's worker runs it (the MPC's phases
   as C from the compile cache, the period Function mapaccum-ed over the run);
@@ -12,7 +13,9 @@ delay at 10 Hz. Modes, run in turn (A B A B) in this one process:
 
 Each figure is the wall time of the whole case (sea synthesis, MRU record, predictions,
 the loop, statistics), after a first untimed run that builds the loop (what a worker
-pays once per controller and duration). Target: an MPC case of 1200 s in <= 10 s.
+pays once per controller and duration). Targets: an MPC case of 1200 s in <= 10 s (the
+A-frame), <= 20 s (the jib crane). The figure beside the times is the A-frame's efficiency
+[%] and the jib crane's RMS 3D load error [m].
 """
 import os
 
@@ -28,18 +31,20 @@ from functools import partial
 from pathlib import Path
 
 from offshore_ocp.analysis.cases import Case
-from offshore_ocp.devices.aframe import operability
+from offshore_ocp.devices.aframe import operability as aframe
+from offshore_ocp.devices.jib_crane import operability as jib_crane
 from offshore_ocp.io.config import load_config
 
 from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
-PROBLEM = ROOT / "problems" / "aframe_operability.yaml"
-TARGET_S = 10.0
+#: device -> (problem file, its operability module, the figure of merit, the 1200 s MPC target [s])
+DEVICES = {"aframe": ("aframe_operability.yaml", aframe, "efficiency_pct", 10.0),
+           "jib_crane": ("jib_crane_operability.yaml", jib_crane, "rms_load_error_3d_m", 20.0)}
 
 
-def config():
-    cfg = load_config(PROBLEM)
+def config(device):
+    cfg = load_config(ROOT / "problems" / DEVICES[device][0])
     mpc = cfg.closed_loop.mpc.model_copy(update={"solver": "sqp-rti", "predictor": "multistep"})
     return cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"mpc": mpc})})
 
@@ -54,19 +59,26 @@ def timed(run):
     return time.perf_counter() - start, out
 
 
-def modes(controller):
+def modes(operability, controller):
     compiled = lambda cfg, case: operability.run_cases(cfg, [case])[0]
     stepped = lambda cfg, case: operability.python_loop_case(cfg, case)[0]
     return {"compiled": compiled, "stepped": stepped} if controller == "mpc" else {"compiled": compiled}
 
 
 def measure(durations, repeats, stepped_repeats):
-    base, rows = config(), []
+    rows = []
+    for device, (_, operability, figure, _) in DEVICES.items():
+        rows += measure_device(device, operability, figure, durations, repeats, stepped_repeats)
+    return rows
+
+
+def measure_device(device, operability, figure, durations, repeats, stepped_repeats):
+    base, rows = config(device), []
     for duration in durations:
         cfg = with_duration(base, duration)
         for controller in ("idle", "pid", "mpc"):
             case = Case(controller, 180.0, 9.0, 2.0, 1)
-            runs = modes(controller)
+            runs = modes(operability, controller)
             build_s, _ = timed(partial(runs["compiled"], cfg, case))
             times = {mode: [] for mode in runs}
             results = {}
@@ -76,9 +88,9 @@ def measure(durations, repeats, stepped_repeats):
                         continue
                     t, results[mode] = timed(partial(run, cfg, case))
                     times[mode].append(t)
-            row = {"duration_s": duration, "controller": controller, "first_run_s": build_s,
+            row = {"device": device, "duration_s": duration, "controller": controller, "first_run_s": build_s,
                    "times_s": times, "median_s": {m: statistics.median(v) for m, v in times.items()},
-                   "efficiency_pct": {m: r["efficiency_pct"] for m, r in results.items()}}
+                   "figure": figure, "value": {m: r.get(figure) for m, r in results.items()}}
             rows.append(row)
             print(json.dumps(row), flush=True)
     return rows
@@ -87,19 +99,22 @@ def measure(durations, repeats, stepped_repeats):
 def markdown(rows, env, total_s):
     lines = ["# Operability case speed: the loop engine compiled against stepped", "", *header_lines(env, total_s),
              "", __doc__.split("\n\n", 1)[1].strip(), "",
-             "| duration [s] | controller | compiled, median [s] | stepped, median [s] | x real time (compiled) "
-             "| first run [s] | efficiency [%] |", "|---|---|---|---|---|---|---|"]
+             "| device | duration [s] | controller | compiled, median [s] | stepped, median [s] "
+             "| x real time (compiled) | first run [s] | figure (compiled / stepped) |",
+             "|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        med = r["median_s"]
+        med, val = r["median_s"], r["value"]
         stepped = f"{med['stepped']:.2f}" if "stepped" in med else "-"
-        lines.append(f"| {r['duration_s']:g} | {r['controller']} | {med['compiled']:.2f} | {stepped} | "
-                     f"{r['duration_s'] / med['compiled']:.0f} | {r['first_run_s']:.1f} | "
-                     f"{r['efficiency_pct']['compiled']:.2f} |")
-    mpc = [r for r in rows if r["controller"] == "mpc" and r["duration_s"] == 1200.0]
-    if mpc:
-        t = mpc[0]["median_s"]["compiled"]
-        lines += ["", f"Target: an MPC case of 1200 s in <= {TARGET_S:g} s: {t:.2f} s, "
-                      f"{'met' if t <= TARGET_S else 'MISSED'}."]
+        figures = " / ".join(f"{val[m]:.6g}" if val[m] is not None else "failed" for m in val)
+        lines.append(f"| {r['device']} | {r['duration_s']:g} | {r['controller']} | {med['compiled']:.2f} | {stepped} | "
+                     f"{r['duration_s'] / med['compiled']:.0f} | {r['first_run_s']:.1f} | {figures} |")
+    lines.append("")
+    for device, (*_, target) in DEVICES.items():
+        for r in rows:
+            if (r["device"], r["controller"], r["duration_s"]) == (device, "mpc", 1200.0):
+                t = r["median_s"]["compiled"]
+                lines.append(f"Target, {device}: an MPC case of 1200 s in <= {target:g} s: {t:.2f} s, "
+                             f"{'met' if t <= target else 'MISSED'}.")
     return "\n".join(lines) + "\n"
 
 
