@@ -9,6 +9,7 @@
                  [--qp-solver hpipm|qrqp|osqp|daqp] [--predictor multistep|kalman|autoregressive|perfect]
                  [--compiled DIR] [--record] [--out DIR] [--no-plot]   (A-frame, jib crane)
     ocp codegen FILE --out DIR [--qp-solver ...] [--build]   (the MPC step as C code)
+    ocp export-fmu FILE --out DIR [--controller pid]   (controller and plant as FMI 2.0 FMUs)
     ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--dashboard] [--fresh]
                  [--no-plot] [--no-progress]        (the file's operability block, on Dask)
     ocp vessel FILE [--hs M --tp S [--heading-deg D]] [--out DIR] [--no-plot]
@@ -247,6 +248,11 @@ def cmd_codegen(args):
     run_codegen(args, _load, _device_offering, InputError)
 
 
+def cmd_export_fmu(args):
+    from .cli_export_fmu import run_export_fmu
+    run_export_fmu(args, _load, InputError)
+
+
 def cmd_operability(args):
     from .cli_operability import run_operability
     run_operability(args, _load, _device_offering, InputError, Interrupted)
@@ -420,6 +426,12 @@ def parser():
                    help="default: closed_loop.mpc.qp_solver, else hpipm")
     g.add_argument("--build", action="store_true", help="compile with the machine's cc as the Makefile does")
     g.set_defaults(func=cmd_codegen)
+    f = sub.add_parser("export-fmu", help="the file's controller and plant as FMI 2.0 co-simulation FMUs, "
+                                          "with OspSystemStructure.xml")
+    f.add_argument("file")
+    f.add_argument("--out", required=True, help="an empty or new folder for the FMUs")
+    f.add_argument("--controller", choices=("pid",), default="pid", help="the controller FMU's law")
+    f.set_defaults(func=cmd_export_fmu)
     o = sub.add_parser("operability", help="limiting Hs per Tp and heading, and workability, over the file's "
                                            "operability grid (on Dask)")
     o.add_argument("file")

@@ -19,13 +19,15 @@ The modules a verb names, inside the device's package:
 - ``codegen``: ``controller(cfg, qp_solver) -> (RealTimeIteration, limiter Function)``, the
   MPC step ``ocp codegen`` writes as C;
 - ``vessel``: ``view(cfg, sea=None) -> VesselView`` (``analysis/vessel_response.py``): the file's
-  RAO table, its sea (or ``sea``) and the device's points on the deck, for ``ocp vessel``.
+  RAO table, its sea (or ``sea``) and the device's points on the deck, for ``ocp vessel``;
+- ``fmu``: ``components(cfg, name, controller) -> (controller, plant)``, the
+  :class:`~offshore_ocp.fmu.component.Component` pair ``ocp export-fmu`` writes as FMUs.
 """
 import importlib
 from dataclasses import dataclass, field
 from types import ModuleType
 
-VERBS = ("verify", "simulate", "sweep", "operability", "codegen", "vessel")
+VERBS = ("verify", "simulate", "sweep", "operability", "codegen", "vessel", "fmu")
 
 
 @dataclass(frozen=True)

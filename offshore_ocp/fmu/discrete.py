@@ -89,8 +89,8 @@ def plant_functions(identifier, model, period, substeps, measured, n_sensors, n_
         return ca.vertcat(*states, column[ni:ni + ns], *[y[index[n]] for n in extra])
 
     x_next = step_plant(0.0, x, u, ca.vertcat(fixed, col[:ni]))[0]
-    init = ca.Function(f"{identifier}_init", [u, par, col],
-                       [ca.DM(np.asarray(x0, float)), outputs(ca.DM(np.asarray(x0, float)), ca.DM.zeros(model.nu), col)],
+    x0 = ca.DM(np.asarray(x0, float))
+    init = ca.Function(f"{identifier}_init", [u, par, col], [x0, outputs(x0, ca.DM.zeros(model.nu), col)],
                        ["inputs", "parameters", "column"], ["state", "outputs"])
     step = ca.Function(f"{identifier}_step", [x, u, par, col, col_next], [x_next, outputs(x_next, u, col_next)],
                        ["state", "inputs", "parameters", "column", "next_column"], ["next_state", "outputs"])

@@ -5,4 +5,4 @@ from .schema import AFrameProblem
 
 DEVICE = Device(name="aframe", schema=AFrameProblem, package=__name__,
                 methods=("ipopt", "sqp", "nelder-mead"),
-                verbs=frozenset({"verify", "simulate", "operability", "codegen", "vessel"}))
+                verbs=frozenset({"verify", "simulate", "operability", "codegen", "vessel", "fmu"}))
