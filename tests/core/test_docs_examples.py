@@ -52,7 +52,7 @@ QUICK_START = ['pip install . && ocp solve problems/aframe_heave.yaml',
                'pip install ".[test,bem,crosscheck]" && python -m pytest -q -n auto']
 # pages that another tool writes (offshore_ocp/io/reference.py): a link to one may dangle
 GENERATED = {ROOT / "docs" / "problem-file-keys.md"}
-WRITING_VERBS = ("solve", "verify", "sweep", "simulate", "operability", "codegen", "vessel")
+WRITING_VERBS = ("solve", "verify", "sweep", "simulate", "operability", "codegen", "export-fmu", "vessel")
 TIMEOUT_S = 600
 
 #: The shortened copies the examples run on: file -> {dotted key: value}.
