@@ -14,7 +14,6 @@ microseconds.
 """
 import json
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -139,7 +138,7 @@ def main(argv=None):
     name = "fmu_step_quick" if args.quick else "fmu_step"
     (out / f"{name}.json").write_text(json.dumps({"environment": env, "steps": steps, "rows": rows}, indent=2) + "\n")
     (out / f"{name}.md").write_text(markdown(rows, env, time.perf_counter() - start, steps))
-    print(f"median FMPy / C, controller: {statistics.median([rows[0]['FMPy']['median_us'] / rows[0]['C']['median_us']]):.1f}")
+    print(f"wrote {out / name}.md")
 
 
 if __name__ == "__main__":

@@ -5,4 +5,4 @@ from .schema import JibCraneProblem
 
 DEVICE = Device(name="jib_crane", schema=JibCraneProblem, package=__name__,
                 methods=("ipopt", "sqp", "nelder-mead", "ik"),
-                verbs=frozenset({"verify", "simulate", "operability", "codegen", "vessel"}))
+                verbs=frozenset({"verify", "simulate", "operability", "codegen", "vessel", "fmu"}))

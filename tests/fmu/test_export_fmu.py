@@ -1,8 +1,9 @@
-"""``ocp export-fmu`` for the A-frame: the FMUs validate against FMI 2.0 (FMPy); the
+"""``ocp export-fmu`` for the A-frame and the jib crane: the FMUs validate against FMI 2.0 (FMPy); the
 controller FMU run by FMPy on the loop's measurement sequence gives the loop engine's
 commands; controller + plant run by DNV's libcosim from OspSystemStructure.xml give the
 engine's load trajectory over 60 s; bad input is refused with fmi2Error and a logged line;
 a saved state rolls back exactly; bad command lines exit 2."""
+import importlib
 import shutil
 import zipfile
 from xml.etree import ElementTree as ET
@@ -19,17 +20,21 @@ EQUAL = 1e-9
 SECONDS = 60.0
 
 
-def sixty_seconds():
-    return problem_data("aframe_mpc.yaml", **{"closed_loop.duration_s": SECONDS})
+DEVICES = {"aframe": "aframe_mpc.yaml", "jib_crane": "jib_crane_mpc.yaml"}
 
 
-@pytest.fixture(scope="module")
-def exported(tmp_path_factory):
-    """(folder, problem file, config) of the 60 s A-frame exported by ``ocp export-fmu``."""
+def device_module(cfg, name):
+    return importlib.import_module(f"offshore_ocp.devices.{cfg.device}.{name}")
+
+
+@pytest.fixture(scope="module", params=sorted(DEVICES))
+def exported(request, tmp_path_factory):
+    """(folder, problem file, config) of a device's 60 s sea exported by ``ocp export-fmu``
+    (the FMUs are named heave_*)."""
     from offshore_ocp.cli import _load, main
-    tmp = tmp_path_factory.mktemp("aframe_fmu")
+    tmp = tmp_path_factory.mktemp(request.param)
     problem = tmp / "heave.yaml"
-    problem.write_text(yaml.safe_dump(sixty_seconds()))
+    problem.write_text(yaml.safe_dump(problem_data(DEVICES[request.param], **{"closed_loop.duration_s": SECONDS})))
     if NO_CC:
         pytest.skip("no C compiler (cc) on this machine to build the FMUs' binaries")
     assert main(["export-fmu", str(problem), "--out", str(tmp / "fmu")]) == 0
@@ -39,16 +44,15 @@ def exported(tmp_path_factory):
 @pytest.fixture(scope="module")
 def reference(exported):
     """The loop engine's run of the file's PID and plant (what ocp operability compiles)."""
-    from offshore_ocp.devices.aframe.fmu import reference_run
     _, _, cfg = exported
     n = int(round(SECONDS / cfg.closed_loop.period_s))
-    return reference_run(cfg, n)
+    return device_module(cfg, "fmu").reference_run(cfg, n)
 
 
 @needs_cc
 def test_fmus_validate_and_name_their_variables(exported):
     from fmpy.validation import validate_fmu
-    out, _, _ = exported
+    out, _, cfg = exported
     assert sorted(p.name for p in out.iterdir()) == ["OspSystemStructure.xml", "README.md",
                                                      "heave_controller.fmu", "heave_plant.fmu"]
     for name in ("heave_controller.fmu", "heave_plant.fmu"):
@@ -60,7 +64,12 @@ def test_fmus_validate_and_name_their_variables(exported):
             assert f"binaries/linux64/{name[:-4]}.so" in files
             md = ET.fromstring(z.read("modelDescription.xml"))
         units = {v.get("name"): (v.get("causality"), v.find("Real").get("unit")) for v in md.iter("ScalarVariable")}
-        if name.startswith("heave_controller"):
+        if cfg.device == "jib_crane":
+            controller = name.startswith("heave_controller")
+            assert units["measured_heave_rate"] == ("input" if controller else "output", "m/s")
+            assert units["measured_roll"] == ("input" if controller else "output", "rad")
+            assert units["gamma_acceleration"] == ("output" if controller else "input", "rad/s2")
+        elif name.startswith("heave_controller"):
             assert units["pulley_vz"] == ("input", "m/s") and units["pulley_az"] == ("input", "m/s2")
             assert units["drum_speed"] == ("input", "rad/s")
             assert units["drum_acceleration"] == ("output", "rad/s2")
@@ -73,9 +82,8 @@ def test_fmus_validate_and_name_their_variables(exported):
 def _controller_inputs(fmu, cfg, reference):
     """FMPy's input signal: the measurements the engine's law was given, per period."""
     from fmpy import read_model_description
-
-    from offshore_ocp.devices.aframe.fmu import SENSORS
-    from offshore_ocp.devices.aframe.model import STATE_NAMES
+    SENSORS = device_module(cfg, "fmu").SENSORS
+    STATE_NAMES = device_module(cfg, "model").STATE_NAMES
     _, _, U, X, S = reference
     names = [v.name for v in read_model_description(str(fmu)).modelVariables if v.causality == "input"]
     rows = {**dict(zip(STATE_NAMES, X)), **dict(zip(SENSORS, S))}
@@ -94,11 +102,18 @@ def test_fmpy_runs_the_controller_as_the_engine_does(exported, reference):
     fmu = out / "heave_controller.fmu"
     signal = _controller_inputs(fmu, cfg, reference)
     T, n = cfg.closed_loop.period_s, signal.size
+    commands = [v.name for v in exported_outputs(fmu)]
     result = simulate_fmu(str(fmu), stop_time=(n - 1) * T, step_size=T, output_interval=T, input=signal,
-                          output=["drum_acceleration"])
-    U = reference[2][0]
-    assert result.size == n and np.abs(U).max() > 0.1         # the drum works in this sea
-    assert np.abs(result["drum_acceleration"] - U).max() <= EQUAL
+                          output=commands)
+    U = reference[2]
+    assert result.size == n and np.abs(U).max() > 0.01        # the drives work in this sea
+    for i, name in enumerate(commands):
+        assert np.abs(result[name] - U[i]).max() <= EQUAL, name
+
+
+def exported_outputs(fmu):
+    from fmpy import read_model_description
+    return [v for v in read_model_description(str(fmu)).modelVariables if v.causality == "output"]
 
 
 @needs_cc
@@ -108,15 +123,15 @@ def test_libcosim_runs_controller_and_plant_as_the_engine_does(exported, referen
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
 
-    from offshore_ocp.devices.aframe.model import STATE_NAMES
     out, _, cfg = exported
+    STATE_NAMES = device_module(cfg, "model").STATE_NAMES
     log_output_level(CosimLogLevel.WARNING)
     ex = CosimExecution.from_osp_config_file(str(out))
     series = CosimObserver.create_time_series()
     ex.add_observer(series)
     plant = ex.slave_index_from_instance_name("plant")
     refs = {v.name.decode(): v.reference for v in ex.slave_variables(plant)}
-    watched = ("load_x", "load_z", "load_vz", "drum_speed")
+    watched = ("load_x", "load_y", "load_z", "load_vz", "drum_speed")
     for name in watched:
         series.start_time_series(plant, refs[name], CosimVariableType.REAL)
     n = int(round(SECONDS / cfg.closed_loop.period_s))
@@ -127,8 +142,8 @@ def test_libcosim_runs_controller_and_plant_as_the_engine_does(exported, referen
         assert len(values) == n                                # t = 0 .. 59.9 s
         assert np.allclose(np.asarray(times) * 1e-9, np.arange(n) * cfg.closed_loop.period_s)
         assert np.abs(np.asarray(values) - X[STATE_NAMES.index(name)]).max() <= EQUAL, name
-    heave = X[STATE_NAMES.index("load_z")]
-    assert heave.std() > 1e-3                                  # the load moves: the comparison is not trivial
+    for name in ("load_x", "load_z"):                         # the load moves: the comparison is not trivial
+        assert X[STATE_NAMES.index(name)].std() > 1e-3
 
 
 def _slave(fmu_path, tmp):
@@ -152,6 +167,8 @@ def _started(slave):
 def test_bad_input_is_refused_with_a_logged_line(exported, tmp_path, capsys):
     from fmpy.fmi1 import FMICallException
     out, _, cfg = exported
+    if cfg.device != "aframe":
+        pytest.skip("the A-frame's controller names these variables (the refusals are the wrapper's, shared)")
     slave, refs = _slave(out / "heave_controller.fmu", tmp_path)
     _started(slave)
     T = cfg.closed_loop.period_s
@@ -198,7 +215,7 @@ def test_saved_state_rolls_back_and_reset_starts_again(exported, tmp_path):
 
     def run(k0, steps, u):
         for k in range(k0, k0 + steps):
-            slave.setReal([refs["drum_acceleration"]], [u])
+            slave.setReal([refs["drum_acceleration"]], [u / 10])
             slave.doStep(k * T, T)
         return slave.getReal(z)
 
@@ -226,7 +243,9 @@ def test_saved_state_rolls_back_and_reset_starts_again(exported, tmp_path):
 
 @needs_cc
 def test_export_refusals(exported, write_problem, tmp_path, capsys):
-    out, problem, _ = exported
+    out, problem, cfg = exported
+    if cfg.device != "aframe":
+        pytest.skip("the refusals are the verb's, shared: checked once")
     code, _, err = run(["export-fmu", problem, "--out", out], capsys)
     assert code == 2 and "exists and is not an empty folder" in err
     code, _, err = run(["export-fmu", write_problem(problem_data("reel_lay.yaml")), "--out", tmp_path / "r"], capsys)
