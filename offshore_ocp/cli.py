@@ -9,7 +9,7 @@
                  [--qp-solver hpipm|qrqp|osqp|daqp] [--predictor multistep|kalman|autoregressive|perfect]
                  [--compiled DIR] [--record] [--out DIR] [--no-plot]   (A-frame, jib crane)
     ocp codegen FILE --out DIR [--qp-solver ...] [--build]   (the MPC step as C code)
-    ocp export-fmu FILE --out DIR [--controller pid]   (controller and plant as FMI 2.0 FMUs)
+    ocp export-fmu FILE --out DIR [--controller pid|mpc]   (controller and plant as FMI 2.0 FMUs)
     ocp operability FILE [--out DIR] [--workers N] [--scheduler ADDRESS] [--dashboard] [--fresh]
                  [--no-plot] [--no-progress]        (the file's operability block, on Dask)
     ocp vessel FILE [--hs M --tp S [--heading-deg D]] [--out DIR] [--no-plot]
@@ -430,7 +430,9 @@ def parser():
                                           "with OspSystemStructure.xml")
     f.add_argument("file")
     f.add_argument("--out", required=True, help="an empty or new folder for the FMUs")
-    f.add_argument("--controller", choices=("pid",), default="pid", help="the controller FMU's law")
+    f.add_argument("--controller", choices=("pid", "mpc"), default="pid",
+                   help="the controller FMU's law: the feedforward + PID, or the MPC as sqp-rti with its motion "
+                        "prediction as inputs (A-frame)")
     f.set_defaults(func=cmd_export_fmu)
     o = sub.add_parser("operability", help="limiting Hs per Tp and heading, and workability, over the file's "
                                            "operability grid (on Dask)")

@@ -4,7 +4,7 @@ import re
 import shutil
 from pathlib import Path
 
-from .fmu.osp import system_structure
+from .fmu.osp import system_structure, unconnected
 from .fmu.package import binary_platform, write_fmu
 from .version import __version__
 
@@ -26,9 +26,26 @@ def _table(variables):
     return "\n".join(["| name | unit | meaning |", "|---|---|---|", *rows]) if rows else "(none)"
 
 
+def _osp_lines(ctl, plant):
+    missing = unconnected(ctl, plant)
+    if not missing:
+        return f"""- `OspSystemStructure.xml`: the two connected by name for DNV's Open Simulation Platform
+  (libcosim, fixed step {ctl.period} s). The master's one-step transfer is part of the
+  measurement delay: connected this way they give `ocp simulate`'s loop."""
+    return f"""- no `OspSystemStructure.xml`: {len(missing)} of the controller's inputs (the motion prediction,
+  `{missing[0]}` ...) have no source among the plant's outputs; a predictor of the
+  simulator's own supplies them (docs/fmu.md of offshore_ocp)."""
+
+
 def readme(cfg, problem, ctl, plant, files):
     c_fmu, p_fmu = files[0], files[1]
     plant_end = (plant.table.shape[1] - 1) * plant.period
+    run = f"""    # Open Simulation Platform (pip install libcosimpy)
+    from libcosimpy.CosimExecution import CosimExecution
+    ex = CosimExecution.from_osp_config_file(".")
+    ex.step({int(round(60 / ctl.period))})
+
+""" if not unconnected(ctl, plant) else ""
     return f"""# FMUs of {problem}
 
 Written by `ocp export-fmu` (offshore_ocp {__version__}) from `{problem}` ({cfg.name}).
@@ -37,18 +54,11 @@ FMI 2.0 co-simulation, no Python inside; see docs/fmu.md of offshore_ocp.
 - `{c_fmu}`: {ctl.description}. Steps at {ctl.period} s only (another communication
   step size is refused with fmi2Error and a logged message).
 - `{p_fmu}`: {plant.description}, for {plant_end:g} s (the file's closed_loop.duration_s).
-- `OspSystemStructure.xml`: the two connected by name for DNV's Open Simulation Platform
-  (libcosim, fixed step {ctl.period} s). The master's one-step transfer is part of the
-  measurement delay: connected this way they give `ocp simulate`'s loop.
+{_osp_lines(ctl, plant)}
 
 ## Run
 
-    # Open Simulation Platform (pip install libcosimpy)
-    from libcosimpy.CosimExecution import CosimExecution
-    ex = CosimExecution.from_osp_config_file(".")
-    ex.step({int(round(60 / ctl.period))})
-
-    # FMPy (pip install fmpy)
+{run}    # FMPy (pip install fmpy)
     from fmpy import simulate_fmu
     simulate_fmu("{p_fmu}", stop_time=10.0, step_size={plant.period}, output_interval={plant.period})
 
@@ -118,7 +128,8 @@ def run_export_fmu(args, load, input_error):
         with AtomicOutput(out) as tmp:
             write_fmu(ctl, tmp / files[0], __version__, compiler)
             write_fmu(plant, tmp / files[1], __version__, compiler)
-            (tmp / files[2]).write_text(system_structure(ctl, plant, files[0], files[1]))
+            if not unconnected(ctl, plant):
+                (tmp / files[2]).write_text(system_structure(ctl, plant, files[0], files[1]))
             (tmp / files[3]).write_text(readme(cfg, Path(args.file).name, ctl, plant, files))
     except OSError as err:
         raise input_error(f"--out {out}: cannot write ({err.strerror})") from None
@@ -127,4 +138,6 @@ def run_export_fmu(args, load, input_error):
     print(f"controller: {len(ctl.inputs)} inputs, {len(ctl.outputs)} outputs, {len(ctl.parameters)} parameters, "
           f"period {ctl.period} s; plant: {len(plant.outputs)} outputs over "
           f"{(plant.table.shape[1] - 1) * plant.period:g} s")
+    if unconnected(ctl, plant):
+        print(f"no {files[2]}: the controller's motion prediction inputs have no source among the plant's outputs")
     print(f"wrote {out}/")

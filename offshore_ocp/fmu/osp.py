@@ -5,15 +5,21 @@ from xml.etree import ElementTree as ET
 NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 
 
+def unconnected(controller, plant):
+    """The inputs of either that the other does not output, by name."""
+    plant_out = {v.name for v in plant.outputs}
+    ctl_out = {v.name for v in controller.outputs}
+    return ([v.name for v in controller.inputs if v.name not in plant_out]
+            + [v.name for v in plant.inputs if v.name not in ctl_out])
+
+
 def connections(controller, plant):
     """(source simulator, name, target simulator, name) of every controller input the plant
     outputs and every plant input the controller outputs, by name."""
-    plant_out = {v.name for v in plant.outputs}
-    ctl_out = {v.name for v in controller.outputs}
-    missing = [v.name for v in controller.inputs if v.name not in plant_out]
-    missing += [v.name for v in plant.inputs if v.name not in ctl_out]
+    missing = unconnected(controller, plant)
     if missing:
-        raise ValueError(f"the plant and the controller do not connect: nothing outputs {', '.join(missing)}")
+        raise ValueError(f"the plant and the controller do not connect: nothing outputs {', '.join(missing[:3])}"
+                         + (f" and {len(missing) - 3} more" if len(missing) > 3 else ""))
     return ([("plant", v.name, "controller", v.name) for v in controller.inputs]
             + [("controller", v.name, "plant", v.name) for v in plant.inputs])
 

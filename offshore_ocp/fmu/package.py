@@ -14,6 +14,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from ..control.codegen import complete_hpipm_arguments
 from .model_description import model_description
 
 C_DIR = Path(__file__).with_name("c")
@@ -81,6 +82,9 @@ def write_sources(c, folder):
     cg.add(c.init)
     cg.add(c.step)
     cg.generate(str(folder) + "/")
+    if c.notes.get("qp_solver") == "hpipm":
+        generated = folder / "fmu_functions.c"
+        generated.write_text(complete_hpipm_arguments(generated.read_text()))
     (folder / "fmu_table.c").write_text(_table(c))
     for name in HEADERS:
         shutil.copyfile(C_DIR / "fmi2" / name, folder / name)

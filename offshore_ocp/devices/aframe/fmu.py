@@ -17,15 +17,17 @@ import numpy as np
 from ...control.loop_engine import loop_engine, run_compiled
 from ...fmu.component import Component, Variable
 from ...fmu.discrete import controller_functions, plant_functions, read_names
+from ...fmu.predicted_motion import PredictedMotionLaw
 from ...motion.pulley_input import interval_inputs
 from .heave_pid import SymbolicFeedforwardPid
 from .loop import plant_model
 from .model import STATE_NAMES
 from .problem import parameters
-from .simulate import mru_record, scenario
+from .simulate import mpc_law, mru_record, scenario
 
 SENSORS = tuple(f"pulley_{kind}{axis}" for kind in ("", "v", "a") for axis in "xyz")
-CONTROLLERS = ("pid",)
+CONTROLLERS = ("pid", "mpc")
+PULLEY, PULLEY_RATES = ("pulley_x", "pulley_y", "pulley_z"), ("pulley_vx", "pulley_vy", "pulley_vz")
 BIG = {"m": 1e4, "m/s": 1e2, "m/s2": 1e3, "rad": 1e6, "rad/s": 1e3, "rad/s2": 1e4, "N": 1e10, "N/m": 1e12}
 UNITS = {"load_x": "m", "load_y": "m", "load_z": "m", "load_vx": "m/s", "load_vy": "m/s", "load_vz": "m/s",
          "drum_angle": "rad", "drum_speed": "rad/s", "drum_acceleration": "rad/s2",
@@ -49,6 +51,11 @@ def _describe(name):
 
 
 def _variable(name, start=0.0):
+    if name.startswith("predicted_"):
+        channel = name[len("predicted_"):].rsplit("_", 1)[0]
+        unit = UNITS[channel]
+        return Variable(name, unit, f"{_describe(channel)}: predicted, sample {name.rsplit('_', 1)[1]} of the "
+                                    "prediction made now", float(start), -BIG[unit], BIG[unit])
     unit = UNITS[name]
     return Variable(name, unit, _describe(name), float(start), -BIG[unit], BIG[unit])
 
@@ -101,12 +108,42 @@ def plant_component(cfg, name):
                      init, step, ns, table, notes={"initial_outputs": dict(zip(out_names, np.asarray(y0).ravel()))})
 
 
+def hermite(values, rates):
+    """:func:`~offshore_ocp.motion.pulley_input.interval_inputs` in CasADi operations."""
+    return ca.vertcat(values[:-1, :].T, rates[:-1, :].T, values[1:, :].T, rates[1:, :].T)
+
+
+def mpc_component(cfg, name, initial):
+    """The MPC as sqp-rti (``simulate.mpc_law``) with its prediction as inputs."""
+    from ...control.codegen import casadi_dir
+    sc = scenario(cfg)
+    law = PredictedMotionLaw(mpc_law(cfg, sc), sc.period_s, PULLEY, PULLEY_RATES, hermite)
+    names = STATE_NAMES + law.names
+    ident = f"{name}_controller"
+    init, step, ns = controller_functions(ident, law, names, ca.MX.sym("parameters", 0), sc.period_s,
+                                          sc.delay_periods)
+    qp = law.law.layout
+    inputs = tuple(_variable(n, initial.get(n, initial.get(n[len("predicted_"):].rsplit("_", 1)[0], 0.0)))
+                   for n in names)
+    cas = casadi_dir()
+    link = (f"-I{cas}/include", f"-L{cas}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{cas}")
+    return Component(ident, f"{cfg.name}: the MPC as sqp-rti on hpipm ({qp.N} intervals of {sc.period_s} s), "
+                            f"its prediction as inputs, delay {sc.delay_periods} period(s)", sc.period_s, inputs,
+                     (_variable("drum_acceleration"),), (), init, step, ns, None, output_variability="discrete",
+                     link=link, notes={"qp_solver": "hpipm", "prediction": law})
+
+
 def controller_component(cfg, name, controller="pid", initial=None):
     """The controller FMU's component; ``initial``: the plant's outputs at t = 0 by name
     (the inputs' start values)."""
     if controller not in CONTROLLERS:
-        raise ValueError(f"--controller {controller}: the A-frame's controller FMU holds {', '.join(CONTROLLERS)} "
-                         "(the MPC's predictors are not CasADi Functions yet)")
+        raise ValueError(f"--controller {controller}: the A-frame's controller FMU holds {', '.join(CONTROLLERS)}")
+    initial = initial or {}
+    if controller == "mpc":
+        if cfg.closed_loop.mpc.qp_solver not in (None, "hpipm"):
+            raise ValueError(f"closed_loop.mpc.qp_solver: {cfg.closed_loop.mpc.qp_solver}: the MPC's FMU "
+                             "links hpipm")
+        return mpc_component(cfg, name, initial)
     sc = scenario(cfg)
     tunables = _tunables(cfg, sc)
     par = ca.SX.sym("parameters", len(tunables))
@@ -114,7 +151,6 @@ def controller_component(cfg, name, controller="pid", initial=None):
     names = read_names(pid_law(cfg, sc), STATE_NAMES + SENSORS, law.n_state, ca.SX)
     ident = f"{name}_controller"
     init, step, ns = controller_functions(ident, law, names, par, sc.period_s, sc.delay_periods)
-    initial = initial or {}
     inputs = tuple(_variable(n, initial.get(n, 0.0)) for n in names)
     return Component(ident, f"{cfg.name}: feedforward + PID heave compensation, delay {sc.delay_periods} "
                             f"period(s) of {sc.period_s} s", sc.period_s, inputs, (_variable("drum_acceleration"),),

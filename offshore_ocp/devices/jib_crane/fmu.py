@@ -89,7 +89,7 @@ def plant_component(cfg, name):
 def controller_component(cfg, name, controller="pid", initial=None):
     if controller not in CONTROLLERS:
         raise ValueError(f"--controller {controller}: the jib crane's controller FMU holds "
-                         f"{', '.join(CONTROLLERS)} (the MPC's predictors are not CasADi Functions yet)")
+                         f"{', '.join(CONTROLLERS)} (its MPC's motion inputs are the six DOFs: not exported yet)")
     import casadi as ca
     c = cfg.closed_loop
     _, _, nominal, _ = models(cfg)
