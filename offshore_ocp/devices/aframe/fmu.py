@@ -163,17 +163,36 @@ def components(cfg, name, controller="pid"):
     return controller_component(cfg, name, controller, plant.notes["initial_outputs"]), plant
 
 
+def predictions(cfg, periods):
+    """The MPC FMU's prediction inputs per sample (by name, arrays over the samples): what the
+    file's predictor gives at each sample j from the MRU record, ``predict(j, delay + N)``."""
+    from ...control.prediction import predictor_from_config
+    sc = scenario(cfg)
+    law = PredictedMotionLaw(mpc_law(cfg, sc), sc.period_s, PULLEY, PULLEY_RATES, hermite)
+    mru, m = mru_record(cfg, sc), cfg.closed_loop.mpc
+    predictor = predictor_from_config(m, sc.period_s, (mru.position, mru.velocity), mru.measured, mru.offset)
+    rows = []
+    for j in range(int(periods)):
+        values, rates = predictor.predict(j, law.samples - 1)
+        rows.append(np.r_[values.T.ravel(), rates.T.ravel()])
+    return dict(zip(law.names, np.column_stack(rows)))
+
+
 def reference_run(cfg, periods, controller="pid"):
     """The loop engine's run of the file's controller and plant over ``periods`` (compiled,
     as ``ocp operability`` runs it): (engine, Y, U, X, measured sensor channels)."""
+    from .simulate import mpc_prediction_columns
     sc = scenario(cfg)
     plant = plant_model(sc)
-    law = pid_law(cfg, sc)
+    law = pid_law(cfg, sc) if controller == "pid" else mpc_law(cfg, sc)
     engine = loop_engine(plant, law, sc.period_s, sc.substeps, STATE_NAMES, len(plant.p) - 3, SENSORS,
                          sc.delay_periods)
     columns = sea_table(cfg, sc, plant)[:, :periods]
+    sensors = columns[len(plant.p) - 3:]
+    if controller == "mpc":
+        columns = np.vstack([columns, mpc_prediction_columns(cfg, sc, mru_record(cfg, sc), law)[:, :periods]])
     fixed = plant.param_values[:3]
     acc0 = engine.initial_acc(plant.x0, law.initial_state(), fixed, columns[:, 0])
     (acc, out), = run_compiled(engine, acc0, fixed, [columns])
     Y, U, _, X = engine.split(out)
-    return engine, Y, U, X, columns[len(plant.p) - 3:]
+    return engine, Y, U, X, sensors
