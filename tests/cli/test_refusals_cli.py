@@ -18,6 +18,7 @@ VERBS = {
     "vessel": ("aframe_mpc.yaml", []),
     "operability": ("aframe_operability.yaml", ["--workers", "0"]),
     "codegen": ("aframe_mpc.yaml", []),
+    "export-fmu": ("aframe_mpc.yaml", []),
 }
 
 
@@ -65,7 +66,7 @@ def test_bad_out_is_refused_before_any_work(tmp_path, problem, capsys, verb):
         assert len(err.strip().splitlines()) == 1 and "--out" in err, (name, err)
         assert stdout == "" and time.perf_counter() - start < 20, name       # refused before the work
         assert all(p.read_bytes() == b for p, b in before.items()), name
-    if verb != "codegen":                                   # codegen wants an empty folder anyway
+    if verb not in ("codegen", "export-fmu"):               # these want an empty folder anyway
         code, _, err = run_cli([verb, path, "--out", holder, *VERBS[verb][1]], capsys)
         assert code == 2 and "is not a regular file" in err, err
     assert no_hidden_folders(tmp_path)
