@@ -1,13 +1,16 @@
 """``ocp export-fmu --controller mpc`` (A-frame): the MPC as sqp-rti on hpipm in an FMU, its
 motion prediction as inputs. FMPy runs it on the loop's measurements and the file's
 predictor's output per sample, and its commands equal the loop engine's real-time
-iteration's (``control/rti_law.py``) to 1e-9 over 60 s."""
+iteration's (``control/rti_law.py``) to 1e-9 over 60 s; under valgrind (when the machine
+has it) its binary with hpipm inside is instantiated, stepped, rolled back, reset and freed
+twice without a leak."""
 import shutil
 
 import numpy as np
 import pytest
 import yaml
 from conftest import problem_data
+from valgrind_lifecycle import check_lifecycle
 
 EQUAL = 1e-9
 SECONDS = 60.0
@@ -45,3 +48,5 @@ def test_fmpy_runs_the_mpc_as_the_engine_does(tmp_path):
                           output=["drum_acceleration"])
     assert np.abs(U[0]).max() > 0.1
     assert np.abs(result["drum_acceleration"] - U[0]).max() <= EQUAL
+    if shutil.which("valgrind"):
+        check_lifecycle(fmu, tmp_path, steps=20)

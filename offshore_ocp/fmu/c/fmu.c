@@ -384,9 +384,9 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real t, fmi2Real h, fmi2Boolean no
     if (!c) return fmi2Error;
     if (c->s.phase != STEPPING) return refuse(c, "fmi2DoStep: the instance is not initialised (or terminated)");
     if (fabs(h - PERIOD) > 1e-9 * PERIOD)
-        return refuse(c, "fmi2DoStep: communication step %.17g s: this FMU steps at its period %.17g s only", h, PERIOD);
+        return refuse(c, "fmi2DoStep: communication step %.9g s: this FMU steps at its period %.9g s only", h, PERIOD);
     if (fabs(t - c->s.time) > 1e-9 * (PERIOD + fabs(t)))
-        return refuse(c, "fmi2DoStep: currentCommunicationPoint %.17g s: the instance is at %.17g s", t, c->s.time);
+        return refuse(c, "fmi2DoStep: currentCommunicationPoint %.9g s: the instance is at %.9g s", t, c->s.time);
 #if TABLE_ROWS > 0
     if (c->s.k + 1 >= TABLE_COLS)
         return refuse(c, "fmi2DoStep: t = %g s: the sea in this FMU ends at %g s (closed_loop.duration_s)",
