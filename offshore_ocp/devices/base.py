@@ -20,8 +20,9 @@ The modules a verb names, inside the device's package:
   MPC step ``ocp codegen`` writes as C;
 - ``vessel``: ``view(cfg, sea=None) -> VesselView`` (``analysis/vessel_response.py``): the file's
   RAO table, its sea (or ``sea``) and the device's points on the deck, for ``ocp vessel``;
-- ``fmu``: ``components(cfg, name, controller) -> (controller, plant)``, the
-  :class:`~offshore_ocp.fmu.component.Component` pair ``ocp export-fmu`` writes as FMUs.
+- ``fmu``: ``components(cfg, name, controller) -> {instance name: Component}`` (controller,
+  plant, ...: :class:`~offshore_ocp.fmu.component.Component`), what ``ocp export-fmu`` writes
+  as FMUs.
 """
 import importlib
 from dataclasses import dataclass, field

@@ -95,3 +95,16 @@ def plant_functions(identifier, model, period, substeps, measured, n_sensors, n_
     step = ca.Function(f"{identifier}_step", [x, u, par, col, col_next], [x_next, outputs(x_next, u, col_next)],
                        ["state", "inputs", "parameters", "column", "next_column"], ["next_state", "outputs"])
     return init, step, model.nx
+
+
+def table_functions(identifier, n_rows):
+    """(init, step) of a component that outputs its table's column k at t_k (a replay)."""
+    col = ca.SX.sym("column", n_rows)
+    col_next = ca.SX.sym("next_column", n_rows)
+    none = ca.SX.sym("inputs", 0)
+    init = ca.Function(f"{identifier}_init", [none, ca.SX.sym("parameters", 0), col], [ca.SX(0, 1), col],
+                       ["inputs", "parameters", "column"], ["state", "outputs"])
+    step = ca.Function(f"{identifier}_step", [ca.SX.sym("state", 0), none, ca.SX.sym("parameters", 0), col, col_next],
+                       [ca.SX(0, 1), col_next], ["state", "inputs", "parameters", "column", "next_column"],
+                       ["next_state", "outputs"])
+    return init, step, 0

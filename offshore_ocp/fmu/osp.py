@@ -1,40 +1,54 @@
-"""OspSystemStructure.xml: the controller and the plant FMUs connected for DNV's Open
-Simulation Platform (libcosim's fixed-step master, one base step = the controller's period)."""
+"""OspSystemStructure.xml: the FMUs of an export connected for DNV's Open Simulation Platform
+(libcosim's fixed-step master, one base step = the controller's period): every input of
+each to the one output of another of the same name."""
 from xml.etree import ElementTree as ET
 
 NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 
 
-def unconnected(controller, plant):
-    """The inputs of either that the other does not output, by name."""
-    plant_out = {v.name for v in plant.outputs}
-    ctl_out = {v.name for v in controller.outputs}
-    return ([v.name for v in controller.inputs if v.name not in plant_out]
-            + [v.name for v in plant.inputs if v.name not in ctl_out])
+def _sources(simulators):
+    found = {}
+    for name, c in simulators.items():
+        for v in c.outputs:
+            found.setdefault(v.name, []).append(name)
+    return found
 
 
-def connections(controller, plant):
-    """(source simulator, name, target simulator, name) of every controller input the plant
-    outputs and every plant input the controller outputs, by name."""
-    missing = unconnected(controller, plant)
+def unconnected(simulators):
+    """``(simulator, input)`` of every input no other simulator outputs."""
+    sources = _sources(simulators)
+    return [(name, v.name) for name, c in simulators.items() for v in c.inputs
+            if not [s for s in sources.get(v.name, []) if s != name]]
+
+
+def connections(simulators):
+    """(source simulator, name, target simulator, name) of every input, by name;
+    ``simulators``: {instance name: Component}."""
+    missing = unconnected(simulators)
     if missing:
-        raise ValueError(f"the plant and the controller do not connect: nothing outputs {', '.join(missing[:3])}"
+        raise ValueError(f"the FMUs do not connect: nothing outputs {', '.join(n for _, n in missing[:3])}"
                          + (f" and {len(missing) - 3} more" if len(missing) > 3 else ""))
-    return ([("plant", v.name, "controller", v.name) for v in controller.inputs]
-            + [("controller", v.name, "plant", v.name) for v in plant.inputs])
+    sources = _sources(simulators)
+    links = []
+    for name, c in simulators.items():
+        for v in c.inputs:
+            (source,) = [s for s in sources[v.name] if s != name]
+            links.append((source, v.name, name, v.name))
+    return links
 
 
-def system_structure(controller, plant, controller_file, plant_file):
+def system_structure(simulators, files):
+    """The XML of ``simulators`` ({instance name: Component}) in ``files`` ({instance name: .fmu})."""
+    period = next(iter(simulators.values())).period
     root = ET.Element("OspSystemStructure", {"xmlns": NAMESPACE, "version": "0.1"})
     ET.SubElement(root, "StartTime").text = "0.0"
-    ET.SubElement(root, "BaseStepSize").text = repr(float(controller.period))
+    ET.SubElement(root, "BaseStepSize").text = repr(float(period))
     ET.SubElement(root, "Algorithm").text = "fixedStep"
     sims = ET.SubElement(root, "Simulators")
-    ET.SubElement(sims, "Simulator", {"name": "controller", "source": controller_file,
-                                      "stepSize": repr(float(controller.period))})
-    ET.SubElement(sims, "Simulator", {"name": "plant", "source": plant_file, "stepSize": repr(float(plant.period))})
+    for name, c in simulators.items():
+        ET.SubElement(sims, "Simulator", {"name": name, "source": files[name], "stepSize": repr(float(c.period))})
     links = ET.SubElement(root, "Connections")
-    for src, a, dst, b in connections(controller, plant):
+    for src, a, dst, b in connections(simulators):
         conn = ET.SubElement(links, "VariableConnection")
         ET.SubElement(conn, "Variable", {"simulator": src, "name": a})
         ET.SubElement(conn, "Variable", {"simulator": dst, "name": b})

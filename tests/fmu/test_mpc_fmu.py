@@ -1,7 +1,9 @@
 """``ocp export-fmu --controller mpc`` (A-frame): the MPC as sqp-rti on hpipm in an FMU, its
 motion prediction as inputs. FMPy runs it on the loop's measurements and the file's
 predictor's output per sample, and its commands equal the loop engine's real-time
-iteration's (``control/rti_law.py``) to 1e-9 over 60 s; under valgrind (when the machine
+iteration's (``control/rti_law.py``) to 1e-9 over 60 s; libcosim runs controller, plant and
+the predictor's replay from OspSystemStructure.xml and the load's height equals the
+engine's, ``ocp simulate``'s and ``ocp simulate --compiled``'s to 1e-9; under valgrind (when the machine
 has it) its binary with hpipm inside is instantiated, stepped, rolled back, reset and freed
 twice without a leak."""
 import shutil
@@ -30,9 +32,10 @@ def test_fmpy_runs_the_mpc_as_the_engine_does(tmp_path):
                                                                          "closed_loop.mpc.solver": "sqp-rti"})))
     assert main(["export-fmu", str(problem), "--out", str(tmp_path / "fmu"), "--controller", "mpc"]) == 0
     out = tmp_path / "fmu"
-    assert sorted(p.name for p in out.iterdir()) == ["README.md", "rti_controller.fmu", "rti_plant.fmu"]
+    assert sorted(p.name for p in out.iterdir()) == ["OspSystemStructure.xml", "README.md", "rti_controller.fmu",
+                                                     "rti_plant.fmu", "rti_predictor.fmu"]
     fmu = out / "rti_controller.fmu"
-    assert validate_fmu(str(fmu)) == []
+    assert validate_fmu(str(fmu)) == [] and validate_fmu(str(out / "rti_predictor.fmu")) == []
     cfg = _load(problem)
     T = cfg.closed_loop.period_s
     n = int(round(SECONDS / T))
@@ -48,5 +51,47 @@ def test_fmpy_runs_the_mpc_as_the_engine_does(tmp_path):
                           output=["drum_acceleration"])
     assert np.abs(U[0]).max() > 0.1
     assert np.abs(result["drum_acceleration"] - U[0]).max() <= EQUAL
+    load_z = _cosimulated(out, "load_z", n)
+    assert np.abs(load_z - X[STATE_NAMES.index("load_z")]).max() <= EQUAL
+    assert X[STATE_NAMES.index("load_z")].std() > 1e-3
+    assert np.abs(load_z - _simulated(problem, tmp_path, cfg, n)).max() <= EQUAL
+    assert np.abs(load_z - _simulated(problem, tmp_path, cfg, n, compiled=True)).max() <= EQUAL
     if shutil.which("valgrind"):
         check_lifecycle(fmu, tmp_path, steps=20)
+
+
+def _simulated(problem, tmp, cfg, n, compiled=False):
+    """The load's height at t = 0 .. (n - 1) T in what ``ocp simulate`` runs (sqp-rti in
+    Python), or ``ocp simulate --compiled`` (the step ``ocp codegen`` generated, built and
+    loaded back); taken from the run, not trajectories.csv (10 digits)."""
+    from offshore_ocp.cli import main
+    from offshore_ocp.control.compiled_mpc import load_compiled
+    from offshore_ocp.devices.aframe.codegen import controller
+    from offshore_ocp.devices.aframe.simulate import simulate
+    phases = None
+    if compiled:
+        assert main(["codegen", str(problem), "--out", str(tmp / "step"), "--build"]) == 0
+        phases = load_compiled(tmp / "step", *controller(cfg))
+    result, _ = simulate(cfg, "mpc", compiled=phases)
+    S = cfg.closed_loop.substeps
+    assert np.allclose(result.t[::S][:n], np.arange(n) * cfg.closed_loop.period_s)
+    return result.y["load_z"][::S][:n]
+
+
+def _cosimulated(folder, name, n):
+    """The plant's ``name`` at t = 0 .. (n - 1) T when libcosim runs OspSystemStructure.xml."""
+    from libcosimpy.CosimEnums import CosimVariableType
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+    log_output_level(CosimLogLevel.WARNING)
+    ex = CosimExecution.from_osp_config_file(str(folder))
+    series = CosimObserver.create_time_series()
+    ex.add_observer(series)
+    plant = ex.slave_index_from_instance_name("plant")
+    ref = {v.name.decode(): v.reference for v in ex.slave_variables(plant)}[name]
+    series.start_time_series(plant, ref, CosimVariableType.REAL)
+    assert ex.step(n)
+    _, _, values = series.time_series_real_samples(plant, ref, 0, n + 1)
+    assert len(values) == n
+    return np.asarray(values)

@@ -22,7 +22,8 @@ def check_lifecycle(fmu, tmp, steps=40):
     identifier = md.find("CoSimulation").get("modelIdentifier")
     period = md.find("DefaultExperiment").get("stepSize")
     binary = tmp / fmu.stem / "binaries" / "linux64" / f"{identifier}.so"
-    done = subprocess.run(["valgrind", "--leak-check=full", "--errors-for-leak-kinds=definite,indirect",
+    done = subprocess.run(["valgrind", f"--suppressions={HERE / 'loader.supp'}", "--leak-check=full",
+                           "--errors-for-leak-kinds=definite,indirect",
                            "--error-exitcode=3", str(harness), str(binary), md.get("guid"), period, str(steps)],
                           capture_output=True, text=True, timeout=900)
     assert done.returncode == 0, done.stderr[-2000:] + done.stdout[-2000:]

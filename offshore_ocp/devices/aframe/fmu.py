@@ -6,6 +6,10 @@ inputs the plant's states and the MRU channels it reads; output the drum acceler
 parameters the gains, the depth target and the drive limits (the derivative gain stays
 as the file has it: whether the law has a derivative term is its structure).
 
+MPC (``mpc``): the real-time iteration of ``simulate.mpc_law`` with its motion prediction as
+inputs (``fmu/predicted_motion.py``), and a third component, the file's predictor run on the
+file's MRU record at export and replayed, so that the three connect as ``ocp simulate``'s loop.
+
 Plant: the file's plant (``closed_loop.plant`` mismatch) in the file's sea, the pulley's
 exact motion and the MRU's noisy channels per period as ``ocp simulate`` makes them, for
 ``closed_loop.duration_s``; input the drum acceleration; outputs the measured channels, the
@@ -16,7 +20,7 @@ import numpy as np
 
 from ...control.loop_engine import loop_engine, run_compiled
 from ...fmu.component import Component, Variable
-from ...fmu.discrete import controller_functions, plant_functions, read_names
+from ...fmu.discrete import controller_functions, plant_functions, read_names, table_functions
 from ...fmu.predicted_motion import PredictedMotionLaw
 from ...motion.pulley_input import interval_inputs
 from .heave_pid import SymbolicFeedforwardPid
@@ -123,8 +127,7 @@ def mpc_component(cfg, name, initial):
     init, step, ns = controller_functions(ident, law, names, ca.MX.sym("parameters", 0), sc.period_s,
                                           sc.delay_periods)
     qp = law.law.layout
-    inputs = tuple(_variable(n, initial.get(n, initial.get(n[len("predicted_"):].rsplit("_", 1)[0], 0.0)))
-                   for n in names)
+    inputs = tuple(_variable(n, initial.get(n, 0.0)) for n in names)
     cas = casadi_dir()
     link = (f"-I{cas}/include", f"-L{cas}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{cas}")
     return Component(ident, f"{cfg.name}: the MPC as sqp-rti on hpipm ({qp.N} intervals of {sc.period_s} s), "
@@ -157,10 +160,30 @@ def controller_component(cfg, name, controller="pid", initial=None):
                      tunables, init, step, ns, None, output_variability="discrete")
 
 
+def predictor_component(cfg, name):
+    """The file's predictor run on the file's MRU record at export, replayed: at t_k the
+    prediction made at sample k (the MPC's FMU's prediction inputs)."""
+    sc = scenario(cfg)
+    table = predictions(cfg, sc.periods + 1)
+    names = list(table)
+    init, step, ns = table_functions(f"{name}_predictor", len(names))
+    columns = np.vstack([table[n] for n in names])
+    return Component(f"{name}_predictor", f"{cfg.name}: the {cfg.closed_loop.mpc.predictor} predictor's output on "
+                                          "the file's MRU record, computed at export and replayed", sc.period_s, (),
+                     tuple(_variable(n) for n in names), (), init, step, ns, columns,
+                     notes={"initial_outputs": {n: float(table[n][0]) for n in names}})
+
+
 def components(cfg, name, controller="pid"):
-    """(controller, plant) components of the file."""
-    plant = plant_component(cfg, name)
-    return controller_component(cfg, name, controller, plant.notes["initial_outputs"]), plant
+    """{instance name: Component} of the file: controller, plant and, for the MPC, the
+    replay of its predictor."""
+    if controller not in CONTROLLERS:
+        raise ValueError(f"--controller {controller}: the A-frame's controller FMU holds {', '.join(CONTROLLERS)}")
+    parts = {"plant": plant_component(cfg, name)}
+    if controller == "mpc":
+        parts["predictor"] = predictor_component(cfg, name)
+    initial = {k: v for c in parts.values() for k, v in c.notes["initial_outputs"].items()}
+    return {"controller": controller_component(cfg, name, controller, initial), **parts}
 
 
 def predictions(cfg, periods):

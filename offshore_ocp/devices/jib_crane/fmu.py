@@ -105,8 +105,9 @@ def controller_component(cfg, name, controller="pid", initial=None):
 
 
 def components(cfg, name, controller="pid"):
+    """{instance name: Component} of the file: controller and plant."""
     plant = plant_component(cfg, name)
-    return controller_component(cfg, name, controller, plant.notes["initial_outputs"]), plant
+    return {"controller": controller_component(cfg, name, controller, plant.notes["initial_outputs"]), "plant": plant}
 
 
 def reference_run(cfg, periods):
