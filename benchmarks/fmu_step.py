@@ -1,16 +1,21 @@
-"""FMU step time: ``fmi2DoStep`` of the A-frame's controller and plant FMUs (``ocp export-fmu``
-of problems/aframe_mpc.yaml: the feedforward + PID, the plant with 10 RK4 substeps per
-0.1 s) called from C, from FMPy and from libcosim.
+"""FMU step time: ``fmi2DoStep`` of the A-frame's FMUs (``ocp export-fmu`` of
+problems/aframe_mpc.yaml: the feedforward + PID, the MPC as sqp-rti on hpipm, the plant
+with 10 RK4 substeps per 0.1 s) called from C, from FMPy and from libcosim, against the
+replay program of ``ocp codegen`` (the same real-time iteration, called as a library).
 
 - ``C``: ``benchmarks/fmu_step_timer.c`` loads the binary and times each ``fmi2DoStep``
-  (the reference: the FMU's own cost);
+  (the FMU's own cost);
 - ``FMPy``: ``FMU2Slave.doStep`` timed per call from Python (ctypes);
 - ``libcosim``: the FMU alone as a slave of ``CosimExecution.from_step_size``, each
-  ``step(1)`` timed (the master's bookkeeping included); and ``libcosim, both``: the two
-  FMUs of ``OspSystemStructure.xml`` connected, per ``step(1)``.
+  ``step(1)`` timed (the master's bookkeeping included); ``libcosim, all``: the FMUs of
+  ``OspSystemStructure.xml`` connected, per ``step(1)``;
+- ``C replay (ocp codegen)``: the MPC's preparation + feedback per sample in ``replay``
+  on the record of ``ocp simulate --solver sqp-rti --record`` (its own timer; the sum of
+  the two medians and of the two p99s).
 
-Each run steps the file's 600 s (6000 steps) from its start values; median and p99 in
-microseconds.
+The PID and the plant step from their start values; the MPC's FMU gets, before each step,
+the loop's states and the file's predictor's output (as in the co-simulation), the same
+run ``replay`` gets. Median and p99 in microseconds.
 """
 import json
 import shutil
@@ -51,7 +56,22 @@ def in_c(fmu, tmp, steps):
     return dict(zip(("median_us", "p99_us", "max_us"), map(float, out)))
 
 
-def in_fmpy(fmu, tmp, steps):
+def in_c_with_inputs(fmu, tmp, steps, rows):
+    path = tmp / f"{fmu.stem}_inputs.txt"
+    np.savetxt(path, rows, fmt="%.17g")
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(tmp / fmu.stem)
+        guid = ET.fromstring(z.read("modelDescription.xml")).get("guid")
+    timer = tmp / "fmu_step_timer"
+    if not timer.exists():
+        subprocess.run(["cc", "-O2", str(TIMER), f"-I{HEADERS}", "-o", str(timer), "-ldl", "-lm"], check=True)
+    binary = tmp / fmu.stem / "binaries" / "linux64" / f"{fmu.stem}.so"
+    out = subprocess.run([str(timer), str(binary), guid, str(PERIOD), str(steps), str(path), str(rows.shape[1])],
+                         capture_output=True, text=True, check=True).stdout.split()
+    return dict(zip(("median_us", "p99_us", "max_us"), map(float, out)))
+
+
+def in_fmpy(fmu, tmp, steps, rows=None):
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
     md = read_model_description(str(fmu))
@@ -60,9 +80,14 @@ def in_fmpy(fmu, tmp, steps):
     slave.instantiate()
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
+    refs = list(range(rows.shape[1])) if rows is not None else []
+    if rows is not None:
+        slave.setReal(refs, list(rows[0]))
     slave.exitInitializationMode()
     times = []
     for k in range(steps):
+        if rows is not None:
+            slave.setReal(refs, list(rows[k]))
         t0 = time.perf_counter()
         slave.doStep(k * PERIOD, PERIOD)
         times.append((time.perf_counter() - t0) * 1e6)
@@ -93,6 +118,45 @@ def in_libcosim_both(folder, steps):
     return _stepped(CosimExecution.from_osp_config_file(str(folder)), steps)
 
 
+def mpc_inputs(fmu, steps):
+    """The MPC FMU's inputs per step (rows): the loop's states and the predictor's output."""
+    from fmpy import read_model_description
+
+    from offshore_ocp.devices.aframe.fmu import predictions, reference_run
+    from offshore_ocp.devices.aframe.model import STATE_NAMES
+    from offshore_ocp.io.config import load_config
+    cfg = load_config(PROBLEM)
+    _, _, _, X, _ = reference_run(cfg, steps, "mpc")
+    channels = {**dict(zip(STATE_NAMES, X)), **predictions(cfg, steps)}
+    names = [v.name for v in read_model_description(str(fmu)).modelVariables if v.causality == "input"]
+    return np.column_stack([channels[n] for n in names])
+
+
+def replay_times(tmp, steps):
+    """(preparation + feedback) median and p99 of ocp codegen's replay, us."""
+    import yaml
+
+    from offshore_ocp.cli import main
+    data = yaml.safe_load(PROBLEM.read_text())
+    data["closed_loop"].update(duration_s=steps * PERIOD, settle_s=min(20.0, steps * PERIOD / 2))
+    data["closed_loop"]["mpc"]["solver"] = "sqp-rti"
+    problem = tmp / "aframe_rti.yaml"
+    problem.write_text(yaml.safe_dump(data))
+    assert main(["simulate", str(problem), "--record", "--out", str(tmp / "rec"), "--no-plot", "--no-progress"]) == 0
+    assert main(["codegen", str(problem), "--out", str(tmp / "step"), "--build"]) == 0
+    done = subprocess.run([str(tmp / "step" / "replay"), str(tmp / "rec" / "controller_record.txt")],
+                          capture_output=True, text=True, check=True)
+    phases = {}
+    for line in done.stderr.splitlines():
+        if line.startswith(("preparation:", "feedback:")):
+            name, rest = line.split(":", 1)
+            numbers = [float(w) for w in rest.replace(",", " ").split() if w.replace(".", "", 1).isdigit()]
+            phases[name] = numbers                             # median, p99, max
+    return {"median_us": phases["preparation"][0] + phases["feedback"][0],
+            "p99_us": phases["preparation"][1] + phases["feedback"][1],
+            "max_us": phases["preparation"][2] + phases["feedback"][2]}
+
+
 def measure(steps):
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
@@ -108,9 +172,19 @@ def measure(steps):
                    "libcosim": in_libcosim(fmu, steps)}
             rows.append(row)
             print(json.dumps(row), flush=True)
-        both = {"fmu": "controller + plant", "libcosim, both": in_libcosim_both(tmp / "fmu", steps)}
+        both = {"fmu": "controller + plant", "libcosim, all": in_libcosim_both(tmp / "fmu", steps)}
         rows.append(both)
         print(json.dumps(both), flush=True)
+        assert main(["export-fmu", str(PROBLEM), "--out", str(tmp / "mpc"), "--controller", "mpc"]) == 0
+        fmu = tmp / "mpc" / "aframe_mpc_controller.fmu"
+        inputs = mpc_inputs(fmu, steps)
+        row = {"fmu": "MPC controller (sqp-rti)", "C": in_c_with_inputs(fmu, tmp, steps, inputs),
+               "FMPy": in_fmpy(fmu, tmp, steps, inputs), "C replay (ocp codegen)": replay_times(tmp, steps)}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
+        row = {"fmu": "MPC + plant + predictor", "libcosim, all": in_libcosim_both(tmp / "mpc", steps)}
+        rows.append(row)
+        print(json.dumps(row), flush=True)
     return rows
 
 
@@ -119,7 +193,7 @@ def markdown(rows, env, total_s, steps):
              __doc__.split("\n\n", 1)[1].strip(), "", f"{steps} steps per run.", "",
              "| FMU | called from | median [us] | p99 [us] | max [us] |", "|---|---|---|---|---|"]
     for r in rows:
-        for where in ("C", "FMPy", "libcosim", "libcosim, both"):
+        for where in ("C", "FMPy", "libcosim", "libcosim, all", "C replay (ocp codegen)"):
             if where in r:
                 f = r[where]
                 lines.append(f"| {r['fmu']} | {where} | {f['median_us']:.1f} | {f['p99_us']:.1f} | {f['max_us']:.1f} |")
