@@ -3,7 +3,8 @@ motion prediction as inputs. FMPy runs it on the loop's measurements and the fil
 predictor's output per sample, and its commands equal the loop engine's real-time
 iteration's (``control/rti_law.py``) to 1e-9 over 60 s; libcosim runs controller, plant and
 the predictor's replay from OspSystemStructure.xml and the load's height equals the
-engine's, ``ocp simulate``'s and ``ocp simulate --compiled``'s to 1e-9; under valgrind (when the machine
+engine's, ``ocp simulate``'s and ``ocp simulate --compiled``'s to 1e-9; a saved state rolls
+back exactly; under valgrind (when the machine
 has it) its binary with hpipm inside is instantiated, stepped, rolled back, reset and freed
 twice without a leak."""
 import shutil
@@ -56,8 +57,41 @@ def test_fmpy_runs_the_mpc_as_the_engine_does(tmp_path):
     assert X[STATE_NAMES.index("load_z")].std() > 1e-3
     assert np.abs(load_z - _simulated(problem, tmp_path, cfg, n)).max() <= EQUAL
     assert np.abs(load_z - _simulated(problem, tmp_path, cfg, n, compiled=True)).max() <= EQUAL
+    _check_roll_back(fmu, tmp_path)
     if shutil.which("valgrind"):
         check_lifecycle(fmu, tmp_path, steps=20)
+
+
+def _check_roll_back(fmu, tmp):
+    """A saved state of the MPC (plan, multipliers, delay buffer) rolls back exactly."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    md = read_model_description(str(fmu))
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu), str(tmp / "rollback")),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="rollback")
+    refs = {v.name: v.valueReference for v in md.modelVariables}
+    slave.instantiate()
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+
+    def run(k0, depth):
+        commands = []
+        for k in range(k0, k0 + 5):
+            slave.setReal([refs["load_z"]], [depth + 0.01 * k])
+            slave.doStep(k * 0.1, 0.1)
+            commands.append(slave.getReal([refs["drum_acceleration"]])[0])
+        return commands
+
+    run(0, -300.2)
+    saved = slave.getFMUstate()
+    ahead = run(5, -300.2)
+    slave.setFMUstate(saved)
+    assert run(5, -300.5) != ahead                             # another future, then back
+    slave.setFMUstate(saved)
+    assert run(5, -300.2) == ahead
+    slave.freeFMUstate(saved)
+    slave.freeInstance()
 
 
 def _simulated(problem, tmp, cfg, n, compiled=False):
