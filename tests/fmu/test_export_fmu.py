@@ -254,3 +254,22 @@ def test_export_refusals(exported, write_problem, tmp_path, capsys):
     code, _, err = run(["export-fmu", write_problem(data), "--out", tmp_path / "d"], capsys)
     assert code == 2 and "closed_loop.delay_s" in err and "at least one period" in err
     assert not (tmp_path / "d").exists() and not (tmp_path / "r").exists()
+
+
+@needs_cc
+def test_a_tunable_parameter_is_the_file_changed(exported, reference):
+    """The A-frame PID's target_depth set in the FMU gives the engine's run of the file with
+    that target."""
+    from fmpy import simulate_fmu
+    out, _, cfg = exported
+    if cfg.device != "aframe":
+        pytest.skip("the jib crane's controller has no tunable parameters yet")
+    fmu = out / "heave_controller.fmu"
+    other = cfg.model_copy(update={"target_depth": cfg.target_depth + 0.5})
+    changed = device_module(cfg, "fmu").reference_run(other, reference[2].shape[1])
+    signal = _controller_inputs(fmu, cfg, changed)
+    T, n = cfg.closed_loop.period_s, signal.size
+    result = simulate_fmu(str(fmu), stop_time=(n - 1) * T, step_size=T, output_interval=T, input=signal,
+                          output=["drum_acceleration"], start_values={"target_depth": other.target_depth})
+    assert np.abs(result["drum_acceleration"] - changed[2][0]).max() <= EQUAL
+    assert np.abs(changed[2][0] - reference[2][0]).max() > 1e-3      # the target matters
