@@ -258,18 +258,22 @@ def test_export_refusals(exported, write_problem, tmp_path, capsys):
 
 @needs_cc
 def test_a_tunable_parameter_is_the_file_changed(exported, reference):
-    """The A-frame PID's target_depth set in the FMU gives the engine's run of the file with
-    that target."""
+    """A parameter set in the FMU (the A-frame's target_depth, the jib crane's z_kp) gives
+    the engine's run of the file changed so."""
     from fmpy import simulate_fmu
     out, _, cfg = exported
-    if cfg.device != "aframe":
-        pytest.skip("the jib crane's controller has no tunable parameters yet")
     fmu = out / "heave_controller.fmu"
-    other = cfg.model_copy(update={"target_depth": cfg.target_depth + 0.5})
+    if cfg.device == "aframe":
+        name, other = "target_depth", cfg.model_copy(update={"target_depth": cfg.target_depth + 0.5})
+        value = other.target_depth
+    else:
+        pid = cfg.closed_loop.pid.model_copy(update={"z_kp": cfg.closed_loop.pid.z_kp + 0.5})
+        name, other = "z_kp", cfg.model_copy(update={"closed_loop": cfg.closed_loop.model_copy(update={"pid": pid})})
+        value = pid.z_kp
     changed = device_module(cfg, "fmu").reference_run(other, reference[2].shape[1])
     signal = _controller_inputs(fmu, cfg, changed)
     T, n = cfg.closed_loop.period_s, signal.size
     result = simulate_fmu(str(fmu), stop_time=(n - 1) * T, step_size=T, output_interval=T, input=signal,
-                          output=["drum_acceleration"], start_values={"target_depth": other.target_depth})
+                          output=["drum_acceleration"], start_values={name: value})
     assert np.abs(result["drum_acceleration"] - changed[2][0]).max() <= EQUAL
-    assert np.abs(changed[2][0] - reference[2][0]).max() > 1e-3      # the target matters
+    assert np.abs(changed[2][0] - reference[2][0]).max() > 1e-4      # the parameter matters

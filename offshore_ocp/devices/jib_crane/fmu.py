@@ -4,8 +4,9 @@ as FMU components (``fmu/discrete.py``).
 Controller (``pid``): ``symbolic_feedforward.py``'s law (the quasi-static IK's feedforward,
 the three loop PIDs, the servo law and the drives' limiter) with its delay; inputs the
 plant's states it reads and the MRU's six DOFs and their rates as measured; outputs the
-three drives' accelerations. Its gains stay as the file has them (they enter the law
-through the PID objects' fixed coefficients): export again to change them.
+three drives' accelerations; parameters the loops' proportional gains (``z_kp``,
+``horizontal_kp``). The integral and derivative gains stay as the file has them (whether a
+loop has those terms is the law's structure).
 
 Plant: the file's plant (``closed_loop.plant`` mismatch) on the vessel's motion per period
 (the Hermite data of ``motion/dof_input.py``) and the MRU record of ``ocp simulate``, for
@@ -17,6 +18,7 @@ from ...control.loop_engine import loop_engine, run_compiled
 from ...fmu.component import Component, Variable
 from ...fmu.discrete import controller_functions, plant_functions, read_names
 from ...motion.dof_input import DofInput, interval_inputs
+from .feedforward import AXES
 from .model import PARAM_NAMES, STATE_NAMES
 from .simulate import models, pid_gains, record
 from .symbolic_feedforward import SENSORS, SymbolicIkFeedforwardPid
@@ -52,11 +54,24 @@ def _periods(cfg):
     return int(round(cfg.closed_loop.duration_s / cfg.closed_loop.period_s))
 
 
-def pid_law(cfg, nominal):
+def pid_law(cfg, nominal, par=None):
+    """The file's feedforward + PID; ``par``: symbols of (z_kp, horizontal_kp). The loops'
+    PIDs are unbounded, so the proportional gain enters only as the factor of the error."""
     c, g = cfg.closed_loop, cfg.closed_loop.pid
-    return SymbolicIkFeedforwardPid(nominal, DofInput(c.period_s), c.period_s, _delay(cfg),
-                                    SymbolicLimiter(cfg, nominal), pid_gains(cfg), g.z_filter_rad_s,
-                                    g.servo_bandwidth_rad_s)
+    law = SymbolicIkFeedforwardPid(nominal, DofInput(c.period_s), c.period_s, _delay(cfg),
+                                   SymbolicLimiter(cfg, nominal), pid_gains(cfg), g.z_filter_rad_s,
+                                   g.servo_bandwidth_rad_s)
+    if par is not None:
+        for axis, pid in zip(AXES, law.pids):
+            pid.kp = par[0] if axis == "z" else par[1]
+    return law
+
+
+def _tunables(cfg):
+    g = cfg.closed_loop.pid
+    return (Variable("z_kp", "", "vertical loop: proportional gain (closed_loop.pid.z_kp)", g.z_kp, 0.0, 100.0),
+            Variable("horizontal_kp", "", "radial and tangential loops: proportional gain", g.horizontal_kp,
+                     0.0, 100.0))
 
 
 def sea_table(cfg):
@@ -93,15 +108,17 @@ def controller_component(cfg, name, controller="pid", initial=None):
     import casadi as ca
     c = cfg.closed_loop
     _, _, nominal, _ = models(cfg)
-    law = pid_law(cfg, nominal)
-    names = read_names(law, STATE_NAMES + SENSORS, law.n_state, ca.SX)
+    names = read_names(pid_law(cfg, nominal), STATE_NAMES + SENSORS, pid_law(cfg, nominal).n_state, ca.SX)
+    tunables = _tunables(cfg)
+    par = ca.SX.sym("parameters", len(tunables))
+    law = pid_law(cfg, nominal, par)
     ident = f"{name}_controller"
-    init, step, ns = controller_functions(ident, law, names, ca.SX.sym("parameters", 0), c.period_s, _delay(cfg))
+    init, step, ns = controller_functions(ident, law, names, par, c.period_s, _delay(cfg))
     initial = initial or {}
     return Component(ident, f"{cfg.name}: IK feedforward + PID of the jib crane's three drives, delay "
                             f"{_delay(cfg)} period(s) of {c.period_s} s", c.period_s,
                      tuple(_variable(n, initial.get(n, 0.0)) for n in names), tuple(_variable(n) for n in CONTROLS),
-                     (), init, step, ns, None, output_variability="discrete")
+                     tunables, init, step, ns, None, output_variability="discrete")
 
 
 def components(cfg, name, controller="pid"):
