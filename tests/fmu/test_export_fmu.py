@@ -164,11 +164,10 @@ def _started(slave):
 
 
 @needs_cc
+@pytest.mark.parametrize("exported", ["aframe"], indirect=True)     # the refusals are the wrapper's, shared
 def test_bad_input_is_refused_with_a_logged_line(exported, tmp_path, capsys):
     from fmpy.fmi1 import FMICallException
     out, _, cfg = exported
-    if cfg.device != "aframe":
-        pytest.skip("the A-frame's controller names these variables (the refusals are the wrapper's, shared)")
     slave, refs = _slave(out / "heave_controller.fmu", tmp_path)
     _started(slave)
     T = cfg.closed_loop.period_s
@@ -242,10 +241,9 @@ def test_saved_state_rolls_back_and_reset_starts_again(exported, tmp_path):
 
 
 @needs_cc
+@pytest.mark.parametrize("exported", ["aframe"], indirect=True)     # the verb's refusals, checked once
 def test_export_refusals(exported, write_problem, tmp_path, capsys):
     out, problem, cfg = exported
-    if cfg.device != "aframe":
-        pytest.skip("the refusals are the verb's, shared: checked once")
     code, _, err = run(["export-fmu", problem, "--out", out], capsys)
     assert code == 2 and "exists and is not an empty folder" in err
     code, _, err = run(["export-fmu", write_problem(problem_data("reel_lay.yaml")), "--out", tmp_path / "r"], capsys)
