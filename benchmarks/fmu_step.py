@@ -28,7 +28,8 @@ from pathlib import Path
 from xml.etree import ElementTree as ET
 
 import numpy as np
-from _environment import arguments, environment, header_lines, load_average
+
+from .harness import arguments, environment, header_lines, load_average
 
 ROOT = Path(__file__).resolve().parent.parent
 PROBLEM = ROOT / "problems" / "aframe_mpc.yaml"

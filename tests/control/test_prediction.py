@@ -188,7 +188,7 @@ def test_the_crane_takes_the_other_dofs_by_default():
 def test_the_multistep_predictions_at_once_are_the_calls_one_by_one(cross_order):
     """``predict_many`` refits at the samples where calls one by one would (a repeated
     first sample, as while the delay buffer fills, and a block across refits) and gives
-    their predictions to round-off."""
+    their predictions to the last bit, however the samples are grouped."""
     _, measured = coherent_channels(2600, (1.0, 0.6, 1.4), (0.0, 0.4, 1.0), 0.02, seed=5)
     seen = np.r_[[400, 400, 400], np.arange(400, 2500)]
     one = MultistepPredictor(measured, T, window=300, refit_every=70, cross_order=cross_order)
@@ -196,9 +196,10 @@ def test_the_multistep_predictions_at_once_are_the_calls_one_by_one(cross_order)
     many = MultistepPredictor(measured, T, window=300, refit_every=70, cross_order=cross_order)
     values, rates = many.predict_many(seen, 12)
     assert many.fits == one.fits == 1 + (seen[-1] - 400) // 70
-    for got, want in ((values, [v for v, _ in pairs]), (rates, [r for _, r in pairs])):
-        want = np.asarray(want)
-        assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
+    assert np.array_equal(values, [v for v, _ in pairs]) and np.array_equal(rates, [r for _, r in pairs])
+    tail = MultistepPredictor(measured, T, window=300, refit_every=70, cross_order=cross_order)
+    split = np.vstack([tail.predict_many(seen[:500], 12)[0], tail.predict_many(seen[500:], 12)[0]])
+    assert np.array_equal(split, values)
 
 
 def test_the_fit_from_kept_block_sums_is_the_fit_from_the_window_alone():

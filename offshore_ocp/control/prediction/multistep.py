@@ -130,7 +130,7 @@ class MultistepPredictor(Refitted):
         if self.refit_every < 1 or (order is not None and not MIN_ORDER <= order <= MAX_ORDER):
             raise ValueError(f"multistep predictor: needs refit_every >= 1 and order in "
                              f"[{MIN_ORDER}, {MAX_ORDER}] or None")
-        self._models = None
+        self._models, self._block = None, None
         self._sums = [WindowSums(self.refit_every) for _ in range(self.records[0].shape[1])]
 
     def _others(self, j):
@@ -151,9 +151,30 @@ class MultistepPredictor(Refitted):
         while start < len(ks):
             self.refit_if_due(int(ks[start]), n)
             stop = start + int(np.searchsorted(ks[start:], self._fitted_at + self.refit_every))
-            self._predict_block(ks[start:stop], n, values[start:stop], rates[start:stop])
+            first, block_values, block_rates = self._fitted_block(n)
+            rows = ks[start:stop] - first
+            values[start:stop], rates[start:stop] = block_values[rows], block_rates[rows]
             start = stop
         return values, rates
+
+    def predict(self, k, n):
+        k = k + self.offset
+        self.refit_if_due(k, n)
+        first, values, rates = self._fitted_block(n)
+        return values[k - first].copy(), rates[k - first].copy()
+
+    def _fitted_block(self, n):
+        """(first sample, values, rates) of the predictions at every sample the last fit
+        serves, computed once per fit: one product per channel, so every way of asking
+        (one sample, many, in any grouping) gets the same numbers to the last bit."""
+        if self._block is None or self._block[0] != self.fits:
+            first = self._fitted_at
+            ks = np.arange(first, min(first + self.refit_every, self.records[0].shape[0]))
+            shape = (len(ks), n + 1, self.records[0].shape[1])
+            values, rates = np.empty(shape), np.empty(shape)
+            self._predict_block(ks, n, values, rates)
+            self._block = (self.fits, first, values, rates)
+        return self._block[1:]
 
     def _predict_block(self, ks, n, values, rates):
         channels = self.records[0].shape[1]
@@ -169,22 +190,3 @@ class MultistepPredictor(Refitted):
             values[:, 0, j] = model.now_value[0] + r @ model.now_value[1]
             rates[:, 0, j] = model.now_rate[0] + r @ model.now_rate[1]
             values[:, 1:, j], rates[:, 1:, j] = ahead[:, :n], ahead[:, n:]
-
-    def predict(self, k, n):
-        k = k + self.offset
-        self.refit_if_due(k, n)
-        channels = self.records[0].shape[1]
-        values, rates = np.empty((n + 1, channels)), np.empty((n + 1, channels))
-        for j, model in enumerate(self._models):
-            if model is None:
-                values[:, j], rates[:, j] = self.records[0][k, j], self.records[1][k, j]
-                continue
-            own = [rec[k - model.p + 1:k + 1, j][::-1] for rec in self.records]
-            cross = [rec[k - model.q + 1:k + 1, i][::-1] for rec in self.records for i in range(channels)
-                     if i != j] if model.q else []
-            r = np.concatenate(own + cross) - model.mean_r
-            ahead = model.mean_t + r @ model.b
-            values[0, j] = model.now_value[0] + r @ model.now_value[1]
-            rates[0, j] = model.now_rate[0] + r @ model.now_rate[1]
-            values[1:, j], rates[1:, j] = ahead[:n], ahead[n:]
-        return values, rates
