@@ -441,7 +441,7 @@ def parser():
     f.add_argument("--out", required=True, help="an empty or new folder for the FMUs")
     f.add_argument("--controller", choices=("pid", "mpc"), default="pid",
                    help="the controller FMU's law: the feedforward + PID, or the MPC as sqp-rti with its motion "
-                        "prediction as inputs (A-frame)")
+                        "prediction as inputs")
     f.set_defaults(func=cmd_export_fmu)
     o = sub.add_parser("operability", help="limiting Hs per Tp and heading, and workability, over the file's "
                                            "operability grid (on Dask)")

@@ -14,7 +14,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from ..control.codegen import complete_hpipm_arguments
+from ..control.codegen import casadi_dir, complete_hpipm_arguments
 from .model_description import model_description
 
 C_DIR = Path(__file__).with_name("c")
@@ -24,6 +24,12 @@ CFLAGS = ("-O2", "-ffp-contract=off", "-fPIC", "-fvisibility=hidden")
 SOURCES = ("fmu.c", "fmu_functions.c", "fmu_table.c")
 PLATFORMS = {("Linux", "x86_64"): ("linux64", ".so"), ("Linux", "aarch64"): ("linux64", ".so"),
              ("Darwin", "x86_64"): ("darwin64", ".dylib"), ("Darwin", "arm64"): ("darwin64", ".dylib")}
+
+
+def hpipm_link():
+    """The compiler's arguments that link hpipm and BLASFEO from CasADi's installed wheel."""
+    cas = casadi_dir()
+    return (f"-I{cas}/include", f"-L{cas}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{cas}")
 
 
 def binary_platform():

@@ -11,6 +11,9 @@ max(k - d, 0), as the loop engine's MPC does; from it this law builds the RTI's 
 does, with min(k, d) carry steps.
 """
 import casadi as ca
+import numpy as np
+
+from ..control.rti_law import predictions
 
 
 def prediction_names(channels, rate_channels, samples):
@@ -19,14 +22,30 @@ def prediction_names(channels, rate_channels, samples):
             + tuple(f"predicted_{c}_{s}" for c in rate_channels for s in range(samples)))
 
 
+def hermite_inputs(values, rates):
+    """The per-interval inputs of a cubic Hermite motion (``motion/hermite.py``'s
+    ``interval_inputs``: q_0, q'_0, q_1, q'_1 per column) in CasADi operations, from
+    (samples x channels) values and rates."""
+    return ca.vertcat(values[:-1, :].T, rates[:-1, :].T, values[1:, :].T, rates[1:, :].T)
+
+
+def predicted_inputs(predictor, law, periods):
+    """{input name: array over samples 0 .. periods - 1} of a :class:`PredictedMotionLaw`:
+    at sample j what ``predictor`` gives from the MRU's record up to j, j .. j + d + N."""
+    values, rates = predictions(predictor, np.arange(int(periods)), law.samples - 1)
+    rows = [np.r_[v.T.ravel(), r.T.ravel()] for v, r in zip(values, rates)]
+    return dict(zip(law.names, np.column_stack(rows)))
+
+
 class PredictedMotionLaw:
     """``step(t, m, memory) -> (command, next memory, log)`` of ``law`` (an RtiLaw) whose
     inputs are made from the predicted channels in ``m``; ``hermite(values, rates)`` turns
-    (samples x channels) values and rates into the model's per-interval motion inputs."""
+    (samples x channels) values and rates into the model's per-interval motion inputs (the
+    cubic Hermite data of ``motion/hermite.py`` unless told)."""
 
     symbol = ca.MX
 
-    def __init__(self, law, period, channels, rate_channels, hermite):
+    def __init__(self, law, period, channels, rate_channels, hermite=hermite_inputs):
         self.law, self.period = law, float(period)
         self.d, self.N = law.delay, law.layout.N
         self.samples = self.d + self.N + 1

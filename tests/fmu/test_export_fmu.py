@@ -251,7 +251,11 @@ def test_export_refusals(exported, write_problem, tmp_path, capsys):
     data = problem_data("aframe_mpc.yaml", **{"closed_loop.duration_s": 30.0, "closed_loop.delay_s": 0.0})
     code, _, err = run(["export-fmu", write_problem(data), "--out", tmp_path / "d"], capsys)
     assert code == 2 and "closed_loop.delay_s" in err and "at least one period" in err
-    assert not (tmp_path / "d").exists() and not (tmp_path / "r").exists()
+    data = problem_data("jib_crane_mpc.yaml", **{"closed_loop.mpc.solver": "sqp-rti",
+                                                 "closed_loop.mpc.qp_solver": "qrqp"})
+    code, _, err = run(["export-fmu", write_problem(data), "--out", tmp_path / "q", "--controller", "mpc"], capsys)
+    assert code == 2 and "closed_loop.mpc.qp_solver: qrqp" in err and "links hpipm" in err
+    assert not any((tmp_path / d).exists() for d in ("d", "r", "q"))
 
 
 @needs_cc

@@ -21,7 +21,8 @@ import numpy as np
 from ...control.loop_engine import loop_engine, run_compiled
 from ...fmu.component import Component, Variable
 from ...fmu.discrete import controller_functions, plant_functions, read_names, table_functions
-from ...fmu.predicted_motion import PredictedMotionLaw
+from ...fmu.package import hpipm_link
+from ...fmu.predicted_motion import PredictedMotionLaw, predicted_inputs
 from ...motion.pulley_input import interval_inputs
 from .heave_pid import FeedforwardPid
 from .loop import plant_model
@@ -112,28 +113,20 @@ def plant_component(cfg, name):
                      init, step, ns, table, notes={"initial_outputs": dict(zip(out_names, np.asarray(y0).ravel()))})
 
 
-def hermite(values, rates):
-    """:func:`~offshore_ocp.motion.pulley_input.interval_inputs` in CasADi operations."""
-    return ca.vertcat(values[:-1, :].T, rates[:-1, :].T, values[1:, :].T, rates[1:, :].T)
-
-
 def mpc_component(cfg, name, initial):
     """The MPC as sqp-rti (``simulate.mpc_law``) with its prediction as inputs."""
-    from ...control.codegen import casadi_dir
     sc = scenario(cfg)
-    law = PredictedMotionLaw(mpc_law(cfg, sc), sc.period_s, PULLEY, PULLEY_RATES, hermite)
+    law = PredictedMotionLaw(mpc_law(cfg, sc), sc.period_s, PULLEY, PULLEY_RATES)
     names = STATE_NAMES + law.names
     ident = f"{name}_controller"
     init, step, ns = controller_functions(ident, law, names, ca.MX.sym("parameters", 0), sc.period_s,
                                           sc.delay_periods)
     qp = law.law.layout
     inputs = tuple(_variable(n, initial.get(n, 0.0)) for n in names)
-    cas = casadi_dir()
-    link = (f"-I{cas}/include", f"-L{cas}", "-lhpipm", "-lblasfeo", f"-Wl,-rpath,{cas}")
     return Component(ident, f"{cfg.name}: the MPC as sqp-rti on hpipm ({qp.N} intervals of {sc.period_s} s), "
                             f"its prediction as inputs, delay {sc.delay_periods} period(s)", sc.period_s, inputs,
                      (_variable("drum_acceleration"),), (), init, step, ns, None, output_variability="discrete",
-                     link=link, notes={"qp_solver": "hpipm", "prediction": law})
+                     link=hpipm_link(), notes={"qp_solver": "hpipm", "prediction": law})
 
 
 def controller_component(cfg, name, controller="pid", initial=None):
@@ -191,14 +184,10 @@ def predictions(cfg, periods):
     file's predictor gives at each sample j from the MRU record, ``predict(j, delay + N)``."""
     from ...control.prediction import predictor_from_config
     sc = scenario(cfg)
-    law = PredictedMotionLaw(mpc_law(cfg, sc), sc.period_s, PULLEY, PULLEY_RATES, hermite)
+    law = PredictedMotionLaw(mpc_law(cfg, sc), sc.period_s, PULLEY, PULLEY_RATES)
     mru, m = mru_record(cfg, sc), cfg.closed_loop.mpc
     predictor = predictor_from_config(m, sc.period_s, (mru.position, mru.velocity), mru.measured, mru.offset)
-    rows = []
-    for j in range(int(periods)):
-        values, rates = predictor.predict(j, law.samples - 1)
-        rows.append(np.r_[values.T.ravel(), rates.T.ravel()])
-    return dict(zip(law.names, np.column_stack(rows)))
+    return predicted_inputs(predictor, law, periods)
 
 
 def reference_run(cfg, periods, controller="pid"):
