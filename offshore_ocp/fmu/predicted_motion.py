@@ -31,9 +31,15 @@ def hermite_inputs(values, rates):
 
 def predicted_inputs(predictor, law, periods):
     """{input name: array over samples 0 .. periods - 1} of a :class:`PredictedMotionLaw`:
-    at sample j what ``predictor`` gives from the MRU's record up to j, j .. j + d + N."""
-    values, rates = predictions(predictor, np.arange(int(periods)), law.samples - 1)
-    rows = [np.r_[v.T.ravel(), r.T.ravel()] for v, r in zip(values, rates)]
+    at sample j what ``predictor`` gives from the MRU's record up to j, j .. j + d + N.
+    The predictor is asked at the samples the loop engine's columns ask it at
+    (:func:`~offshore_ocp.control.rti_law.prediction_columns`: max(k - d, 0) at period k),
+    so that the blocks it predicts at once, and with them the last bits of every prediction,
+    are the engine's: the MPC's plan can amplify a difference in the last bit."""
+    d = law.d
+    seen = np.maximum(np.arange(int(periods) + d) - d, 0)
+    values, rates = predictions(predictor, seen, law.samples - 1)
+    rows = [np.r_[v.T.ravel(), r.T.ravel()] for v, r in zip(values[d:], rates[d:])]
     return dict(zip(law.names, np.column_stack(rows)))
 
 
