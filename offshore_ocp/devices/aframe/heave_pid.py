@@ -46,7 +46,8 @@ class FeedforwardPid:
         return [0.0] * self.n_state
 
     def _pid(self, y, state):
-        """One PID.update(0, y): (output, integral, derivative, y)."""
+        """One PID.update(0, y): (output, next integral, next derivative); the next previous
+        measurement is ``y`` itself."""
         integral, derivative, y_prev, started = state[0], state[1], state[2], state[3]
         h = self.period
         if self.kd:
