@@ -7,17 +7,26 @@ from pathlib import Path
 
 from .fmu.osp import system_structure
 from .fmu.package import binary_platform, write_fmu
+from .io.output_folder import NAME_MAX
 from .version import __version__
 
 VERB = "fmu"
 OSP_FILE = "OspSystemStructure.xml"
 PARTS = ("controller", "plant", "predictor")
+#: the numbers the FMUs' tables may hold: they are compiled in as C initialisers (about 20
+#: bytes of source each), which the C compiler takes into memory whole
+MAX_TABLE_VALUES = 2_000_000
+#: the periods an FMU's table may cover (one column each), checked before the tables are
+#: built: an hour at 10 Hz
+MAX_PERIODS = 36_000
 
 
 def fmu_names(stem):
-    """The C identifier the FMUs are named by (the problem file's stem)."""
-    name = re.sub(r"\W", "_", stem)
-    return name if name[:1].isalpha() else f"fmu_{name}"
+    """The C identifier the FMUs are named by: the problem file's stem in ASCII letters and
+    digits, each other run of characters one underscore (CasADi's function names take no
+    two in a row), starting with a letter."""
+    name = re.sub(r"[^A-Za-z0-9]+", "_", stem).strip("_")
+    return name if name[:1].isalpha() else f"fmu_{name}".rstrip("_")
 
 
 def outputs(name):
@@ -95,6 +104,10 @@ def run_export_fmu(args, load, input_error):
         raise input_error(f"{args.file}: ocp export-fmu: {cfg.device} has no FMU export; the devices with one: "
                           f"{', '.join(offering(VERB))}")
     name = fmu_names(Path(args.file).stem)
+    longest = max(outputs(name), key=len)
+    if len(longest) > NAME_MAX:
+        raise input_error(f"{args.file}: the FMUs are named by the file's name: {longest[:24]}... would be "
+                          f"{len(longest)} bytes, longer than {NAME_MAX}; name the file shorter")
     try:
         out = output_folder(args.out, None, outputs(name), problem_file=args.file)
         binary_platform()
@@ -105,11 +118,22 @@ def run_export_fmu(args, load, input_error):
     compiler = shutil.which("cc")
     if compiler is None:
         raise input_error("ocp export-fmu: no C compiler (cc) on this machine; the FMUs' binaries are built with it")
+    loop = cfg.closed_loop
+    periods = round(loop.duration_s / loop.period_s)
+    if periods > MAX_PERIODS:
+        raise input_error(f"{args.file}: closed_loop.duration_s: {loop.duration_s:g} s of {loop.period_s:g} s periods "
+                          f"are {periods:,} periods, more than an FMU's table covers ({MAX_PERIODS:,}); "
+                          "export a shorter loop")
     try:
         parts = device.module(VERB).components(cfg, name, args.controller)
         structure = system_structure(parts, {k: f"{name}_{k}.fmu" for k in parts})
     except (ValueError, KeyError) as err:
         raise input_error(f"{args.file}: {err}") from None
+    values = sum(0 if c.table is None else c.table.size for c in parts.values())
+    if values > MAX_TABLE_VALUES:
+        raise input_error(f"{args.file}: closed_loop.duration_s: {loop.duration_s:g} s of {loop.period_s:g} s periods "
+                          f"give the FMUs tables of {values:,} numbers, more than {MAX_TABLE_VALUES:,} (C source "
+                          "a compiler takes in a minute); export a shorter loop")
     files = {k: f"{name}_{k}.fmu" for k in parts}
     try:
         with AtomicOutput(out) as tmp:

@@ -5,9 +5,12 @@
 outputs at t_{k+1} from those at t_k. ``table`` (rows x columns) is per-period data the
 component carries (a plant's sea), or None.
 """
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
+
+C_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 
 @dataclass(frozen=True)
@@ -46,5 +49,5 @@ class Component:
         twice = sorted({n for n in names if names.count(n) > 1})
         if twice:
             raise ValueError(f"{self.identifier}: variables named twice: {', '.join(twice)}")
-        if not self.identifier.isidentifier():
-            raise ValueError(f"{self.identifier!r}: not a C identifier")
+        if not C_IDENTIFIER.fullmatch(self.identifier):
+            raise ValueError(f"{self.identifier!r}: not a C identifier (ASCII letters, digits, underscores)")

@@ -89,11 +89,13 @@ class AtomicOutput:
 
     def __enter__(self):
         parent = self.out_dir.resolve().parent
+        self.made = [p for p in (parent, *parent.parents) if not p.exists()]     # deepest first
         parent.mkdir(parents=True, exist_ok=True)
         self.tmp = Path(tempfile.mkdtemp(prefix=f".{self.out_dir.name}.", dir=parent))
         return self.tmp
 
     def __exit__(self, exc_type, exc, tb):
+        moved = False
         try:
             if exc_type is None:
                 signals.check()                    # a Ctrl-C swallowed on the way: nothing moved in
@@ -104,6 +106,13 @@ class AtomicOutput:
                     raise OSError(f"{self.out_dir / blocked[0]} is a folder; nothing written")
                 for f in files:
                     os.replace(f, self.out_dir / f.name)
+                moved = True
         finally:
             shutil.rmtree(self.tmp, ignore_errors=True)
+            if not moved:                          # nothing written: the folders made for it go too
+                for folder in self.made:
+                    try:
+                        folder.rmdir()
+                    except OSError:
+                        break
         return False

@@ -1,8 +1,9 @@
 """Generated hostile command lines and input files for every verb, beyond the problem
 file's schema (``tests/core/test_schema_fuzz.py``): ``ocp operability``'s options, folders
 and named files, ``ocp vessel``'s RAO files and sea options, ``ocp codegen``'s options,
-``ocp windows``' options, hindcasts and study folders, and the options, folders and files of
-``validate``, ``solve``, ``verify`` (``--from``), ``simulate`` (``--compiled``) and ``sweep``.
+``ocp windows``' options, hindcasts and study folders, ``ocp export-fmu``'s options, problem
+files and compilers, and the options, folders and files of ``validate``, ``solve``, ``verify``
+(``--from``), ``simulate`` (``--compiled``) and ``sweep``.
 
 Each verb's generator varies one option or file at a time from a good command (every value
 of every dimension), then draws combinations from ``random.Random(SEED)``. Each case runs
@@ -14,7 +15,9 @@ of every dimension), then draws combinations from ``random.Random(SEED)``. Each 
 - accepted: exit 0, or the command reached the verb's expensive work (the Dask cluster or
   the study, the C code, the compiler, windows on a long hindcast, the solver, the closed
   loop, the full model, the sweep), which is stopped here to keep the suite fast; with
-  nothing created before it, but for codegen, whose work is the writing.
+  nothing created before it, but for codegen and export-fmu, whose work is the writing
+  (export-fmu writes its FMUs with an empty library where the C compiler's would be, but
+  for a compiler of the case's own, which runs).
 
 Anything else ends badly: another exit code, more lines, a traceback or internal error, an
 exception out of ``main``, a changed folder, or a case past ``CASE_SECONDS``. The counts per
@@ -26,6 +29,7 @@ import hashlib
 import json
 import os
 import random
+import re
 import signal
 import time
 from collections import Counter
@@ -36,7 +40,7 @@ import yaml
 from conftest import ROOT, problem_data
 
 SEED = 20261225
-COMBINATIONS = {"operability": 40, "vessel": 30, "codegen": 12, "windows": 30}
+COMBINATIONS = {"operability": 40, "vessel": 30, "codegen": 12, "windows": 30, "export-fmu": 20}
 CASE_SECONDS = 30
 #: the verbs that create nothing before their work starts (codegen's work is the writing)
 UNTOUCHED_UNTIL_WORK = ("operability", "windows", "solve", "verify", "simulate", "sweep")
@@ -61,6 +65,7 @@ class Case:
     label: str
     build: object           # folder -> argv (writes the case's files into the folder)
     names: tuple            # the refusal names one of these (an option, a file, a key)
+    env: object = None      # folder -> {variable: value} set while the case runs, or None
 
 
 # ----------------------------------------------------------------------------- files
@@ -490,6 +495,75 @@ def windows_cases(rng):
     return [windows_case(c) for c in one + draws]
 
 
+# ----------------------------------------------------------------------------- ocp export-fmu
+
+
+FMU_FILES = ("aframe_mpc.yaml", "jib_crane_mpc.yaml", "aframe_heave.yaml", "jib_crane_aux.yaml", "aframe_barge.yaml",
+             "reel_lay.yaml")
+FMU_CONTROLLERS = ("pid", "mpc", "", "PID", "lqr", "mpc ")
+# the problem file's name: the FMUs' C identifiers are made from its stem
+FMU_STEMS = ("p.yaml", "caf\u00e9.yaml", "1st run.yaml", "-x.yaml", ".yaml", "a.b.yaml", "\u0663.yaml",
+             "o" * 250 + ".yaml")
+# closed-loop blocks the schema takes: the FMU's table holds one column per period
+FMU_LOOPS = ({"closed_loop.delay_s": 0.0}, {"closed_loop.duration_s": 0.1, "closed_loop.settle_s": 0.0},
+             {"closed_loop.duration_s": 36000.0}, {"closed_loop.period_s": 0.001, "closed_loop.substeps": 1},
+             {"closed_loop.duration_s": 30.0, "closed_loop.period_s": 1.0, "closed_loop.delay_s": 10.0})
+COMPILERS = ("none", "failing")
+FAKE_CC = "fuzz_cc"                # the folder of a compiler that fails; the build stub runs it
+SHORT_LOOP = {"closed_loop.duration_s": 30.0}
+C_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _compiler_env(folder, kind):
+    """PATH with no cc on it, or with one that fails as a compiler does."""
+    bin_dir = folder / FAKE_CC
+    bin_dir.mkdir()
+    if kind == "failing":
+        cc = bin_dir / "cc"
+        cc.write_text("#!/bin/sh\necho 'fmu.c:1:1: error: out of fuzz' >&2\nexit 1\n")
+        cc.chmod(0o755)
+    return {"PATH": str(bin_dir)}
+
+
+def fmu_case(choice):
+    stem = choice.get("stem", "p.yaml")
+
+    def build(folder):
+        name = choice.get("file", "aframe_mpc.yaml")
+        changes = {} if name == "reel_lay.yaml" else {**SHORT_LOOP, **choice.get("loop", {})}
+        problem = _problem(folder, choice.get("problem", "good"), problem_data(name, **changes), name=stem)
+        argv = ["export-fmu", problem]
+        if choice.get("out") != "left out":
+            argv += ["--out", _out(folder, choice.get("out", "new"), problem)]
+        if "controller" in choice:
+            argv += ["--controller", choice["controller"]]
+        return argv
+
+    def env(folder):
+        return _compiler_env(folder, choice["compiler"]) if "compiler" in choice else None
+    names = {"out": ("--out",), "controller": ("--controller",), "file": ("has no FMU export",),
+             "loop": ("closed_loop",), "compiler": ("cc",), "stem": (stem,), "problem": (stem, *DEVICE_FILES)}
+    label = ", ".join(f"{k} {v!r}"[:80] for k, v in choice.items()) or "good"
+    return Case("export-fmu", label, build, tuple(n for k in choice for n in names[k]), env)
+
+
+def fmu_cases(rng):
+    one = ([{"out": o} for o in OUT_KINDS + ("left out",)] + [{"controller": c} for c in FMU_CONTROLLERS]
+           + [{"file": f} for f in FMU_FILES] + [{"file": f, "controller": "mpc"} for f in FMU_FILES]
+           + [{"stem": s} for s in FMU_STEMS] + [{"loop": x} for x in FMU_LOOPS]
+           + [{"compiler": c, "out": o} for c in COMPILERS for o in ("new", "nested new")]
+           + [{"problem": p} for p in PROBLEM_KINDS] + [{}])
+    draws = []
+    for _ in range(COMBINATIONS["export-fmu"]):
+        choice = {}
+        for dim, values in (("out", OUT_KINDS), ("controller", FMU_CONTROLLERS), ("file", FMU_FILES),
+                            ("stem", FMU_STEMS), ("loop", FMU_LOOPS), ("compiler", COMPILERS)):
+            if rng.random() < 0.3:
+                choice[dim] = rng.choice(values)
+        draws.append(choice)
+    return [fmu_case(c) for c in one + draws]
+
+
 # ----------------------------------------------------------------------------- the older verbs
 
 
@@ -609,7 +683,7 @@ def older_cases(verb):
 
 
 GENERATORS = {"operability": operability_cases, "vessel": vessel_cases, "codegen": codegen_cases,
-              "windows": windows_cases, **{verb: older_cases(verb) for verb in OLDER}}
+              "windows": windows_cases, "export-fmu": fmu_cases, **{verb: older_cases(verb) for verb in OLDER}}
 
 
 # ----------------------------------------------------------------------------- running a case
@@ -631,10 +705,40 @@ def snapshot(folder):
     return found
 
 
+def export_fmu_without_compiler(monkeypatch):
+    """ocp export-fmu with the C compile left out (but for a compiler of the case's own) and
+    each file's components built once."""
+    from offshore_ocp.devices import REGISTRY
+    from offshore_ocp.fmu import package
+    compile_c = package.build
+
+    def compile_left_out(c, sources, binary, compiler="cc"):
+        """A compiler of the case's own runs; else the identifier is checked as the C compiler
+        needs it and an empty library stands for the one it would build."""
+        if FAKE_CC in str(compiler):
+            return compile_c(c, sources, binary, compiler)
+        assert C_IDENTIFIER.fullmatch(c.identifier), f"{c.identifier!r} is not a C identifier"
+        Path(binary).write_bytes(b"")
+
+    monkeypatch.setattr(package, "build", compile_left_out)
+    for device in REGISTRY.values():
+        if device.offers("fmu"):
+            module, parts = device.module("fmu"), {}
+
+            def components_once(cfg, name, controller="pid", build=module.components, parts=parts):
+                key = (cfg.model_dump_json(), name, controller)
+                if key not in parts:
+                    parts[key] = build(cfg, name, controller)
+                return parts[key]
+
+            monkeypatch.setattr(module, "components", components_once)
+
+
 @pytest.fixture
 def stops(monkeypatch):
-    """The expensive work of each verb raises Reached; the RTI of a file and the shipped
-    hindcast are built and read once."""
+    """The expensive work of each verb raises Reached (export-fmu's: the C compile, left
+    out); the RTI of a file, the FMU components of a file and the shipped hindcast are
+    built and read once."""
     import offshore_ocp.cli_codegen as cli_codegen
     import offshore_ocp.cli_operability as cli_operability
     from offshore_ocp.analysis import hindcast, windows_run
@@ -682,6 +786,7 @@ def stops(monkeypatch):
         return built[key]
 
     monkeypatch.setattr(cli_codegen, "device_controller", once)
+    export_fmu_without_compiler(monkeypatch)
 
 
 def run_case(case, folder, capsys):
@@ -689,6 +794,9 @@ def run_case(case, folder, capsys):
     from offshore_ocp.cli import main
     folder.mkdir()
     argv = [str(a) for a in case.build(folder)]
+    env = case.env(folder) if case.env else None
+    saved = {k: os.environ.get(k) for k in env or {}}
+    os.environ.update(env or {})
     before = snapshot(folder)
 
     def too_long(signum, frame):
@@ -708,6 +816,11 @@ def run_case(case, folder, capsys):
         return "badly", (f"past {CASE_SECONDS} s" if isinstance(err, TimedOut)
                          else f"{type(err).__name__} out of main: {err}")
     finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
         if outer:
