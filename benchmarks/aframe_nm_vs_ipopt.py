@@ -92,7 +92,7 @@ def run_once(rel, method, drive=None, size=None, cap=None):
     setup = time.perf_counter() - t0
     if method == "ipopt":
         assert ocp.intervals == 600, ocp.intervals
-        assert all(par.kind == "piecewise_constant" for par in ocp.drives.values())
+        assert all(par.kind == "piecewise_constant" for par in ocp.drive_functions.values())
         ip = cfg.solver.ipopt
         res = ocp.solve(method="ipopt", threads=2,
                         options={"ipopt.tol": ip.tol, "ipopt.max_iter": ip.max_iter,
@@ -122,7 +122,7 @@ def run_once(rel, method, drive=None, size=None, cap=None):
         "objective": float(res.objective),
         "summary": s,
         "n_decisions": int(ocp.n_decisions),
-        "drive": {name: par.describe() for name, par in ocp.drives.items()},
+        "drive": {name: par.describe() for name, par in ocp.drive_functions.items()},
         "setup_time_s": setup,
         "build_time_s": float(st["build_time_s"]),
         "solve_time_s": float(st["solve_time_s"]),

@@ -1,4 +1,4 @@
-"""Benchmark: the basic (flexible-jib) jib crane model -- run time against m, and the
+"""Benchmark: the jib crane's full (flexible-jib) model -- run time against m, and the
 verification of the simplified model's drives on it (the document's Figs. 10.20-10.23).
 
     python -m benchmarks.flexible_jib_crane [--quick] [--out-dir DIR]
@@ -6,7 +6,7 @@ verification of the simplified model's drives on it (the document's Figs. 10.20-
 1. Drives: problems/jib_crane_aux.yaml solved by IPOPT (multiple shooting on the
    simplified model) over the run's horizon (60 s, the document's observation time),
    and the quasi-static inverse-kinematics drives (10.53)-(10.56), the document's own.
-2. Run time of a 60 s basic-model run on the optimised drives for m = 2, 4, 8 jib modes
+2. Run time of a 60 s full-model run on the optimised drives for m = 2, 4, 8 jib modes
    (median of 3, model build timed apart). Target: under 30 s for m = 4.
 3. Replay (m = 4): load x, y, z residual about the start (RMS, peak), the goal (10.59),
    and eta = S / (m_L g) (10.58), drives idle vs controlled, on both models; drive
@@ -70,7 +70,7 @@ def goal(t, out):
     return float(np.trapezoid(e2, t))
 
 
-def basic_residuals(out):
+def full_residuals(out):
     r = residuals(out)
     r["goal"] = goal(out["t"], out)
     return r
@@ -93,7 +93,7 @@ def timing(P, motion, drives, horizon, modes, repeats):
         t0 = time.perf_counter()
         out = crane.simulate(drives, horizon)
         walls.append(time.perf_counter() - t0)
-    res = basic_residuals(out)
+    res = full_residuals(out)
     return {"m": modes, "coordinates": crane.n + 6, "steps": out["stats"]["steps"],
             "build_s": statistics.median(builds), "wall_s": statistics.median(walls), "wall_all_s": walls,
             "newton_iterations_per_step": out["stats"]["newton_iterations_per_step"],
@@ -159,22 +159,22 @@ def plot(path, t_s, idle_s, ctrl_s, idle_b, ctrl_b, title):
     for k, (name, label) in enumerate((("load_x", "x_L - x_L(0) [m]"), ("load_y", "y_L - y_L(0) [m]"),
                                        ("load_z", "z_L - z_L(0) [m]"))):
         a = ax.flat[k]
-        a.plot(idle_b["t"], idle_b[name] - idle_b[name][0], color="0.55", label="idle, basic model")
+        a.plot(idle_b["t"], idle_b[name] - idle_b[name][0], color="0.55", label="idle, full model")
         a.plot(t_s, idle_s.y[name] - idle_s.y[name][0], color="k", ls=":", lw=1, label="idle, simplified")
-        a.plot(ctrl_b["t"], ctrl_b[name] - ctrl_b[name][0], color="C0", label="controlled, basic model")
+        a.plot(ctrl_b["t"], ctrl_b[name] - ctrl_b[name][0], color="C0", label="controlled, full model")
         a.plot(t_s, ctrl_s.y[name] - ctrl_s.y[name][0], color="C1", ls="--", label="controlled, simplified")
         a.set_ylabel(label)
     ax.flat[0].legend(loc="upper right", fontsize=8)
     a = ax.flat[3]
-    a.plot(idle_b["t"], idle_b["dynamic_coefficient"], color="0.55", label="idle, basic model")
+    a.plot(idle_b["t"], idle_b["dynamic_coefficient"], color="0.55", label="idle, full model")
     a.plot(t_s, idle_s.y["dynamic_coefficient"], color="k", ls=":", lw=1, label="idle, simplified")
-    a.plot(ctrl_b["t"], ctrl_b["dynamic_coefficient"], color="C3", label="controlled, basic model")
+    a.plot(ctrl_b["t"], ctrl_b["dynamic_coefficient"], color="C3", label="controlled, full model")
     a.plot(t_s, ctrl_s.y["dynamic_coefficient"], color="C1", ls="--", label="controlled, simplified")
     a.set_ylabel("eta = S / (m_L g)  (10.58)")
     a.legend(loc="upper right", fontsize=8)
     a = ax.flat[4]
     for c, name in zip(("C0", "C2", "C4"), ("load_x", "load_y", "load_z")):
-        a.plot(ctrl_b["t"], 1e3 * (ctrl_b[name] - ctrl_b[name][0]), color=c, label=name[-1] + ", basic model")
+        a.plot(ctrl_b["t"], 1e3 * (ctrl_b[name] - ctrl_b[name][0]), color=c, label=name[-1] + ", full model")
     a.set_ylabel("controlled residual [mm]")
     a.legend(loc="upper right", fontsize=8)
     a = ax.flat[5]
@@ -211,16 +211,16 @@ def main(argv=None):
     m4 = next(r for r in rows if r["m"] == 4)
     met = m4["wall_s"] < TARGET_S
 
-    log("replays on the basic model (m = 4) ...")
+    log("replays on the full model (m = 4) ...")
     crane = FlexibleJibCrane(P, FlexibleJibParameters(), motion)
-    basic = {k: crane.simulate(d, horizon) for k, d in drives.items()}
+    full = {k: crane.simulate(d, horizon) for k, d in drives.items()}
     replay = {
         "simplified": {"idle": simplified_residuals(idle_s), "ipopt": simplified_residuals(opt),
                        "ik": simplified_residuals(ik)},
-        "basic": {k: basic_residuals(o) for k, o in basic.items()},
+        "full": {k: full_residuals(o) for k, o in full.items()},
     }
     details = {}
-    for k, o in basic.items():
+    for k, o in full.items():
         R = o["reactions"]
         details[k] = {"drive_errors": drive_errors(o, crane),
                       "tip_deflection_dynamic_peak_m": float(o["tip_deflection_dynamic"].max()),
@@ -236,7 +236,7 @@ def main(argv=None):
         c = FlexibleJibCrane(P, FlexibleJibParameters().stiffened(factor), motion)
         row = {"factor": factor, "jib_first_mode_rad_s": float(c.jib_frequencies[0])}
         for k, ref in (("idle", idle_s), ("ipopt", opt)):
-            o = basic[k] if factor == 1.0 else c.simulate(drives[k], horizon)
+            o = full[k] if factor == 1.0 else c.simulate(drives[k], horizon)
             row[f"{k}_rms_m"], row[f"{k}_peak_m"] = deviation_from(o, ref)
         conv.append(row)
 
@@ -259,8 +259,8 @@ def main(argv=None):
     out_dir = Path(args.out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     stem = "flexible_jib_crane_quick" if args.quick else "flexible_jib_crane"
-    plot(out_dir / f"{stem}.png", opt.t, idle_s, opt, basic["idle"], basic["ipopt"],
-         f"Jib crane, base motion (10.57), {horizon:g} s: simplified-model IPOPT drives replayed on the basic model "
+    plot(out_dir / f"{stem}.png", opt.t, idle_s, opt, full["idle"], full["ipopt"],
+         f"Jib crane, base motion (10.57), {horizon:g} s: simplified-model IPOPT drives replayed on the full model "
          "(m = 4)")
 
     prov = environment(command, load0, load_average())
@@ -275,9 +275,9 @@ def main(argv=None):
     write_json(out_dir / f"{stem}.json", data)
 
     L = []
-    L += [f"# Basic (flexible-jib) jib crane model{' (quick)' if args.quick else ''}", "",
+    L += [f"# The jib crane's full (flexible-jib) model{' (quick)' if args.quick else ''}", "",
           *header_lines(prov, data["benchmark_wall_s"]),
-          f"- scenario: problems/jib_crane_aux.yaml (base motion (10.57)), horizon {horizon:g} s; basic model "
+          f"- scenario: problems/jib_crane_aux.yaml (base motion (10.57)), horizon {horizon:g} s; full model "
           "`offshore_ocp/devices/jib_crane/full_model.py` with its default `full_model` data (box 0.6 x 0.6 x 0.016 "
           "m, "
           f"E 2.1e11 Pa, 7850 kg/m^3, 2 % jib damping, element 500 kg, drive springs 2e9 N m/rad (drum 2e8), "
@@ -286,7 +286,7 @@ def main(argv=None):
           f"{opt.objective:.3g}; "
           f"idle {idle_s.objective:.5g}), and the quasi-static IK drives (goal {ik.objective:.3g} on the simplified "
           "model)",
-          "", f"## Run time of a {horizon:g} s basic-model run (IPOPT drives), median of {repeats}", "",
+          "", f"## Run time of a {horizon:g} s full-model run (IPOPT drives), median of {repeats}", "",
           "| m | coordinates (14 + m) | steps | build (s) | simulate (s) | Newton its/step | jib modes (rad/s) | "
           "static tip deflection (m) | x, y, z peak residual (mm) |",
           "|---|---|---|---|---|---|---|---|---|"]
@@ -302,13 +302,13 @@ def main(argv=None):
           f"Figure: `{stem}.png`.", "",
           "| model | drives | x RMS / peak (m) | y RMS / peak (m) | z RMS / peak (m) | goal (10.59) | eta min .. max |",
           "|---|---|---|---|---|---|---|"]
-    for model in ("simplified", "basic"):
+    for model in ("simplified", "full"):
         for k, label in (("idle", "idle"), ("ipopt", "IPOPT (optimised)"), ("ik", "IK (quasi-static)")):
             r = replay[model][k]
             L.append(f"| {model} | {label} | {r['x_rms_m']:.3g} / {r['x_peak_m']:.3g} | {r['y_rms_m']:.3g} / "
                      f"{r['y_peak_m']:.3g} | {r['z_rms_m']:.3g} / {r['z_peak_m']:.3g} | {r['goal']:.4g} | "
                      f"{r['eta_min']:.4f} .. {r['eta_max']:.4f} |")
-    L += ["", "Basic model, m = 4:", "",
+    L += ["", "Full model, m = 4:", "",
           "| drives | drive error max / relative: slewing, luffing, drum, gamma, theta | dynamic tip deflection peak "
           "(m) | "
           "F_z min .. max (kN) | M_y min .. max (kN m) |", "|---|---|---|---|---|"]
@@ -324,7 +324,7 @@ def main(argv=None):
           "the static tip deflection is "
           f"{details['idle']['tip_deflection_static_m']:.4f} m)", "",
           "## Stiff limit: jib E and every drive spring x factor (dampers at their damping ratios)", "",
-          "Deviation |(r_L - r_L(0))_basic - (r_L - r_L(0))_simplified|:", "",
+          "Deviation |(r_L - r_L(0))_full - (r_L - r_L(0))_simplified|:", "",
           "| factor | first jib mode (rad/s) | idle drives RMS / peak (m) | IPOPT drives RMS / peak (m) |",
           "|---|---|---|---|"]
     for r in conv:

@@ -85,7 +85,7 @@ def servo_run(ocp, feedforward, horizon):
 def fourier_feedforward(ocp, ik, harmonics=4):
     from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits
     fits = fourier_fits(ocp.setup.parameters, ocp.setup.motion, harmonics)
-    from offshore_ocp.drives import PseudoHarmonic
+    from offshore_ocp.drive_functions import PseudoHarmonic
     ph = PseudoHarmonic(harmonics)
     t = np.linspace(0.0, ocp.horizon, int(round(ocp.horizon / 0.005)) + 1)
     drives = {}

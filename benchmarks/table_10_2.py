@@ -38,7 +38,7 @@ from offshore_ocp import Ocp
 from offshore_ocp.devices.jib_crane.ik import DRIVE_ANGLES, IkDrives
 from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits, set_harmonic_drives
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_model, point_D
-from offshore_ocp.drives.fourier import evaluate_series
+from offshore_ocp.drive_functions.fourier import evaluate_series
 from offshore_ocp.io.config import load_config
 from offshore_ocp.motion.vessel import vessel_motion as motion_of_file
 

@@ -292,7 +292,7 @@ def cmd_solve(args):
         "success": result.success, "iterations": st.get("iterations"),
         "evaluations": st.get("evaluations"), "build_time_s": st.get("build_time_s"),
         "solve_time_s": st.get("solve_time_s"), "max_bound_violation": st.get("max_violation"),
-        "drive": {name: par.describe() for name, par in ocp.drives.items()},
+        "drive": {name: par.describe() for name, par in ocp.drive_functions.items()},
         "decisions": len(result.theta), "intervals": ocp.intervals, "horizon_s": ocp.horizon,
         "steps_per_interval": ocp.steps, "solver_stats": st, "provenance": provenance(args.file),
         "problem": cfg.model_dump(mode="json"),

@@ -61,7 +61,7 @@ solver:
     harmonics: 4
     max_evaluations: 20000
 
-full_model:                  # the basic model (Table 10.1) for `ocp verify`
+full_model:                  # the full model (Table 10.1) for `ocp verify`
   modes: 4                   # cantilever modes of the jib, 2 per bending plane
   section: {width: 0.6, height: 0.6, wall: 0.016}           # steel box jib, m
   material: {E: 2.1e11, G: 8.1e10, density: 7850.0, damping_ratio: 0.02}

@@ -11,7 +11,7 @@ d(drum_angle)/dt = drum_speed. A drive written for the chain's last state (a spl
 of the drum angle, say) then also fixes the chain's initial values.
 
 ``complete_initial`` (optional) is a pair (CasADi Function x0 -> x0, names of the states it
-sets) that makes a start state consistent once the drives' initial values are known (a
+sets) that makes a start state consistent once the drive functions' initial values are known (a
 load that starts moving with the rope's end point, say).
 """
 import casadi as ca

@@ -13,7 +13,7 @@ knows whether the drive is piecewise constant, a spline or a sum of sines.
 - :class:`HarmonicDrive`: the control is the ``order``-th derivative of the pseudo-harmonic
   function (10.38.2).
 
-Spline and harmonic drives also give the initial values of the integrator chain they
+Spline and harmonic drive functions also give the initial values of the integrator chain they
 drive (drum speed and angle at t = 0), and may be *anchored*: the drive's value at t = 0
 fixed (the drum angle is measured from its start, so it is 0 there).
 """
@@ -22,7 +22,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..drives import CubicSpline, PseudoHarmonic
+from ..drive_functions import CubicSpline, PseudoHarmonic
 
 
 class PiecewiseConstant:

@@ -64,7 +64,7 @@ def solve_multiple_shooting(ocp, solver="ipopt", options=None, initial_guess=Non
                             path_curvature=False):
     """Transcribe and solve; returns a :class:`Result` with build and solve times apart.
 
-    ``initial_guess``: drive parameters (default the drives' own guess); ``state_guess``:
+    ``initial_guess``: drive parameters (default the drive functions' own guess); ``state_guess``:
     the states at the N + 1 nodes (nx x (N+1), e.g. from a closed-loop run), default the
     simulation of the initial drive.
     ``threads``: intervals are evaluated on that many threads (default: all cores, at most 4);
@@ -154,7 +154,7 @@ class MultipleShooting:
         self.z = ca.vertcat(ca.vec(self.X), self.theta, self.s)
 
     def add_functions(self):
-        """The interval Function (SX), the drives' values per interval W, the functions of
+        """The interval Function (SX), the drive functions' values per interval W, the functions of
         the horizon's end."""
         ocp = self.ocp
         self.F = ocp.interval_function()
@@ -188,7 +188,7 @@ class MultipleShooting:
 
     def add_start(self):
         """How x_0 is given: ``free`` entries are decision variables, ``driven`` ones follow
-        the drives (equality constraints), the others are fixed to ``fixed0``."""
+        the drive functions (equality constraints), the others are fixed to ``fixed0``."""
         X, nx = self.X, self.ocp.model.nx
         self.x0_expr, self.x0_residual = self.ocp.initial_state_expr(self.theta, X[:, 0])
         self.free = [i for i in range(nx) if ca.is_equal(self.x0_expr[i], X[i, 0])]
@@ -223,7 +223,7 @@ class MultipleShooting:
         return blocks.stacked()
 
     def add_bounds(self):
-        """lbz, ubz: the state bounds at every node (fixed start values pinned), the drives'
+        """lbz, ubz: the state bounds at every node (fixed start values pinned), the drive functions'
         bounds (tightened by the control bounds) and s >= 0."""
         ocp, N = self.ocp, self.ocp.intervals
         (xlo, xhi), (ulo, uhi), _ = ocp.variable_bounds()
@@ -290,7 +290,7 @@ class MultipleShooting:
 
     # ---- the start point, the solve and its result --------------------------------------
     def initial_guess(self, initial_guess=None, state_guess=None):
-        """z0: the given drive parameters (default the drives' own guess) and states at the
+        """z0: the given drive parameters (default the drive functions' own guess) and states at the
         nodes (default the simulation of that drive), clipped to the bounds; the peak
         variables at the simulation's peaks."""
         ocp, nx, N = self.ocp, self.ocp.model.nx, self.ocp.intervals
@@ -344,7 +344,7 @@ class MultipleShooting:
 
 
 def end_control(ocp):
-    """SX Function (t0, w) -> the drives' controls at the end of an interval that starts at
+    """SX Function (t0, w) -> the drive functions' controls at the end of an interval that starts at
     t0: the last interval's, for the terms at the horizon's end, outside the map."""
     law, size = ocp.control_law()
     t0, w = ca.SX.sym("t0"), ca.SX.sym("w", size)

@@ -47,7 +47,7 @@ class Ocp:
         self.residuals = []       # (name, sqrt(weight) r) of least-squares integrals
         self.x0 = model.x0.copy()
         self.free_initial = set()
-        self.drives = {name: PiecewiseConstant(intervals) for name in model.u.names}
+        self.drive_functions = {name: PiecewiseConstant(intervals) for name in model.u.names}
         self.setup = None         # what the device built this problem from (its own typed object)
         self.source = None        # the problem file, when the problem came from one
 
@@ -139,7 +139,7 @@ class Ocp:
         if parametrisation.order and len(self.model.chains.get(control, ())) < parametrisation.order:
             raise ValueError(f"a drive of order {parametrisation.order} on {control!r} needs an "
                              f"integrator chain of that length in the model")
-        self.drives[control] = parametrisation
+        self.drive_functions[control] = parametrisation
         return self
 
     # ---- pieces the transcriptions share -------------------------------------------
@@ -164,7 +164,7 @@ class Ocp:
             if kind and kind[0] == "x":
                 i = kind[1]
                 xlo[i], xhi[i] = max(xlo[i], b.lower), min(xhi[i], b.upper)
-            elif kind and isinstance(self.drives[self.u.names[kind[1]]], PiecewiseConstant):
+            elif kind and isinstance(self.drive_functions[self.u.names[kind[1]]], PiecewiseConstant):
                 name = self.u.names[kind[1]]
                 ulo[name] = max(ulo.get(name, -np.inf), b.lower)
                 uhi[name] = min(uhi.get(name, np.inf), b.upper)
@@ -176,14 +176,14 @@ class Ocp:
         """[(control name, parametrisation, slice into theta)] in control order."""
         layout, start = [], 0
         for name in self.u.names:
-            par = self.drives[name]
+            par = self.drive_functions[name]
             layout.append((name, par, slice(start, start + par.n_decisions)))
             start += par.n_decisions
         return layout
 
     @property
     def n_decisions(self):
-        return sum(par.n_decisions for par in self.drives.values())
+        return sum(par.n_decisions for par in self.drive_functions.values())
 
     def interval_params(self, theta):
         """W (local sizes stacked x N) as an expression of the decision vector theta."""

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from offshore_ocp.drives import PseudoHarmonic
-from offshore_ocp.drives.fourier import evaluate_series, fourier_series, harmonic_parameters, sample_times
+from offshore_ocp.drive_functions import PseudoHarmonic
+from offshore_ocp.drive_functions.fourier import evaluate_series, fourier_series, harmonic_parameters, sample_times
 
 OMEGA = 0.52
 PERIOD = 2 * np.pi / OMEGA

@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from offshore_ocp.drives import PseudoHarmonic
+from offshore_ocp.drive_functions import PseudoHarmonic
 
 # three harmonics with frequencies spread over a decade, so derivative scaling w^k matters
 X_REF = np.array([0.3, 1.2, 0.5, 0.1, -0.7, 1.3, 2.0, 0.25, 4.0, -1.0])

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import scipy.interpolate
 
-from offshore_ocp.drives import CubicSpline
+from offshore_ocp.drive_functions import CubicSpline
 
 EXACT = 1e-10  # round-off headroom, see the module docstring
 

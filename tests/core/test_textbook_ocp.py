@@ -11,7 +11,7 @@ import pytest
 from scipy.optimize import brentq
 
 from offshore_ocp import Model, Ocp, SplineDrive
-from offshore_ocp.drives import CubicSpline
+from offshore_ocp.drive_functions import CubicSpline
 
 T = 2.0
 J_STAR = np.tanh(T)

@@ -54,7 +54,7 @@ class AFrameConfig(Strict):
 
 
 class FullAFrameConfig(Strict):
-    """The RFEM A-frame (10.15)-(10.36) on which optimised drives are verified.
+    """The RFEM A-frame (10.15)-(10.36) on which optimised drive functions are verified.
 
     The frame is one beam A_L -> leg top L -> leg top R -> A_R; the pulley sits at the
     middle of the top beam (it must be aframe.pulley)."""

@@ -68,7 +68,7 @@ implicit, A-stable, second order, no numerical dissipation, so the energy test i
 meaningful and the jib's and drives' stiff modes do not limit the step), solved each step
 by a simplified Newton iteration on q''_{n+1} with the exact Jacobian of the step residual
 refreshed every few steps (and whenever the iteration slows). Default step 2.5 ms: halving
-it changes the load's path by < 1 um and eta by < 3e-5 on the optimised drives (the
+it changes the load's path by < 1 um and eta by < 3e-5 on the optimised drive functions (the
 benchmark measures it); the second jib modes (139 rad/s, omega h = 0.35) are resolved, the
 stiff drive modes (~700 rad/s, near-critically damped) are not and need not be.
 
@@ -100,7 +100,7 @@ COMMANDED = ("drum", "theta", "gamma")                             # order of dr
 
 
 class FlexibleJibCrane:
-    """The basic model: ``FlexibleJibCrane(params, full_params, motion).simulate(drives, ...)``."""
+    """The full model: ``FlexibleJibCrane(params, full_params, motion).simulate(drives, ...)``."""
 
     def __init__(self, params: JibCraneParameters, full_params: FlexibleJibParameters = None, motion=None):
         self.params = params
@@ -297,7 +297,7 @@ class FlexibleJibCrane:
     # ---- dynamics ---------------------------------------------------------------------------
     def simulate(self, drives=None, horizon=20.0, time_step=None, record_every=None,
                  initial=None, tol=1e-12, max_iter=15, refresh_every=20):
-        """Replay drive functions on the basic model.
+        """Replay drive functions on the full model.
 
         drives(t) -> (angles, rates), arrays (len(t), 3) in the order (alpha, theta, gamma)
         (e.g. :func:`drives_from_result`); None: idle (all zero). ``initial``: optional

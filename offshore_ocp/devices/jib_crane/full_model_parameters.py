@@ -1,4 +1,4 @@
-"""Data of the basic jib-crane model (Table 10.1) beyond the simplified model's, and its
+"""Data of the jib crane's full model (Table 10.1) beyond the simplified model's, and its
 problem-file form (the ``full_model:`` block)."""
 from dataclasses import dataclass, replace
 
@@ -23,14 +23,14 @@ class DriveSpring:
 
 @dataclass(frozen=True)
 class FlexibleJibParameters:
-    """Data of the basic model beyond the simplified model's :class:`JibCraneParameters`.
+    """Data of the full model beyond the simplified model's :class:`JibCraneParameters`.
 
     SI units; the field names map onto the problem file's ``full_model:`` block (see
     :meth:`from_dict`). Drive springs: 2e9 N m/rad for slewing, luffing and the element's
     two angles, 2e8 N m/rad for the drum; the dampers are critical for the inertia each
     drive moves (slewing 1.9e5 kg m^2 and luffing 3.7e5 kg m^2 about the jib foot, the
     element 4.2e3 kg m^2 about G, the drum J_B + m_L r_B^2 = 2.7e3 kg m^2). On the
-    optimised drives the errors stay below 0.1 % of the commanded angles (theta, gamma
+    optimised drive functions the errors stay below 0.1 % of the commanded angles (theta, gamma
     3.2e-4, the binding ones; tests and benchmark measure them).
     """
 

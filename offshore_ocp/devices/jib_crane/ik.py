@@ -26,13 +26,13 @@ t = 0 by construction of the model). The residual and its Jacobian with respect 
 (alpha, theta, gamma) are one CasADi SX Function built once per crane and motion.
 
 :class:`IkDrives` interpolates the sampled angles with not-a-knot cubic splines
-(``scipy.interpolate.CubicSpline``: the library's own :class:`offshore_ocp.drives.CubicSpline`
+(``scipy.interpolate.CubicSpline``: the library's own :class:`offshore_ocp.drive_functions.CubicSpline`
 has only natural or clamped ends, which force a zero second or first derivative at
 t = 0 and t_k, wrong for a drive that is moving there) and turns them into the
-per-interval piecewise-constant accelerations the OCP's default drives take, so that
+per-interval piecewise-constant accelerations the OCP's default drive functions take, so that
 the IK drive can be simulated on the dynamic model or used to warm-start multiple shooting.
-The document's own start from these drives, their Fourier fits and Nelder-Mead on
-pseudo-harmonic drives, is ``ik_fourier.py``.
+The document's own start from these drive functions, their Fourier fits and Nelder-Mead on
+pseudo-harmonic drive functions, is ``ik_fourier.py``.
 """
 import copy
 import time
@@ -158,7 +158,7 @@ class IkDrives:
     def __post_init__(self):
         t = self.samples["t"]
         if t.size < 4:
-            raise ValueError("a cubic spline of the IK drives needs at least 4 samples")
+            raise ValueError("a cubic spline of the IK drive functions needs at least 4 samples")
         self.splines = {name: _ScipyCubicSpline(t, self.samples[name], bc_type="not-a-knot")
                         for name in DRIVE_ANGLES}
 
@@ -204,7 +204,7 @@ class IkDrives:
         spins them up. Controls other than the three drives' accelerations get 0."""
         grid = ocp.grid
         if grid[-1] > self.horizon * (1 + 1e-12) + 1e-12:
-            raise ValueError(f"the IK drives cover {self.horizon} s, the OCP {grid[-1]} s")
+            raise ValueError(f"the IK drive functions cover {self.horizon} s, the OCP {grid[-1]} s")
         h = np.diff(grid)
         parts = []
         for control, par, _ in ocp.decision_layout():
@@ -252,7 +252,7 @@ def crane_setup(ocp):
 
 
 def ik_drives(ocp, dt=0.025):
-    """The quasi-static drives over the OCP's horizon (cached in ``ocp.setup.ik_drives``);
+    """The quasi-static drive functions over the OCP's horizon (cached in ``ocp.setup.ik_drives``);
     samples every min(dt, interval length) s."""
     cached = ocp.setup.ik_drives
     if cached is not None and cached.horizon >= ocp.horizon * (1 - 1e-12):
@@ -266,7 +266,7 @@ def ik_drives(ocp, dt=0.025):
 
 
 def ik_warm_start(ocp, set_start=False):
-    """Piecewise-constant decision vector of the IK drives, for ``ocp.solve('ipopt',
+    """Piecewise-constant decision vector of the IK drive functions, for ``ocp.solve('ipopt',
     initial_guess=...)`` (multiple shooting takes its state guess from simulating it from
     ``ocp.x0``).
 
@@ -298,13 +298,13 @@ def ik_start(ocp):
 
 
 def simulate_ik(ocp):
-    """The IK drives simulated on the dynamic model from their own start (the splines'
+    """The IK drive functions simulated on the dynamic model from their own start (the splines'
     angles and rates at t = 0). Runs on a copy: ``ocp`` itself (its x0, drives) is not changed."""
     ik = ik_drives(ocp)
     sim = copy.copy(ocp)
     sim.x0 = ocp.x0.copy()
     sim.free_initial = set(ocp.free_initial)
-    sim.drives = dict(ocp.drives)
+    sim.drive_functions = dict(ocp.drive_functions)
     t0 = time.perf_counter()
     result = ik.simulate(sim)
     result.stats.update({"method": "ik", "solver": "quasi-static inverse kinematics (10.53)-(10.56)",

@@ -1,11 +1,11 @@
 """The document's method for the jib crane, eqs. (10.60)-(10.71): the quasi-static IK
 drives (``ik.py``) over one period of the deck motion, their Fourier series (10.67)-(10.70),
-the pseudo-harmonic drives (10.60) started from them within the bounds (10.66), and
-Nelder-Mead on those drives.
+the pseudo-harmonic drive functions (10.60) started from them within the bounds (10.66), and
+Nelder-Mead on those drive functions.
 """
 import numpy as np
 
-from ...drives.fourier import fourier_series, harmonic_parameters, sample_times
+from ...drive_functions.fourier import fourier_series, harmonic_parameters, sample_times
 from ...ocp.controls import HarmonicDrive
 from .ik import DRIVE_ANGLES, DRIVE_OF_CONTROL, crane_setup, quasi_static_drives
 
@@ -29,7 +29,7 @@ def base_frequency(motion):
 
 
 def fourier_fits(params, motion, harmonics, samples=512, omega=None, functions=None):
-    """Fourier analysis (10.67)-(10.70) of the quasi-static drives over one period T = 2 pi / omega.
+    """Fourier analysis (10.67)-(10.70) of the quasi-static drive functions over one period T = 2 pi / omega.
 
     The IK (10.55) is solved at the N sample times i T / N themselves (no interpolation).
     ``harmonics``: one number for all drives or a dict by angle name. Returns
@@ -73,10 +73,10 @@ def harmonic_box(X, omega, amplitude_factor=2.0, amplitude_margin=0.01,
 
 
 def set_harmonic_drives(ocp, fits, bounds="box", amplitude_scale=0.01, free_rates=True, **box):
-    """Represent the three drives of ``ocp`` by pseudo-harmonic functions (10.60) started from
+    """Represent the three drive functions of ``ocp`` by pseudo-harmonic functions (10.60) started from
     ``fits`` (:func:`fourier_fits`) and return that start, theta0 (the initial approximation).
 
-    A_0 is a decision (anchor=None: the Fourier mean is the constant term) and the drives
+    A_0 is a decision (anchor=None: the Fourier mean is the constant term) and the drive functions
     give the chains' initial angles and rates, so those six start values are left free
     (``free_rates=False``: the rates keep their fixed start values, 0 for drives at rest,
     and the drive must meet them: a penalty in Nelder-Mead, an equality in multiple shooting).
@@ -114,8 +114,8 @@ def sea_frequency(cfg):
 
 
 def nelder_mead_from_fourier(cfg, ocp, harmonics=None, samples=512, **options):
-    """The document's method (10.60)-(10.71): Nelder-Mead on pseudo-harmonic drives started
-    from the Fourier analysis of the IK drives, within the bounds (10.66) of :func:`harmonic_box`.
+    """The document's method (10.60)-(10.71): Nelder-Mead on pseudo-harmonic drive functions started
+    from the Fourier analysis of the IK drive functions, within the bounds (10.66) of :func:`harmonic_box`.
 
     ``cfg``: the problem's config (``cfg.solver.nelder_mead``: harmonics, max_evaluations,
     penalty, amplitude_bound_factor, frequency_bound_fraction, phase_bound_rad;

@@ -1,7 +1,7 @@
 """Closed-loop stabilisation of the jib crane's load, the scheme of section 10.3.5 (Fig. 10.30).
 
 Three independent controllers, one per drive; each drive's commanded angle is its drive
-function (feedforward, e.g. the quasi-static IK drives of 10.3.3 or the IPOPT optimum)
+function (feedforward, e.g. the quasi-static IK drive functions of 10.3.3 or the IPOPT optimum)
 plus the correction of its controller, and the set-points are the load's rest
 coordinates (10.72), alpha_t = z_L0, theta_t = x_L0, gamma_t = y_L0:
 

@@ -2,8 +2,8 @@
 
 Methods: ``ipopt`` (multiple shooting with drive limits, warm-started from the
 quasi-static inverse kinematics), ``nelder-mead`` (the document's method: pseudo-harmonic
-drives (10.60) started from the Fourier analysis of the IK drives), ``ik`` (the
-quasi-static IK drives (10.53)-(10.56) simulated on the dynamic model).
+drive functions (10.60) started from the Fourier analysis of the IK drive functions), ``ik`` (the
+quasi-static IK drive functions (10.53)-(10.56) simulated on the dynamic model).
 """
 import math
 from dataclasses import dataclass
@@ -27,7 +27,7 @@ class JibCraneSetup:
     parameters: JibCraneParameters
     motion: object                      # the vessel motion (VesselMotion)
     config: object = None               # the validated problem file, when there is one
-    ik_drives: object = None            # the quasi-static IK drives over the horizon (IkDrives)
+    ik_drives: object = None            # the quasi-static IK drive functions over the horizon (IkDrives)
 
     @property
     def name(self):

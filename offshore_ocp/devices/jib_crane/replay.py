@@ -1,4 +1,4 @@
-"""Replaying drive functions on the basic jib-crane model: drive callables from a result or
+"""Replaying drive functions on the jib crane's full model: drive callables from a result or
 a trajectories table, residuals, drive errors, the verification report and its figure
 (the document's Figs. 10.20-10.23)."""
 import time as _time
@@ -84,12 +84,12 @@ def _table_residuals(t, x, y, z, eta):
 def verify(params, full_params, motion, traj, horizon=None):
     """Replay a trajectories.csv mapping (``ocp solve`` of the jib crane: t_s, the drive
     columns, load_{x,y,z}_m, dynamic_coefficient, idle_load_{x,y,z}_m,
-    idle_dynamic_coefficient) on the basic model, controlled and idle.
+    idle_dynamic_coefficient) on the full model, controlled and idle.
 
     Returns (report, controlled run, idle run): the report (JSON-ready) has, for the
-    simplified model (from the table) and the basic model, the load residual about its
+    simplified model (from the table) and the full model, the load residual about its
     start (x, y, z RMS and peak, m), the goal (10.59) and eta's range, idle and controlled;
-    for the basic model also the drive errors, the jib tip's dynamic deflection, the base
+    for the full model also the drive errors, the jib tip's dynamic deflection, the base
     reactions' range (10.46) and the run time."""
     traj = {k: np.asarray(v, float) for k, v in traj.items()}
     horizon = float(traj["t_s"][-1]) if horizon is None else float(horizon)
@@ -107,7 +107,7 @@ def verify(params, full_params, motion, traj, horizon=None):
     if "idle_load_x_m" in traj:
         simplified["idle"] = _table_residuals(t, traj["idle_load_x_m"], traj["idle_load_y_m"],
                                               traj["idle_load_z_m"], traj["idle_dynamic_coefficient"])
-    basic = {}
+    full = {}
     for name, out in runs.items():
         r = residuals(out)
         r["goal"] = float(np.trapezoid((out["load_x"] - out["load_x"][0])**2 + (out["load_y"] - out["load_y"][0])**2
@@ -119,8 +119,8 @@ def verify(params, full_params, motion, traj, horizon=None):
                   "reactions_max": dict(zip(REACTION_NAMES, R.max(axis=0).tolist())),
                   "min_rope_tension_N": float(out["rope_tension_raw"].min()),
                   "run_s": out["stats"]["run_s"], "time_step_s": out["stats"]["time_step_s"]})
-        basic[name] = r
-    report = {"horizon_s": horizon, "simplified": simplified, "basic": basic,
+        full[name] = r
+    report = {"horizon_s": horizon, "simplified": simplified, "full": full,
               "full_model": crane.full.to_dict(), "build_s": build,
               "static_tip_deflection_m": float(np.hypot(crane.static_outputs["tip_dx"],
                                                         crane.static_outputs["tip_dz"])),
@@ -129,7 +129,7 @@ def verify(params, full_params, motion, traj, horizon=None):
 
 
 def plot_verify(path, traj, controlled, idle, title=None):
-    """x, y, z of the load (about the start) and eta, idle vs controlled, basic model (solid)
+    """x, y, z of the load (about the start) and eta, idle vs controlled, full model (solid)
     and simplified model (dotted/dashed, from the table): the document's Figs. 10.20-10.23."""
     import matplotlib
     matplotlib.use("Agg")
@@ -139,18 +139,18 @@ def plot_verify(path, traj, controlled, idle, title=None):
     for k, ax_name in enumerate("xyz"):
         a = ax.flat[k]
         col = f"load_{ax_name}"
-        a.plot(idle["t"], idle[col] - idle[col][0], color="0.55", label="idle, basic model")
+        a.plot(idle["t"], idle[col] - idle[col][0], color="0.55", label="idle, full model")
         if f"idle_{col}_m" in traj:
             ref = np.asarray(traj[f"idle_{col}_m"], float)
             a.plot(t, ref - ref[0], color="k", ls=":", lw=1, label="idle, simplified")
-        a.plot(controlled["t"], controlled[col] - controlled[col][0], color="C0", label="controlled, basic model")
+        a.plot(controlled["t"], controlled[col] - controlled[col][0], color="C0", label="controlled, full model")
         ref = np.asarray(traj[f"{col}_m"], float)
         a.plot(t, ref - ref[0], color="C1", ls="--", label="controlled, simplified")
         a.set_ylabel(f"{ax_name}_L - {ax_name}_L(0) [m]")
     ax.flat[0].legend(loc="upper right", fontsize=8)
     a = ax.flat[3]
-    a.plot(idle["t"], idle["dynamic_coefficient"], color="0.55", label="idle, basic model")
-    a.plot(controlled["t"], controlled["dynamic_coefficient"], color="C3", label="controlled, basic model")
+    a.plot(idle["t"], idle["dynamic_coefficient"], color="0.55", label="idle, full model")
+    a.plot(controlled["t"], controlled["dynamic_coefficient"], color="C3", label="controlled, full model")
     a.plot(t, traj["dynamic_coefficient"], color="C1", ls="--", label="controlled, simplified")
     a.set_ylabel("eta = S / (m_L g)  (10.58)")
     a.legend(loc="upper right", fontsize=8)

@@ -71,7 +71,7 @@ class JibLimitsConfig(Strict):
 
 
 class JibNelderMeadConfig(Strict):
-    """The document's method (10.60)-(10.71): the IK drives' Fourier series, refined by
+    """The document's method (10.60)-(10.71): the IK drive functions' Fourier series, refined by
     Nelder-Mead within the bounds (10.66)."""
 
     harmonics: Count = Field(4, ge=1, le=12, description="harmonics n of (10.60), the same for the three drives, -")
@@ -132,7 +132,7 @@ MAX_MODES = 20
 
 
 class FlexibleJibConfig(Strict):
-    """The basic model (Table 10.1) on which ``ocp verify`` replays the drives."""
+    """The full model (Table 10.1) on which ``ocp verify`` replays the drive functions."""
 
     modes: Count = Field(4, ge=2, le=MAX_MODES, description="cantilever modes m of the jib, m/2 per bending plane "
                                                             "(even), -")
@@ -221,7 +221,8 @@ class JibCraneProblem(ProblemBase):
     limits: JibLimitsConfig = Field(JibLimitsConfig(), description="the drive limits")
     solver: JibSolverConfig = Field(JibSolverConfig(), description="the solver")
     full_model: FlexibleJibConfig | None = Field(
-        None, description="the basic model that ocp verify replays the drives on; null: none (ocp verify needs it)")
+        None, description="the full model that ocp verify replays the drive functions on; null: none "
+                          "(ocp verify needs it)")
     closed_loop: JibClosedLoopConfig = Field(JibClosedLoopConfig(), description="the closed loop of ocp simulate")
     operability: OperabilityConfig | None = Field(
         None, description="the sea states, controllers and criteria of ocp operability; null: none")

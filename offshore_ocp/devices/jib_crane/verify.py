@@ -1,7 +1,7 @@
-"""``ocp verify`` for the jib crane: replay the drives on the basic (flexible-jib) model.
+"""``ocp verify`` for the jib crane: replay the drive functions on the full (flexible-jib) model.
 
 The document's Figs. 10.20-10.23: x, y, z of the load and the dynamic coefficient eta,
-idle vs controlled, on the basic model (Table 10.1), with the simplified model's own
+idle vs controlled, on the full model (Table 10.1), with the simplified model's own
 trajectories beside them.
 """
 import math
@@ -54,7 +54,7 @@ def verify(cfg, traj, horizon):
 
 def format_report(report):
     lines = []
-    for model in ("simplified", "basic"):
+    for model in ("simplified", "full"):
         for case in ("idle", "controlled"):
             r = report[model].get(case)
             if r is None:
@@ -62,8 +62,8 @@ def format_report(report):
             lines.append(f"{model} model, drives {case}: load peak x/y/z "
                          f"{r['x_peak_m']:.3g} / {r['y_peak_m']:.3g} / {r['z_peak_m']:.3g} m, "
                          f"eta {r['eta_min']:.3f}..{r['eta_max']:.3f}")
-    b = report["basic"]["controlled"]
-    lines.append(f"basic model: jib tip dynamic deflection {b['peak_tip_deflection_dynamic_m'] * 1e3:.3g} mm, "
+    b = report["full"]["controlled"]
+    lines.append(f"full model: jib tip dynamic deflection {b['peak_tip_deflection_dynamic_m'] * 1e3:.3g} mm, "
                  f"run {b['run_s']:.1f} s")
     return "\n".join(lines)
 

@@ -1,4 +1,4 @@
-"""The basic (flexible-jib) model of the jib crane, section 10.3.2: the stiff limit is the
+"""The full (flexible-jib) model of the jib crane, section 10.3.2: the stiff limit is the
 simplified model, the jib's statics is beam theory, the base reactions (10.46) balance
 weight and momentum, energy is conserved without damping, and the drive springs hold the
 optimised drives within 0.1 %."""
@@ -195,22 +195,22 @@ def test_energy_is_conserved_without_damping():
 @pytest.mark.slow
 def test_drive_springs_hold_the_optimised_drives(problem, optimised, tmp_path):
     """(e) drive errors < 0.1 % of the commanded angles on the optimised drives; the
-    controlled load on the basic model moves < 3 % of the idle one (``verify``, the
+    controlled load on the full model moves < 3 % of the idle one (``verify``, the
     ``ocp verify`` report, from the trajectories.csv table)."""
     from offshore_ocp.devices.jib_crane.problem import trajectory_table
     idle_s = problem.simulate()
     table = trajectory_table(problem, optimised, idle_s)
     report, ctrl, idle = verify(problem.setup.parameters, FlexibleJibParameters(), problem.setup.motion, table)
-    basic = report["basic"]
+    full = report["full"]
     for name in DRIVE_NAMES:
-        assert basic["controlled"]["drive_errors"][name]["relative"] < 1e-3, (name, basic["controlled"]["drive_errors"])
-    assert basic["controlled"]["drive_errors"]["theta"]["max_rad"] > 0     # the springs do give a little
-    assert basic["idle"]["drive_errors"]["theta"]["relative"] is None      # commanded 0
-    c, f = basic["controlled"], basic["idle"]
+        assert full["controlled"]["drive_errors"][name]["relative"] < 1e-3, (name, full["controlled"]["drive_errors"])
+    assert full["controlled"]["drive_errors"]["theta"]["max_rad"] > 0     # the springs do give a little
+    assert full["idle"]["drive_errors"]["theta"]["relative"] is None      # commanded 0
+    c, f = full["controlled"], full["idle"]
     for ax in "xyz":
         assert c[f"{ax}_peak_m"] < 0.03 * f[f"{ax}_peak_m"], ax
     assert f["eta_max"] - f["eta_min"] > 5 * (c["eta_max"] - c["eta_min"])
-    # the simplified model's own residual (from the table) is far smaller than the basic model's
+    # the simplified model's own residual (from the table) is far smaller than the full model's
     assert report["simplified"]["controlled"]["z_peak_m"] < 1e-3 < report["simplified"]["idle"]["z_peak_m"]
     assert report["simplified"]["idle"]["goal"] == pytest.approx(idle_s.objective, rel=1e-3)
     plot_verify(tmp_path / "verify.png", table, ctrl, idle, "test")

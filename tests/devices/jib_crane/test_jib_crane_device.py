@@ -72,11 +72,11 @@ def test_cli_methods_and_verify(tmp_path, write_problem, capsys):
     assert nm["goal"] < 0.05 * nm["idle_goal"]           # the Fourier start already holds it well
     assert main(["verify", str(path), "--from", str(ik_dir), "--no-plot"]) == 0
     report = json.loads((ik_dir / "verify.json").read_text())
-    basic, simplified = report["basic"], report["simplified"]
-    # the document's Figs. 10.20-10.23: on the basic model too the drives hold the load
+    full, simplified = report["full"], report["simplified"]
+    # the document's Figs. 10.20-10.23: on the full model too the drives hold the load
     for axis in "xyz":
-        assert basic["controlled"][f"{axis}_peak_m"] < 0.05 * basic["idle"][f"{axis}_peak_m"]
-    assert simplified["controlled"]["z_peak_m"] < basic["controlled"]["z_peak_m"]
+        assert full["controlled"][f"{axis}_peak_m"] < 0.05 * full["idle"][f"{axis}_peak_m"]
+    assert simplified["controlled"]["z_peak_m"] < full["controlled"]["z_peak_m"]
     capsys.readouterr()
 
 
