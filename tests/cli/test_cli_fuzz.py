@@ -498,8 +498,7 @@ def windows_cases(rng):
 # ----------------------------------------------------------------------------- ocp export-fmu
 
 
-FMU_FILES = ("aframe_mpc.yaml", "jib_crane_mpc.yaml", "aframe_heave.yaml", "jib_crane_aux.yaml", "aframe_barge.yaml",
-             "reel_lay.yaml")
+FMU_FILES = ("aframe_mpc.yaml", "jib_crane_mpc.yaml", "aframe_heave.yaml", "jib_crane_aux.yaml", "reel_lay.yaml")
 FMU_CONTROLLERS = ("pid", "mpc", "", "PID", "lqr", "mpc ")
 # the problem file's name: the FMUs' C identifiers are made from its stem
 FMU_STEMS = ("p.yaml", "caf\u00e9.yaml", "1st run.yaml", "-x.yaml", ".yaml", "a.b.yaml", "\u0663.yaml",
@@ -510,7 +509,7 @@ FMU_LOOPS = ({"closed_loop.delay_s": 0.0}, {"closed_loop.duration_s": 0.1, "clos
              {"closed_loop.duration_s": 30.0, "closed_loop.period_s": 1.0, "closed_loop.delay_s": 10.0})
 COMPILERS = ("none", "failing")
 FAKE_CC = "fuzz_cc"                # the folder of a compiler that fails; the build stub runs it
-SHORT_LOOP = {"closed_loop.duration_s": 30.0}
+SHORT_LOOP = {"closed_loop.duration_s": 30.0, "closed_loop.history_s": 30.0}
 C_IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 
 

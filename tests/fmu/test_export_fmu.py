@@ -275,3 +275,16 @@ def test_a_tunable_parameter_is_the_file_changed(exported, reference):
                           output=["drum_acceleration"], start_values={name: value})
     assert np.abs(result["drum_acceleration"] - changed[2][0]).max() <= EQUAL
     assert np.abs(changed[2][0] - reference[2][0]).max() > 1e-4      # the parameter matters
+
+
+@pytest.mark.parametrize("stem, name", [("heave", "heave"), ("caf\u00e9", "caf"), ("-x", "x"), (".yaml", "yaml"),
+                                        ("1st run", "fmu_1st_run"), ("a..b", "a_b"), ("\u0663", "fmu")])
+def test_fmu_names_are_what_casadi_and_c_take(stem, name):
+    """ASCII letters and digits, one underscore for each other run, a letter first: CasADi
+    refuses two underscores in a row in a function name and C a non-ASCII letter."""
+    import casadi as ca
+
+    from offshore_ocp.cli_export_fmu import fmu_names
+    assert fmu_names(stem) == name
+    x = ca.SX.sym("x")
+    ca.Function(f"{name}_plant_init", [x], [2 * x])
