@@ -32,7 +32,7 @@ from offshore_ocp.devices.jib_crane.full_model import FlexibleJibCrane
 from offshore_ocp.devices.jib_crane.full_model_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
 from offshore_ocp.devices.jib_crane.ik import simulate_ik
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters
-from offshore_ocp.devices.jib_crane.replay import drive_errors, drives_from_result, residuals
+from offshore_ocp.devices.jib_crane.replay import drive_errors, drive_functions_from_result, residuals
 from offshore_ocp.io.config import parse_config
 from offshore_ocp.io.results import write_json
 from offshore_ocp.motion import VesselMotion
@@ -204,7 +204,7 @@ def main(argv=None):
     solve_s = time.perf_counter() - t0
     idle_s = ocp.simulate()
     ik = simulate_ik(ocp)
-    drives = {"idle": None, "ipopt": drives_from_result(opt), "ik": drives_from_result(ik)}
+    drives = {"idle": None, "ipopt": drive_functions_from_result(opt), "ik": drive_functions_from_result(ik)}
 
     log("timing m = " + ", ".join(map(str, ms)) + " ...")
     rows = [timing(P, motion, drives["ipopt"], horizon, m, repeats) for m in ms]

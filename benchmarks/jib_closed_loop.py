@@ -316,10 +316,10 @@ def main(argv=None):
     nominal_loop = JibCraneLoop.from_ocp(ocp20)
     delay_loop = JibCraneLoop.from_ocp(ocp20, wave_scale=WAVE_SCALE, delay=DELAY)
 
-    from offshore_ocp.devices.jib_crane.ik import IkDrives
+    from offshore_ocp.devices.jib_crane.ik import IkDriveFunctions
     feedforwards, solve_info = {}, {}
     t0 = time.perf_counter()
-    ik = IkDrives.solve(params, motion, 60.0)
+    ik = IkDriveFunctions.solve(params, motion, 60.0)
     solve_info["IK"] = {"time_s": time.perf_counter() - t0, **ik.summary()}
     feedforwards["IK"] = (Feedforward.from_ik(ik), 60.0)
     for horizon in ((20.0,) if args.quick else (20.0, 60.0)):

@@ -25,7 +25,7 @@ from tqdm import tqdm
 
 from offshore_ocp.devices import build_problem
 from offshore_ocp.devices.jib_crane.drives import Feedforward
-from offshore_ocp.devices.jib_crane.ik import ik_drives
+from offshore_ocp.devices.jib_crane.ik import ik_drive_functions
 from offshore_ocp.devices.jib_crane.loop import JibCraneLoop
 from offshore_ocp.devices.jib_crane.problem import solve, summary
 from offshore_ocp.io.config import parse_config
@@ -107,7 +107,7 @@ def main(argv=None):
     cfg = config(20.0, **tight)
     binding["ipopt"] = ipopt_run(cfg, 1)
     ocp = build_problem(cfg, method="ipopt")
-    ik = ik_drives(ocp)
+    ik = ik_drive_functions(ocp)
     ik_run = ik.simulate(ocp)
     binding["ik_unlimited"] = {"goal": float(ik_run.objective),
                                "peak_rope_speed_m_s": float(np.abs(ik_run.x["drum_speed"]).max()

@@ -35,8 +35,8 @@ import numpy as np
 from tqdm import tqdm
 
 from offshore_ocp import Ocp
-from offshore_ocp.devices.jib_crane.ik import DRIVE_ANGLES, IkDrives
-from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits, set_harmonic_drives
+from offshore_ocp.devices.jib_crane.ik import DRIVE_ANGLES, IkDriveFunctions
+from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits, set_harmonic_drive_functions
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.drive_functions.fourier import evaluate_series
 from offshore_ocp.io.config import load_config
@@ -115,7 +115,7 @@ def ik_rows(params, motion, models):
     rows = {}
     for T in HORIZONS:
         t0 = time.perf_counter()
-        ik = IkDrives.solve(params, motion, T, dt=IK_DT)
+        ik = IkDriveFunctions.solve(params, motion, T, dt=IK_DT)
         ik_time = time.perf_counter() - t0
         s = ik.samples
         row = dict(ik.summary(), ik_time_s=ik_time,
@@ -144,7 +144,7 @@ def fourier_rows(params, motion, harmonics):
         t0 = time.perf_counter()
         fits[n] = fourier_fits(params, motion, n, samples=FOURIER_SAMPLES, omega=OMEGA)
         dt = time.perf_counter() - t0
-        ik = IkDrives.solve(params, motion, 2 * np.pi / OMEGA, dt=(2 * np.pi / OMEGA) / 1000)
+        ik = IkDriveFunctions.solve(params, motion, 2 * np.pi / OMEGA, dt=(2 * np.pi / OMEGA) / 1000)
         err = {}
         for name in DRIVE_ANGLES:
             f = fits[n][name]
@@ -164,14 +164,14 @@ def initial_goals(models, fits, T, n, steps=STEPS, drag=None, keys=("model", "wi
         ocp = make_ocp(models[key], T, steps)
         if drag is not None:
             ocp.param_values[ocp.p.index("drag")] = drag
-        theta0 = set_harmonic_drives(ocp, fits[n], bounds="box", **BOX)
+        theta0 = set_harmonic_drive_functions(ocp, fits[n], bounds="box", **BOX)
         out[key] = ocp.simulate(theta0).objective
     return out
 
 
 def nm_run(models, fits, T, n, cap, bar):
     ocp = make_ocp(models["model"], T)
-    theta0 = set_harmonic_drives(ocp, fits[n], bounds="box", **BOX)
+    theta0 = set_harmonic_drive_functions(ocp, fits[n], bounds="box", **BOX)
     initial = ocp.simulate(theta0)
     t0 = time.perf_counter()
     res = ocp.solve("nelder-mead", max_evaluations=cap, initial_guess=theta0,
@@ -179,7 +179,7 @@ def nm_run(models, fits, T, n, cap, bar):
     wall = time.perf_counter() - t0
     # the optimum checked on a step half as long (is NM fitting integration error?)
     check = make_ocp(models["model"], T, steps=2 * STEPS)
-    set_harmonic_drives(check, fits[n], bounds="box", **BOX)
+    set_harmonic_drive_functions(check, fits[n], bounds="box", **BOX)
     finer = check.simulate(res.theta).objective
     lo = np.concatenate([par.bounds()[0] for _, par, _ in ocp.decision_layout()])
     hi = np.concatenate([par.bounds()[1] for _, par, _ in ocp.decision_layout()])
@@ -412,7 +412,7 @@ def main(argv=None):
     data["idle"] = idle_rows(models)
     data["ik"] = ik_rows(params, motion, models)
     for T in HORIZONS:
-        ik = IkDrives.solve(params, motion, T, dt=IK_DT)
+        ik = IkDriveFunctions.solve(params, motion, T, dt=IK_DT)
         data["ik"][T]["initial_drum_speed"] = ik.initial_state()["drum_speed"]
     fits, data["initial"] = fourier_rows(params, motion, harmonics)
     for n in harmonics:

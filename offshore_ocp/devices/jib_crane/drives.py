@@ -114,7 +114,7 @@ class Feedforward(dict):
 
     @classmethod
     def from_ik(cls, ik, source="quasi-static IK (10.3.3)"):
-        """From :class:`offshore_ocp.devices.jib_crane_ik.IkDrives` (its cubic splines)."""
+        """From :class:`offshore_ocp.devices.jib_crane_ik.IkDriveFunctions` (its cubic splines)."""
         return cls({n: DriveTrajectory(lambda t, n=n: ik.angle(n, t), lambda t, n=n: ik.rate(n, t),
                                        lambda t, n=n: ik.acceleration(n, t), horizon=ik.horizon)
                     for n in DRIVES}, source=source)

@@ -75,7 +75,7 @@ stiff drive modes (~700 rad/s, near-critically damped) are not and need not be.
 Use::
 
     crane = FlexibleJibCrane(JibCraneParameters(...), FlexibleJibParameters.from_dict(block), motion)
-    out = crane.simulate(drives_from_result(result), horizon=20.0)   # or drives_from_table(csv)
+    out = crane.simulate(drive_functions_from_result(result), horizon=20.0)   # or drive_functions_from_table(csv)
     out["t"], out["load_x"], out["rope_tension"], out["eta"], out["error_theta"],
     out["tip_deflection_dynamic"], out["reactions"]   # (k, 6): F_x, F_y, F_z, M_x, M_y, M_z
     report, controlled, idle = verify(params, full_params, motion, trajectories)  # ocp verify
@@ -94,13 +94,13 @@ from .model import JibCraneParameters
 
 __all__ = ["BASE_NAMES", "COMMANDED", "DRIVE_NAMES", "REACTION_NAMES", "FlexibleJibCrane"]
 
-COMMANDED = ("drum", "theta", "gamma")                             # order of drives(t)
+COMMANDED = ("drum", "theta", "gamma")                             # order of drive_functions(t)
 
 
 
 
 class FlexibleJibCrane:
-    """The full model: ``FlexibleJibCrane(params, full_params, motion).simulate(drives, ...)``."""
+    """The full model: ``FlexibleJibCrane(params, full_params, motion).simulate(drive_functions, ...)``."""
 
     def __init__(self, params: JibCraneParameters, full_params: FlexibleJibParameters = None, motion=None):
         self.params = params
@@ -264,16 +264,16 @@ class FlexibleJibCrane:
     def total_mass(self):
         return self.jib_mass + self.full.element_mass + self.params.load_mass + self.full.pedestal_mass
 
-    def commands(self, drives, times):
+    def commands(self, drive_functions, times):
         """(len(times), 10): commanded [phi, psi, alpha, gamma, theta] and their rates."""
         P = self.params
         k = len(times)
         out = np.zeros((k, 10))
         out[:, 0], out[:, 1] = P.slewing_angle, P.luffing_angle
-        if drives is not None:
-            ang, rate = drives(times)
+        if drive_functions is not None:
+            ang, rate = drive_functions(times)
             ang, rate = np.asarray(ang, float).reshape(k, 3), np.asarray(rate, float).reshape(k, 3)
-            # drives(t) order (alpha, theta, gamma) -> coordinate order (alpha, gamma, theta)
+            # drive_functions(t) order (alpha, theta, gamma) -> coordinate order (alpha, gamma, theta)
             out[:, 2:5] = ang[:, [0, 2, 1]]
             out[:, 7:10] = rate[:, [0, 2, 1]]
         return out
@@ -295,12 +295,12 @@ class FlexibleJibCrane:
         return q, v, a
 
     # ---- dynamics ---------------------------------------------------------------------------
-    def simulate(self, drives=None, horizon=20.0, time_step=None, record_every=None,
+    def simulate(self, drive_functions=None, horizon=20.0, time_step=None, record_every=None,
                  initial=None, tol=1e-12, max_iter=15, refresh_every=20):
         """Replay drive functions on the full model.
 
-        drives(t) -> (angles, rates), arrays (len(t), 3) in the order (alpha, theta, gamma)
-        (e.g. :func:`drives_from_result`); None: idle (all zero). ``initial``: optional
+        drive_functions(t) -> (angles, rates), arrays (len(t), 3) in the order (alpha, theta, gamma)
+        (e.g. :func:`drive_functions_from_result`); None: idle (all zero). ``initial``: optional
         (q, v) to start from instead of the consistent start. Returns a dict of arrays over
         the recorded times (every ``record_every`` steps, default every 0.025 s). The Newton
         iteration stops when the correction moves q_{n+1} by at most ``tol`` (m or rad).
@@ -319,7 +319,7 @@ class FlexibleJibCrane:
         h = horizon / n_steps
         times = np.linspace(0.0, horizon, n_steps + 1)
         base = self.base_motion(times)
-        drv = self.commands(drives, times)
+        drv = self.commands(drive_functions, times)
         par = self._par()
         if initial is None:
             q, v, a = self.initial_state(base[0], drv[0])

@@ -25,7 +25,7 @@ first sample from zeros (the drives' rest position, where the load hangs at r_L0
 t = 0 by construction of the model). The residual and its Jacobian with respect to
 (alpha, theta, gamma) are one CasADi SX Function built once per crane and motion.
 
-:class:`IkDrives` interpolates the sampled angles with not-a-knot cubic splines
+:class:`IkDriveFunctions` interpolates the sampled angles with not-a-knot cubic splines
 (``scipy.interpolate.CubicSpline``: the library's own :class:`offshore_ocp.drive_functions.CubicSpline`
 has only natural or clamped ends, which force a zero second or first derivative at
 t = 0 and t_k, wrong for a drive that is moving there) and turns them into the
@@ -88,7 +88,7 @@ def ik_functions(params, motion):
     return residual, rate, r_L0
 
 
-def quasi_static_drives(params, motion, times, tol=1e-10, max_iterations=30, start=None,
+def quasi_static_drive_functions(params, motion, times, tol=1e-10, max_iterations=30, start=None,
                         functions=None):
     """Solve (10.55) at every sample time by Newton's method (10.56).
 
@@ -145,10 +145,10 @@ def quasi_static_drives(params, motion, times, tol=1e-10, max_iterations=30, sta
 
 
 @dataclass
-class IkDrives:
+class IkDriveFunctions:
     """The quasi-static drive functions alpha(t), theta(t), gamma(t) as cubic splines.
 
-    Build with :meth:`solve`; ``samples`` is the dict of :func:`quasi_static_drives`.
+    Build with :meth:`solve`; ``samples`` is the dict of :func:`quasi_static_drive_functions`.
     Splines are ``scipy.interpolate.CubicSpline`` with not-a-knot ends.
     """
 
@@ -167,7 +167,7 @@ class IkDrives:
         """IK on the uniform grid t_i = i dt over <0, horizon> (10.53), then splines."""
         p = int(round(horizon / dt))
         times = np.linspace(0.0, float(horizon), p + 1)
-        return cls(quasi_static_drives(params, motion, times, **newton_options))
+        return cls(quasi_static_drive_functions(params, motion, times, **newton_options))
 
     @property
     def t(self):
@@ -251,17 +251,17 @@ def crane_setup(ocp):
                          "(VesselMotion), as the jib crane's build sets them") from None
 
 
-def ik_drives(ocp, dt=0.025):
-    """The quasi-static drive functions over the OCP's horizon (cached in ``ocp.setup.ik_drives``);
+def ik_drive_functions(ocp, dt=0.025):
+    """The quasi-static drive functions over the OCP's horizon (cached in ``ocp.setup.ik_drive_functions``);
     samples every min(dt, interval length) s."""
-    cached = ocp.setup.ik_drives
+    cached = ocp.setup.ik_drive_functions
     if cached is not None and cached.horizon >= ocp.horizon * (1 - 1e-12):
         return cached
     params, motion = crane_setup(ocp)
     t0 = time.perf_counter()
-    ik = IkDrives.solve(params, motion, ocp.horizon, dt=min(float(dt), ocp.interval_length))
+    ik = IkDriveFunctions.solve(params, motion, ocp.horizon, dt=min(float(dt), ocp.interval_length))
     ik.solve_time_s = time.perf_counter() - t0
-    ocp.setup.ik_drives = ik
+    ocp.setup.ik_drive_functions = ik
     return ik
 
 
@@ -272,13 +272,13 @@ def ik_warm_start(ocp, set_start=False):
 
     ``set_start=False`` (default) leaves ``ocp`` unchanged: the guess starts from ``ocp.x0``
     (drives at rest), so its first interval spins the drives up to the IK rates
-    (:meth:`IkDrives.piecewise_constant`) -- a poor guess when the drive limits forbid that
+    (:meth:`IkDriveFunctions.piecewise_constant`) -- a poor guess when the drive limits forbid that
     spin-up. ``set_start=True`` also writes the IK's start angles and rates into the
     entries of ``ocp.x0`` the OCP leaves free (guesses there; fixed entries are kept), so no
     spin-up is needed; later simulations of ``ocp`` (an idle reference) then start from those
     rates too -- use :func:`ik_start` to have them restored.
     """
-    ik = ik_drives(ocp)
+    ik = ik_drive_functions(ocp)
     if set_start:
         values = {k: v for k, v in ik.initial_state().items() if k in ocp.free_initial}
         ocp.initial_state(values, free=tuple(ocp.free_initial))
@@ -300,7 +300,7 @@ def ik_start(ocp):
 def simulate_ik(ocp):
     """The IK drive functions simulated on the dynamic model from their own start (the splines'
     angles and rates at t = 0). Runs on a copy: ``ocp`` itself (its x0, drives) is not changed."""
-    ik = ik_drives(ocp)
+    ik = ik_drive_functions(ocp)
     sim = copy.copy(ocp)
     sim.x0 = ocp.x0.copy()
     sim.free_initial = set(ocp.free_initial)

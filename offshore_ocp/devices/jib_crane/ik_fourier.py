@@ -7,7 +7,7 @@ import numpy as np
 
 from ...drive_functions.fourier import fourier_series, harmonic_parameters, sample_times
 from ...ocp.controls import HarmonicDrive
-from .ik import DRIVE_ANGLES, DRIVE_OF_CONTROL, crane_setup, quasi_static_drives
+from .ik import DRIVE_ANGLES, DRIVE_OF_CONTROL, crane_setup, quasi_static_drive_functions
 
 
 def base_frequency(motion):
@@ -38,7 +38,7 @@ def fourier_fits(params, motion, harmonics, samples=512, omega=None, functions=N
     """
     omega = base_frequency(motion) if omega is None else float(omega)
     times = sample_times(2.0 * np.pi / omega, samples)
-    ik = quasi_static_drives(params, motion, times, functions=functions)
+    ik = quasi_static_drive_functions(params, motion, times, functions=functions)
     out = {"omega": omega, "ik": ik}
     for name in DRIVE_ANGLES:
         n = harmonics[name] if isinstance(harmonics, dict) else harmonics
@@ -72,7 +72,7 @@ def harmonic_box(X, omega, amplitude_factor=2.0, amplitude_margin=0.01,
     return np.array(lo), np.array(hi)
 
 
-def set_harmonic_drives(ocp, fits, bounds="box", amplitude_scale=0.01, free_rates=True, **box):
+def set_harmonic_drive_functions(ocp, fits, bounds="box", amplitude_scale=0.01, free_rates=True, **box):
     """Represent the three drive functions of ``ocp`` by pseudo-harmonic functions (10.60) started from
     ``fits`` (:func:`fourier_fits`) and return that start, theta0 (the initial approximation).
 
@@ -134,7 +134,7 @@ def nelder_mead_from_fourier(cfg, ocp, harmonics=None, samples=512, **options):
             options.setdefault(key, getattr(nm, key))
     params, motion = crane_setup(ocp)
     fits = fourier_fits(params, motion, n, samples=samples, omega=sea_frequency(cfg))
-    theta0 = set_harmonic_drives(ocp, fits, bounds="box", free_rates=not at_rest, **box)
+    theta0 = set_harmonic_drive_functions(ocp, fits, bounds="box", free_rates=not at_rest, **box)
     initial = ocp.simulate(theta0).objective
     result = ocp.solve("nelder-mead", initial_guess=theta0, **options)
     result.stats.update({"initial_goal": initial, "harmonics": n, "fourier_samples": int(samples),

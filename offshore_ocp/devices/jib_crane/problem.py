@@ -22,12 +22,12 @@ RATE_STATES = ("drum_speed", "theta_rate", "gamma_rate")
 
 @dataclass
 class JibCraneSetup:
-    """What a jib-crane Ocp was built from; ``ik_drives`` is filled by the first IK solve."""
+    """What a jib-crane Ocp was built from; ``ik_drive_functions`` is filled by the first IK solve."""
 
     parameters: JibCraneParameters
     motion: object                      # the vessel motion (VesselMotion)
     config: object = None               # the validated problem file, when there is one
-    ik_drives: object = None            # the quasi-static IK drive functions over the horizon (IkDrives)
+    ik_drive_functions: object = None   # the quasi-static IK drive functions over the horizon (IkDriveFunctions)
 
     @property
     def name(self):

@@ -10,8 +10,8 @@ from .full_model import COMMANDED, DRIVE_NAMES, REACTION_NAMES, FlexibleJibCrane
 
 
 # ---- drive functions ----------------------------------------------------------------------------
-def drives_from_arrays(t, alpha, alpha_rate, theta, theta_rate, gamma, gamma_rate):
-    """drives(t) -> (angles, rates) (len(t), 3) in the order (alpha, theta, gamma): cubic
+def drive_functions_from_arrays(t, alpha, alpha_rate, theta, theta_rate, gamma, gamma_rate):
+    """drive_functions(t) -> (angles, rates) (len(t), 3) in the order (alpha, theta, gamma): cubic
     Hermite interpolants of the angles with their rates (exact for the piecewise-quadratic
     angles of a piecewise-constant-acceleration drive sampled at its steps). Outside the
     sampled span the end values are held (rates 0)."""
@@ -20,29 +20,29 @@ def drives_from_arrays(t, alpha, alpha_rate, theta, theta_rate, gamma, gamma_rat
                for x, xd in ((alpha, alpha_rate), (theta, theta_rate), (gamma, gamma_rate))]
     lo, hi = t[0], t[-1]
 
-    def drives(times):
+    def drive_functions(times):
         times = np.atleast_1d(np.asarray(times, float))
         tc = np.clip(times, lo, hi)
         ang = np.column_stack([s(tc) for s in splines])
         rate = np.column_stack([s(tc, 1) for s in splines])
         rate[(times < lo) | (times > hi)] = 0.0
         return ang, rate
-    return drives
+    return drive_functions
 
 
-def drives_from_result(result):
-    """drives(t) from a simplified-model Result (states drum_angle, drum_speed, theta,
+def drive_functions_from_result(result):
+    """drive_functions(t) from a simplified-model Result (states drum_angle, drum_speed, theta,
     theta_rate, gamma, gamma_rate)."""
     x = result.x
-    return drives_from_arrays(result.t, x["drum_angle"], x["drum_speed"], x["theta"], x["theta_rate"],
+    return drive_functions_from_arrays(result.t, x["drum_angle"], x["drum_speed"], x["theta"], x["theta_rate"],
                               x["gamma"], x["gamma_rate"])
 
 
-def drives_from_table(table):
-    """drives(t) from a trajectories.csv mapping with columns t_s, drum_angle_rad,
+def drive_functions_from_table(table):
+    """drive_functions(t) from a trajectories.csv mapping with columns t_s, drum_angle_rad,
     drum_speed_rad_s, theta_rad, theta_rate_rad_s, gamma_rad, gamma_rate_rad_s."""
     c = lambda k: np.asarray(table[k], float)
-    return drives_from_arrays(c("t_s"), c("drum_angle_rad"), c("drum_speed_rad_s"), c("theta_rad"),
+    return drive_functions_from_arrays(c("t_s"), c("drum_angle_rad"), c("drum_speed_rad_s"), c("theta_rad"),
                               c("theta_rate_rad_s"), c("gamma_rad"), c("gamma_rate_rad_s"))
 
 
@@ -97,9 +97,9 @@ def verify(params, full_params, motion, traj, horizon=None):
     crane = FlexibleJibCrane(params, full_params, motion)
     build = _time.perf_counter() - t0
     runs = {}
-    for name, drives in (("controlled", drives_from_table(traj)), ("idle", None)):
+    for name, functions in (("controlled", drive_functions_from_table(traj)), ("idle", None)):
         t0 = _time.perf_counter()
-        runs[name] = crane.simulate(drives, horizon)
+        runs[name] = crane.simulate(functions, horizon)
         runs[name]["stats"]["run_s"] = _time.perf_counter() - t0
     t = traj["t_s"]
     simplified = {"controlled": _table_residuals(t, traj["load_x_m"], traj["load_y_m"], traj["load_z_m"],

@@ -12,7 +12,12 @@ from offshore_ocp import load_problem
 from offshore_ocp.devices.jib_crane.full_model import FlexibleJibCrane
 from offshore_ocp.devices.jib_crane.full_model_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters
-from offshore_ocp.devices.jib_crane.replay import drives_from_result, drives_from_table, plot_verify, verify
+from offshore_ocp.devices.jib_crane.replay import (
+    drive_functions_from_result,
+    drive_functions_from_table,
+    plot_verify,
+    verify,
+)
 from offshore_ocp.motion import VesselMotion
 from offshore_ocp.rfem.modal_beam import CantileverModes
 from offshore_ocp.rfem.section import Material
@@ -36,7 +41,7 @@ def optimised(problem):
 @pytest.fixture(scope="module")
 def reference_run(problem, optimised):
     crane = FlexibleJibCrane(problem.setup.parameters, FlexibleJibParameters(), problem.setup.motion)
-    return crane, crane.simulate(drives_from_result(optimised), problem.horizon)
+    return crane, crane.simulate(drive_functions_from_result(optimised), problem.horizon)
 
 
 def deviation(t, x, y, z, t_ref, ref):
@@ -65,7 +70,7 @@ def test_stiff_jib_and_drives_converge_to_the_simplified_model(problem, optimise
     """(a) Jib E and all drive springs x 1, 10, 100: the load's path on the optimised drives
     approaches the simplified model's, the difference ~ 1/stiffness."""
     P, motion = problem.setup.parameters, problem.setup.motion
-    drives = drives_from_result(optimised)
+    drives = drive_functions_from_result(optimised)
     rms = []
     for factor in (1.0, 10.0, 100.0):
         if factor == 1.0:
@@ -193,7 +198,7 @@ def test_energy_is_conserved_without_damping():
 
 
 @pytest.mark.slow
-def test_drive_springs_hold_the_optimised_drives(problem, optimised, tmp_path):
+def test_drive_springs_hold_the_optimised_drive_functions(problem, optimised, tmp_path):
     """(e) drive errors < 0.1 % of the commanded angles on the optimised drives; the
     controlled load on the full model moves < 3 % of the idle one (``verify``, the
     ``ocp verify`` report, from the trajectories.csv table)."""
@@ -225,7 +230,7 @@ def test_drive_functions_from_result_and_table(optimised):
     table = {"t_s": optimised.t, "drum_angle_rad": x["drum_angle"], "drum_speed_rad_s": x["drum_speed"],
              "theta_rad": x["theta"], "theta_rate_rad_s": x["theta_rate"], "gamma_rad": x["gamma"],
              "gamma_rate_rad_s": x["gamma_rate"]}
-    a, b = drives_from_result(optimised), drives_from_table(table)
+    a, b = drive_functions_from_result(optimised), drive_functions_from_table(table)
     t = np.linspace(0.0, optimised.t[-1], 777)
     np.testing.assert_array_equal(a(t)[0], b(t)[0])
     ang, rate = a(optimised.t)

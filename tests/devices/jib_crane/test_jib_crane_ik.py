@@ -8,15 +8,15 @@ from conftest import PROBLEMS
 from offshore_ocp import HarmonicDrive, Ocp
 from offshore_ocp.devices.jib_crane.ik import (
     DRIVE_ANGLES,
-    IkDrives,
+    IkDriveFunctions,
     InverseKinematicsError,
-    ik_drives,
+    ik_drive_functions,
     ik_start,
     ik_warm_start,
-    quasi_static_drives,
+    quasi_static_drive_functions,
     simulate_ik,
 )
-from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits, harmonic_box, set_harmonic_drives
+from offshore_ocp.devices.jib_crane.ik_fourier import fourier_fits, harmonic_box, set_harmonic_drive_functions
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters, jib_crane_model, point_D
 from offshore_ocp.devices.jib_crane.problem import JibCraneSetup
 from offshore_ocp.io.config import load_config
@@ -46,7 +46,7 @@ def make_ocp(model, horizon):
 @pytest.fixture(scope="module")
 def ik20(crane):
     params, motion, _ = crane
-    return IkDrives.solve(params, motion, 20.0, dt=0.025)
+    return IkDriveFunctions.solve(params, motion, 20.0, dt=0.025)
 
 
 @pytest.fixture(scope="module")
@@ -95,8 +95,8 @@ def test_ik_is_periodic_and_splines_match_exact_rates(crane, ik20):
     params, motion, _ = crane
     T = 2 * np.pi / 0.52
     t = np.linspace(0.0, 3.0, 7)
-    a = quasi_static_drives(params, motion, t)
-    b = quasi_static_drives(params, motion, t + T)      # from zeros again: same branch
+    a = quasi_static_drive_functions(params, motion, t)
+    b = quasi_static_drive_functions(params, motion, t + T)      # from zeros again: same branch
     for name in DRIVE_ANGLES:
         np.testing.assert_allclose(a[name], b[name], atol=1e-10)
     s = ik20.samples
@@ -108,7 +108,7 @@ def test_ik_is_periodic_and_splines_match_exact_rates(crane, ik20):
 def test_newton_failure_is_reported(crane):
     params, motion, _ = crane
     with pytest.raises(InverseKinematicsError, match="did not converge"):
-        quasi_static_drives(params, motion, [0.0, 4.0], max_iterations=1)
+        quasi_static_drive_functions(params, motion, [0.0, 4.0], max_iterations=1)
 
 
 def test_piecewise_constant_layout_and_start_rates(crane, ik20):
@@ -148,7 +148,7 @@ def test_fourier_initial_approximations(crane, fits, idle20):
     goals = {}
     for n, fit in fits.items():
         ocp = make_ocp(crane[2], 20.0)
-        theta0 = set_harmonic_drives(ocp, fit)
+        theta0 = set_harmonic_drive_functions(ocp, fit)
         assert theta0.size == 3 * (1 + 3 * n)
         X = fit["drum_angle"]["X"]
         np.testing.assert_allclose(X[2::3], 0.52 * np.arange(1, n + 1))
@@ -179,7 +179,7 @@ def test_harmonic_box_contains_the_start_and_reaches_the_drive(fits):
 
 def test_nelder_mead_does_not_increase_the_goal(crane, fits):
     ocp = make_ocp(crane[2], 20.0)
-    theta0 = set_harmonic_drives(ocp, fits[2])
+    theta0 = set_harmonic_drive_functions(ocp, fits[2])
     initial = ocp.simulate(theta0).objective
     res = ocp.solve("nelder-mead", max_evaluations=300, initial_guess=theta0)
     assert res.stats["evaluations"] <= 300
@@ -203,7 +203,7 @@ def test_device_entry_points_leave_the_ocp_alone(crane):
     assert guess.size == ocp.n_decisions
     np.testing.assert_array_equal(ocp.x0, x0)
     with ik_start(ocp) as g2:
-        assert ocp.x0[ocp.x.index("drum_speed")] == pytest.approx(ik_drives(ocp).rate("drum_angle", 0.0))
+        assert ocp.x0[ocp.x.index("drum_speed")] == pytest.approx(ik_drive_functions(ocp).rate("drum_angle", 0.0))
         assert g2.size == ocp.n_decisions
     np.testing.assert_array_equal(ocp.x0, x0)
 

@@ -162,9 +162,9 @@ def test_zero_mismatch_with_perfect_feedforward_reproduces_the_open_loop(short_o
 @pytest.fixture(scope="module")
 def mismatched_runs():
     """The quasi-static IK drives (10.3.3) of the nominal sea on a sea 10 % larger, 20 s."""
-    from offshore_ocp.devices.jib_crane.ik import IkDrives
+    from offshore_ocp.devices.jib_crane.ik import IkDriveFunctions
     ocp = load_problem(PROBLEMS / "jib_crane_aux.yaml")
-    ff = Feedforward.from_ik(IkDrives.solve(ocp.setup.parameters, ocp.setup.motion, 20.0))
+    ff = Feedforward.from_ik(IkDriveFunctions.solve(ocp.setup.parameters, ocp.setup.motion, 20.0))
     loop = JibCraneLoop.from_ocp(ocp, wave_scale=1.1)
     return loop, {kind: loop.run(ff, kind, 20.0) for kind in ("open-loop", "p", "pid")}
 

@@ -9,7 +9,7 @@ from conftest import problem_data, run_cli
 from offshore_ocp.control.drive_limits import clamped_acceleration
 from offshore_ocp.control.mpc import RecedingHorizon
 from offshore_ocp.devices.jib_crane import simulate as jib_crane_simulate
-from offshore_ocp.devices.jib_crane.ik import ik_functions, quasi_static_drives
+from offshore_ocp.devices.jib_crane.ik import ik_functions, quasi_static_drive_functions
 from offshore_ocp.devices.jib_crane.model import jib_crane_model
 from offshore_ocp.devices.jib_crane.problem import parameters
 from offshore_ocp.io.config import parse_config
@@ -71,7 +71,7 @@ def test_inverse_kinematics_on_the_dof_input_matches_the_symbolic_motion():
     the IK on the symbolic motion at the same instant."""
     params = parameters(config("jib_crane_aux.yaml"))
     t = 3.3
-    sol = quasi_static_drives(params, MOTION, np.linspace(0.0, t, 34))
+    sol = quasi_static_drive_functions(params, MOTION, np.linspace(0.0, t, 34))
     residual, rate, _ = ik_functions(params, DofInput(H))
     q_, qd_, _ = dof_kinematics(MOTION, [t, t + H])
     inputs = interval_inputs(q_, qd_)[:, 0]

@@ -7,7 +7,7 @@ import pytest
 from conftest import problem_data
 
 from offshore_ocp.devices.jib_crane.feedforward import SENSORS, IkFeedforward
-from offshore_ocp.devices.jib_crane.ik import quasi_static_drives
+from offshore_ocp.devices.jib_crane.ik import quasi_static_drive_functions
 from offshore_ocp.devices.jib_crane.limiter import DriveLimiter
 from offshore_ocp.devices.jib_crane.problem import parameters
 from offshore_ocp.io.config import parse_config
@@ -39,7 +39,7 @@ def test_the_ik_feedforward_follows_the_converged_inverse_kinematics():
     angles and rates of the IK solved to 1e-12 m on the exact motion (10.55)."""
     params = parameters(config())
     times = np.arange(0.0, 12.0 + T / 2, T)
-    exact = quasi_static_drives(params, MOTION, times, tol=1e-12)
+    exact = quasi_static_drive_functions(params, MOTION, times, tol=1e-12)
     ff = feedforward_function(params)
     values, rates, _ = dof_kinematics(MOTION, times)
     q = np.zeros(3)
