@@ -25,14 +25,14 @@ first sample from zeros (the drives' rest position, where the load hangs at r_L0
 t = 0 by construction of the model). The residual and its Jacobian with respect to
 (alpha, theta, gamma) are one CasADi SX Function built once per crane and motion.
 
-:class:`IkDrives` interpolates the sampled angles with not-a-knot cubic splines
-(``scipy.interpolate.CubicSpline``: the library's own :class:`offshore_ocp.drives.CubicSpline`
+:class:`IkDriveFunctions` interpolates the sampled angles with not-a-knot cubic splines
+(``scipy.interpolate.CubicSpline``: the library's own :class:`offshore_ocp.drive_functions.CubicSpline`
 has only natural or clamped ends, which force a zero second or first derivative at
 t = 0 and t_k, wrong for a drive that is moving there) and turns them into the
-per-interval piecewise-constant accelerations the OCP's default drives take, so that
+per-interval piecewise-constant accelerations the OCP's default drive functions take, so that
 the IK drive can be simulated on the dynamic model or used to warm-start multiple shooting.
-The document's own start from these drives, their Fourier fits and Nelder-Mead on
-pseudo-harmonic drives, is ``ik_fourier.py``.
+The document's own start from these drive functions, their Fourier fits and Nelder-Mead on
+pseudo-harmonic drive functions, is ``ik_fourier.py``.
 """
 import copy
 import time
@@ -88,7 +88,7 @@ def ik_functions(params, motion):
     return residual, rate, r_L0
 
 
-def quasi_static_drives(params, motion, times, tol=1e-10, max_iterations=30, start=None,
+def quasi_static_drive_functions(params, motion, times, tol=1e-10, max_iterations=30, start=None,
                         functions=None):
     """Solve (10.55) at every sample time by Newton's method (10.56).
 
@@ -145,10 +145,10 @@ def quasi_static_drives(params, motion, times, tol=1e-10, max_iterations=30, sta
 
 
 @dataclass
-class IkDrives:
+class IkDriveFunctions:
     """The quasi-static drive functions alpha(t), theta(t), gamma(t) as cubic splines.
 
-    Build with :meth:`solve`; ``samples`` is the dict of :func:`quasi_static_drives`.
+    Build with :meth:`solve`; ``samples`` is the dict of :func:`quasi_static_drive_functions`.
     Splines are ``scipy.interpolate.CubicSpline`` with not-a-knot ends.
     """
 
@@ -158,7 +158,7 @@ class IkDrives:
     def __post_init__(self):
         t = self.samples["t"]
         if t.size < 4:
-            raise ValueError("a cubic spline of the IK drives needs at least 4 samples")
+            raise ValueError("a cubic spline of the IK drive functions needs at least 4 samples")
         self.splines = {name: _ScipyCubicSpline(t, self.samples[name], bc_type="not-a-knot")
                         for name in DRIVE_ANGLES}
 
@@ -167,7 +167,7 @@ class IkDrives:
         """IK on the uniform grid t_i = i dt over <0, horizon> (10.53), then splines."""
         p = int(round(horizon / dt))
         times = np.linspace(0.0, float(horizon), p + 1)
-        return cls(quasi_static_drives(params, motion, times, **newton_options))
+        return cls(quasi_static_drive_functions(params, motion, times, **newton_options))
 
     @property
     def t(self):
@@ -204,7 +204,7 @@ class IkDrives:
         spins them up. Controls other than the three drives' accelerations get 0."""
         grid = ocp.grid
         if grid[-1] > self.horizon * (1 + 1e-12) + 1e-12:
-            raise ValueError(f"the IK drives cover {self.horizon} s, the OCP {grid[-1]} s")
+            raise ValueError(f"the IK drive functions cover {self.horizon} s, the OCP {grid[-1]} s")
         h = np.diff(grid)
         parts = []
         for control, par, _ in ocp.decision_layout():
@@ -251,34 +251,34 @@ def crane_setup(ocp):
                          "(VesselMotion), as the jib crane's build sets them") from None
 
 
-def ik_drives(ocp, dt=0.025):
-    """The quasi-static drives over the OCP's horizon (cached in ``ocp.setup.ik_drives``);
+def ik_drive_functions(ocp, dt=0.025):
+    """The quasi-static drive functions over the OCP's horizon (cached in ``ocp.setup.ik_drive_functions``);
     samples every min(dt, interval length) s."""
-    cached = ocp.setup.ik_drives
+    cached = ocp.setup.ik_drive_functions
     if cached is not None and cached.horizon >= ocp.horizon * (1 - 1e-12):
         return cached
     params, motion = crane_setup(ocp)
     t0 = time.perf_counter()
-    ik = IkDrives.solve(params, motion, ocp.horizon, dt=min(float(dt), ocp.interval_length))
+    ik = IkDriveFunctions.solve(params, motion, ocp.horizon, dt=min(float(dt), ocp.interval_length))
     ik.solve_time_s = time.perf_counter() - t0
-    ocp.setup.ik_drives = ik
+    ocp.setup.ik_drive_functions = ik
     return ik
 
 
 def ik_warm_start(ocp, set_start=False):
-    """Piecewise-constant decision vector of the IK drives, for ``ocp.solve('ipopt',
+    """Piecewise-constant decision vector of the IK drive functions, for ``ocp.solve('ipopt',
     initial_guess=...)`` (multiple shooting takes its state guess from simulating it from
     ``ocp.x0``).
 
     ``set_start=False`` (default) leaves ``ocp`` unchanged: the guess starts from ``ocp.x0``
     (drives at rest), so its first interval spins the drives up to the IK rates
-    (:meth:`IkDrives.piecewise_constant`) -- a poor guess when the drive limits forbid that
+    (:meth:`IkDriveFunctions.piecewise_constant`) -- a poor guess when the drive limits forbid that
     spin-up. ``set_start=True`` also writes the IK's start angles and rates into the
     entries of ``ocp.x0`` the OCP leaves free (guesses there; fixed entries are kept), so no
     spin-up is needed; later simulations of ``ocp`` (an idle reference) then start from those
     rates too -- use :func:`ik_start` to have them restored.
     """
-    ik = ik_drives(ocp)
+    ik = ik_drive_functions(ocp)
     if set_start:
         values = {k: v for k, v in ik.initial_state().items() if k in ocp.free_initial}
         ocp.initial_state(values, free=tuple(ocp.free_initial))
@@ -298,13 +298,13 @@ def ik_start(ocp):
 
 
 def simulate_ik(ocp):
-    """The IK drives simulated on the dynamic model from their own start (the splines'
+    """The IK drive functions simulated on the dynamic model from their own start (the splines'
     angles and rates at t = 0). Runs on a copy: ``ocp`` itself (its x0, drives) is not changed."""
-    ik = ik_drives(ocp)
+    ik = ik_drive_functions(ocp)
     sim = copy.copy(ocp)
     sim.x0 = ocp.x0.copy()
     sim.free_initial = set(ocp.free_initial)
-    sim.drives = dict(ocp.drives)
+    sim.drive_functions = dict(ocp.drive_functions)
     t0 = time.perf_counter()
     result = ik.simulate(sim)
     result.stats.update({"method": "ik", "solver": "quasi-static inverse kinematics (10.53)-(10.56)",

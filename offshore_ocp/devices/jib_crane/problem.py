@@ -2,8 +2,8 @@
 
 Methods: ``ipopt`` (multiple shooting with drive limits, warm-started from the
 quasi-static inverse kinematics), ``nelder-mead`` (the document's method: pseudo-harmonic
-drives (10.60) started from the Fourier analysis of the IK drives), ``ik`` (the
-quasi-static IK drives (10.53)-(10.56) simulated on the dynamic model).
+drive functions (10.60) started from the Fourier analysis of the IK drive functions), ``ik`` (the
+quasi-static IK drive functions (10.53)-(10.56) simulated on the dynamic model).
 """
 import math
 from dataclasses import dataclass
@@ -22,12 +22,12 @@ RATE_STATES = ("drum_speed", "theta_rate", "gamma_rate")
 
 @dataclass
 class JibCraneSetup:
-    """What a jib-crane Ocp was built from; ``ik_drives`` is filled by the first IK solve."""
+    """What a jib-crane Ocp was built from; ``ik_drive_functions`` is filled by the first IK solve."""
 
     parameters: JibCraneParameters
     motion: object                      # the vessel motion (VesselMotion)
     config: object = None               # the validated problem file, when there is one
-    ik_drives: object = None            # the quasi-static IK drives over the horizon (IkDrives)
+    ik_drive_functions: object = None   # the quasi-static IK drive functions over the horizon (IkDriveFunctions)
 
     @property
     def name(self):

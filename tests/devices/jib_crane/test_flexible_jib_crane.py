@@ -1,4 +1,4 @@
-"""The basic (flexible-jib) model of the jib crane, section 10.3.2: the stiff limit is the
+"""The full (flexible-jib) model of the jib crane, section 10.3.2: the stiff limit is the
 simplified model, the jib's statics is beam theory, the base reactions (10.46) balance
 weight and momentum, energy is conserved without damping, and the drive springs hold the
 optimised drives within 0.1 %."""
@@ -12,7 +12,12 @@ from offshore_ocp import load_problem
 from offshore_ocp.devices.jib_crane.full_model import FlexibleJibCrane
 from offshore_ocp.devices.jib_crane.full_model_parameters import DRIVE_NAMES, DriveSpring, FlexibleJibParameters
 from offshore_ocp.devices.jib_crane.model import JibCraneParameters
-from offshore_ocp.devices.jib_crane.replay import drives_from_result, drives_from_table, plot_verify, verify
+from offshore_ocp.devices.jib_crane.replay import (
+    drive_functions_from_result,
+    drive_functions_from_table,
+    plot_verify,
+    verify,
+)
 from offshore_ocp.motion import VesselMotion
 from offshore_ocp.rfem.modal_beam import CantileverModes
 from offshore_ocp.rfem.section import Material
@@ -36,7 +41,7 @@ def optimised(problem):
 @pytest.fixture(scope="module")
 def reference_run(problem, optimised):
     crane = FlexibleJibCrane(problem.setup.parameters, FlexibleJibParameters(), problem.setup.motion)
-    return crane, crane.simulate(drives_from_result(optimised), problem.horizon)
+    return crane, crane.simulate(drive_functions_from_result(optimised), problem.horizon)
 
 
 def deviation(t, x, y, z, t_ref, ref):
@@ -65,7 +70,7 @@ def test_stiff_jib_and_drives_converge_to_the_simplified_model(problem, optimise
     """(a) Jib E and all drive springs x 1, 10, 100: the load's path on the optimised drives
     approaches the simplified model's, the difference ~ 1/stiffness."""
     P, motion = problem.setup.parameters, problem.setup.motion
-    drives = drives_from_result(optimised)
+    drives = drive_functions_from_result(optimised)
     rms = []
     for factor in (1.0, 10.0, 100.0):
         if factor == 1.0:
@@ -193,24 +198,24 @@ def test_energy_is_conserved_without_damping():
 
 
 @pytest.mark.slow
-def test_drive_springs_hold_the_optimised_drives(problem, optimised, tmp_path):
+def test_drive_springs_hold_the_optimised_drive_functions(problem, optimised, tmp_path):
     """(e) drive errors < 0.1 % of the commanded angles on the optimised drives; the
-    controlled load on the basic model moves < 3 % of the idle one (``verify``, the
+    controlled load on the full model moves < 3 % of the idle one (``verify``, the
     ``ocp verify`` report, from the trajectories.csv table)."""
     from offshore_ocp.devices.jib_crane.problem import trajectory_table
     idle_s = problem.simulate()
     table = trajectory_table(problem, optimised, idle_s)
     report, ctrl, idle = verify(problem.setup.parameters, FlexibleJibParameters(), problem.setup.motion, table)
-    basic = report["basic"]
+    full = report["full"]
     for name in DRIVE_NAMES:
-        assert basic["controlled"]["drive_errors"][name]["relative"] < 1e-3, (name, basic["controlled"]["drive_errors"])
-    assert basic["controlled"]["drive_errors"]["theta"]["max_rad"] > 0     # the springs do give a little
-    assert basic["idle"]["drive_errors"]["theta"]["relative"] is None      # commanded 0
-    c, f = basic["controlled"], basic["idle"]
+        assert full["controlled"]["drive_errors"][name]["relative"] < 1e-3, (name, full["controlled"]["drive_errors"])
+    assert full["controlled"]["drive_errors"]["theta"]["max_rad"] > 0     # the springs do give a little
+    assert full["idle"]["drive_errors"]["theta"]["relative"] is None      # commanded 0
+    c, f = full["controlled"], full["idle"]
     for ax in "xyz":
         assert c[f"{ax}_peak_m"] < 0.03 * f[f"{ax}_peak_m"], ax
     assert f["eta_max"] - f["eta_min"] > 5 * (c["eta_max"] - c["eta_min"])
-    # the simplified model's own residual (from the table) is far smaller than the basic model's
+    # the simplified model's own residual (from the table) is far smaller than the full model's
     assert report["simplified"]["controlled"]["z_peak_m"] < 1e-3 < report["simplified"]["idle"]["z_peak_m"]
     assert report["simplified"]["idle"]["goal"] == pytest.approx(idle_s.objective, rel=1e-3)
     plot_verify(tmp_path / "verify.png", table, ctrl, idle, "test")
@@ -225,7 +230,7 @@ def test_drive_functions_from_result_and_table(optimised):
     table = {"t_s": optimised.t, "drum_angle_rad": x["drum_angle"], "drum_speed_rad_s": x["drum_speed"],
              "theta_rad": x["theta"], "theta_rate_rad_s": x["theta_rate"], "gamma_rad": x["gamma"],
              "gamma_rate_rad_s": x["gamma_rate"]}
-    a, b = drives_from_result(optimised), drives_from_table(table)
+    a, b = drive_functions_from_result(optimised), drive_functions_from_table(table)
     t = np.linspace(0.0, optimised.t[-1], 777)
     np.testing.assert_array_equal(a(t)[0], b(t)[0])
     ang, rate = a(optimised.t)
