@@ -1,4 +1,4 @@
-"""Fourier analysis of sampled drive functions, offshore_ocp/drives/fourier.py, (10.67)-(10.71)."""
+"""Fourier analysis of sampled drive functions, offshore_ocp/drive_functions/fourier.py, (10.67)-(10.71)."""
 import numpy as np
 import pytest
 

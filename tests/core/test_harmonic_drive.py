@@ -1,4 +1,4 @@
-"""Pseudo-harmonic drive function, offshore_ocp/drives/harmonic.py, eq. (10.38.2).
+"""Pseudo-harmonic drive function, offshore_ocp/drive_functions/harmonic.py, eq. (10.38.2).
 
 phi(t) = A0 + sum_i A_i sin(w_i t + a_i), X = [A0, A1, w1, a1, A2, w2, a2, ...] (10.39.2).
 """

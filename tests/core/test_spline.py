@@ -1,4 +1,4 @@
-"""Cubic spline through nodal values, offshore_ocp/drives/spline.py, eqs. (10.8)-(10.11).
+"""Cubic spline through nodal values, offshore_ocp/drive_functions/spline.py, eqs. (10.8)-(10.11).
 
 Tolerances: the spline is a linear map computed with one dense solve and a few
 products, so quantities of order 1 carry round-off of order 1e-14; "exact" checks use
