@@ -44,7 +44,7 @@ closed_loop:
   mru_noise: {position_m: 0.01, velocity_m_s: 0.01, angle_rad: 0.0005, angle_rate_rad_s: 0.0005}
   mru_filter_s: 1.0          # MRU values fused with its rates (complementary filter)
   mpc:
-    horizon_s: 2.0
+    horizon_s: 4.0             # about the load's slow swing (pendulum over the drag: 4.4 s)
     steps_per_interval: 1    # RK4 at 0.1 s: stable for the 2.6 Hz rope-load mode (h w = 1.65 < 2.8)
     solver: sqp
     hessian: gauss-newton

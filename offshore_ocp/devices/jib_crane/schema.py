@@ -175,8 +175,12 @@ class JibMpcWeightsConfig(Strict):
 class JibMpcConfig(MpcConfig):
     """The jib crane's MPC: the shared options, its own horizon and its stage cost's weights."""
 
-    horizon_s: Finite = Field(2.0, gt=0, le=60, description="prediction horizon, a whole number of controller "
-                                                            "periods, s")
+    # the load's horizontal answer to the rope's end is its pendulum overdamped by the drag,
+    # whose slow mode has a time constant of about 4 s (docs/closed-loop.md): a horizon that
+    # ends before the load has answered chases it with the element from limit to limit
+    horizon_s: Finite = Field(4.0, gt=0, le=60, description="prediction horizon, a whole number of controller "
+                                                            "periods, s; at least the load's slow swing "
+                                                            "time constant (about 4 s)")
     steps_per_interval: Count = Field(1, ge=1, le=20, description="RK4 steps per controller period, -")
     weights: JibMpcWeightsConfig = Field(JibMpcWeightsConfig(), description="the stage cost's scales")
     # the six DOFs are responses to one sea: each DOF's regressor takes 2 s of the others'
