@@ -84,9 +84,12 @@ def record(cfg, margin_s=None):
     scale_v = np.r_[[noise.position_m] * 3, [noise.angle_rad] * 3]
     scale_r = np.r_[[noise.velocity_m_s] * 3, [noise.angle_rate_rad_s] * 3]
     sea = cfg.vessel.sea_state
-    rng = np.random.default_rng(sea.seed if sea is not None else 0)
-    measured = (values + rng.normal(0.0, 1.0, values.shape) * scale_v,
-                rates + rng.normal(0.0, 1.0, rates.shape) * scale_r)
+    seed = sea.seed if sea is not None else 0
+    # one stream per kind of channel, each drawn sample by sample: the noise of a sample is
+    # the same however long the record is (the record's length follows the MPC's horizon)
+    value_noise = np.random.default_rng(seed).normal(0.0, 1.0, values.shape)
+    rate_noise = np.random.default_rng([seed, 1]).normal(0.0, 1.0, rates.shape)
+    measured = (values + value_noise * scale_v, rates + rate_noise * scale_r)
     if c.mru_filter_s is not None:      # the values the controllers see: fused with the rates
         measured = (complementary_filter(measured[0], measured[1], T, c.mru_filter_s), measured[1])
     return DofRecord(t, values, rates, measured, n_hist)

@@ -23,15 +23,15 @@ STRESSED = {"limits.rope_speed": 0.25, "limits.rope_acceleration": 0.5, "limits.
             "closed_loop.delay_s": 0.2, "closed_loop.pid.horizontal_kd": 0.3,
             "closed_loop.pid.z_filter_rad_s": 4.0}
 # ocp simulate on jib_crane_mpc.yaml for 30 s (settle 10 s), computed by the feedforward +
-# PID that solved its Newton steps with LAPACK's dgesv (numpy) and the idle drives of the
-# fed loop: (RMS load error x, y, z, 3D, largest error) in m
+# PID (its Newton steps solved by CasADi's QR) and the idle drives of the fed loop: (RMS
+# load error x, y, z, 3D, largest error) in m
 REFERENCE = {"idle": (0.0706140668374157, 0.08719188628328035, 0.3045229709414665, 0.32453506944546495,
                       0.5852235789510429),
-             "pid": (0.025169755905647295, 0.005584019040190786, 0.010441651312941407, 0.027815930024576403,
-                     0.061230858734576114)}
-# the Newton step's 3 x 3 solve is now CasADi's (QR) rather than LAPACK's LU: its last bits
-# differ, and through the stable loop the PID's figures move by 5e-14 relative (measured;
-# the 600 s run of the file by 7e-14): the bound leaves two orders of room
+             "pid": (0.024566916741883518, 0.0048702332385004475, 0.010728910354410348, 0.027246322456306003,
+                     0.06041157300452662)}
+# the Newton step's 3 x 3 solve by QR or by LAPACK's LU differs in its last bits, which move
+# the PID's figures through the stable loop by 5e-14 relative (measured; the 600 s run of
+# the file by 7e-14): the bound leaves two orders of room
 PID_RTOL = 1e-11
 BLOCK = {"hs_m": [2.5], "tp_s": [9.0], "headings_deg": [150.0], "controllers": ["mpc"],
          "criteria": {"rms_load_error_3d_m": {"max": 0.05}}, "duration_s": 30.0}
@@ -99,6 +99,16 @@ def test_stepped_and_compiled_runs_of_idle_and_pid_are_equal(controller, changes
         assert np.abs(U_s[:, 1]).max() == pytest.approx(np.radians(3.0), rel=1e-12)
     elif controller == "pid":
         assert np.abs(U_s).max() > 1e-3 and log_s.sum() == 0
+
+
+def test_the_mru_record_of_a_sample_does_not_depend_on_the_mpc_horizon():
+    """The record runs a horizon past the end, so its length follows the MPC's horizon; the
+    noise of each sample, and so every controller's figures, must not."""
+    a, b = record(short(**{"closed_loop.mpc.horizon_s": 2.0})), record(short(**{"closed_loop.mpc.horizon_s": 6.0}))
+    n = a.t.size
+    assert b.t.size > n
+    for mine, longer in zip(a.measured, b.measured):
+        assert np.array_equal(mine, longer[:n])
 
 
 @pytest.mark.parametrize("controller", ["idle", "pid"])
