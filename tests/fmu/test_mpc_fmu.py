@@ -89,8 +89,9 @@ def test_fmpy_runs_the_jib_crane_mpc_as_the_engine_does(tmp_path):
     _, _, U, X, _ = reference_run(cfg, n, "mpc")
     channels = {**dict(zip(STATE_NAMES, X)), **predictions(cfg, n)}
     names, result = _fmpy_commands(fmu, channels, n, T, CONTROLS)
-    assert len(names) == len(STATE_NAMES) + 12 * (1 + 20 + 1)    # delay 1, 20 intervals
-    assert "predicted_roll_rate_21" in names and "predicted_surge_0" in names
+    N = int(round(cfg.closed_loop.mpc.horizon_s / T))              # the horizon's intervals, one per period
+    assert len(names) == len(STATE_NAMES) + 12 * (1 + N + 1)      # delay 1
+    assert f"predicted_roll_rate_{N + 1}" in names and "predicted_surge_0" in names
     for i, name in enumerate(CONTROLS):
         assert np.abs(U[i]).max() > 1e-3, name                     # each drive works in this sea
         assert np.abs(result[name] - U[i]).max() <= EQUAL, name
